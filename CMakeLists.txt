@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: Apache-2.0
+# semap: qualitative spatial relations of a semantic map, kept true while the
+# world moves.
+cmake_minimum_required(VERSION 3.25)
+project(semap VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SEMAP_WERROR "Treat warnings as errors" OFF)
+option(SEMAP_BUILD_BENCH "Build the benchmarks" ON)
+option(SEMAP_BUILD_DDS "Build the DDS module and semapd" OFF)
+
+include(CTest)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost REQUIRED)
+
+# Warnings for our own targets only.
+function(semap_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+    -Wnon-virtual-dtor -Woverloaded-virtual)
+  if(SEMAP_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(apps)
+add_subdirectory(examples)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

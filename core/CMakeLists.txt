@@ -1,0 +1,52 @@
+# SPDX-License-Identifier: Apache-2.0
+# semap_core: geometry, frames, models, instances, import and scene files.
+# Each area is an object library so that it builds and tests on its own;
+# semap_core bundles them. CGAL, urdfdom and yaml-cpp stay PRIVATE.
+
+function(semap_core_part name)
+  add_library(${name} OBJECT ${ARGN})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen)
+  target_compile_features(${name} PUBLIC cxx_std_20)
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  semap_warnings(${name})
+endfunction()
+
+semap_core_part(semap_core_common
+  common/error.cpp
+  common/pose.cpp)
+
+semap_core_part(semap_core_geometry
+  geometry/mesh.cpp
+  geometry/mesh_io.cpp
+  geometry/geometry_set.cpp)
+target_link_libraries(semap_core_geometry PRIVATE CGAL::CGAL)
+
+semap_core_part(semap_core_model
+  model/model.cpp
+  model/urdf_import.cpp)
+target_link_libraries(semap_core_model PRIVATE urdfdom::urdfdom_model)
+
+semap_core_part(semap_core_world
+  world/taxonomy.cpp
+  frames/frame_tree.cpp
+  world/world.cpp)
+
+semap_core_part(semap_core_scene
+  scene/scene.cpp
+  scene/scene_world.cpp)
+target_link_libraries(semap_core_scene PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+add_library(semap_core STATIC
+  $<TARGET_OBJECTS:semap_core_common>
+  $<TARGET_OBJECTS:semap_core_geometry>
+  $<TARGET_OBJECTS:semap_core_model>
+  $<TARGET_OBJECTS:semap_core_world>
+  $<TARGET_OBJECTS:semap_core_scene>)
+add_library(semap::core ALIAS semap_core)
+target_include_directories(semap_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(semap_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_features(semap_core PUBLIC cxx_std_20)

@@ -1,0 +1,53 @@
+# SPDX-License-Identifier: Apache-2.0
+# Unit, randomized and differential tests. Each area of core has its own
+# executable linking only the parts it needs, so an area builds and tests
+# alone.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(SEMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Third-party test data (URDFs, meshes, QSRlib outputs)")
+
+# semap_test(NAME <exe> PARTS <core parts...> SOURCES <files...> [LIBS ...])
+function(semap_test)
+  cmake_parse_arguments(T "" "NAME" "PARTS;SOURCES;LIBS" ${ARGN})
+  set(objects)
+  foreach(part IN LISTS T_PARTS)
+    list(APPEND objects $<TARGET_OBJECTS:semap_core_${part}>)
+  endforeach()
+  add_executable(${T_NAME} ${T_SOURCES} ${objects})
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen GTest::gtest_main
+    GTest::gmock ${T_LIBS})
+  target_compile_definitions(${T_NAME} PRIVATE
+    SEMAP_SHARED_DATA="${SEMAP_SHARED_DATA_DIR}"
+    SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SEMAP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  semap_warnings(${T_NAME})
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+semap_test(NAME semap_common_tests PARTS common
+  SOURCES core/pose_test.cpp core/error_test.cpp)
+
+semap_test(NAME semap_geometry_tests PARTS common geometry
+  SOURCES core/mesh_test.cpp core/mesh_io_test.cpp core/geometry_set_test.cpp
+  LIBS CGAL::CGAL)
+
+semap_test(NAME semap_model_tests PARTS common geometry model
+  SOURCES core/model_test.cpp core/urdf_import_test.cpp
+  LIBS CGAL::CGAL urdfdom::urdfdom_model)
+
+semap_test(NAME semap_world_tests PARTS common geometry model world
+  SOURCES core/frame_tree_test.cpp core/taxonomy_test.cpp core/world_test.cpp
+  LIBS CGAL::CGAL urdfdom::urdfdom_model)
+
+semap_test(NAME semap_scene_tests PARTS common geometry model world scene
+  SOURCES core/scene_test.cpp core/scene_world_test.cpp
+  LIBS CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json)
+
+# Headers of a module may not include a module to its right
+# (core <- incremental <- rules <- dds <- apps).
+add_test(NAME include_boundaries
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+          -P ${PROJECT_SOURCE_DIR}/scripts/check_includes.cmake)
