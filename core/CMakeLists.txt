@@ -32,6 +32,17 @@ semap_core_part(semap_core_world
   frames/frame_tree.cpp
   world/world.cpp)
 
+semap_core_part(semap_core_qsr
+  qsr/qsr.cpp)
+
+semap_core_part(semap_core_spatial
+  spatial/metric.cpp
+  spatial/topology.cpp
+  spatial/planar.cpp
+  spatial/solid.cpp
+  spatial/solid_mesh.cpp)
+target_link_libraries(semap_core_spatial PRIVATE Boost::boost CGAL::CGAL fcl)
+
 semap_core_part(semap_core_scene
   scene/scene.cpp
   scene/scene_world.cpp)
@@ -42,11 +53,14 @@ add_library(semap_core STATIC
   $<TARGET_OBJECTS:semap_core_geometry>
   $<TARGET_OBJECTS:semap_core_model>
   $<TARGET_OBJECTS:semap_core_world>
-  $<TARGET_OBJECTS:semap_core_scene>)
+  $<TARGET_OBJECTS:semap_core_scene>
+  $<TARGET_OBJECTS:semap_core_qsr>
+  $<TARGET_OBJECTS:semap_core_spatial>)
 add_library(semap::core ALIAS semap_core)
 target_include_directories(semap_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(semap_core
   PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
+          Boost::boost fcl)
 target_compile_features(semap_core PUBLIC cxx_std_20)

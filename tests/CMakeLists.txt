@@ -46,6 +46,14 @@ semap_test(NAME semap_scene_tests PARTS common geometry model world scene
   SOURCES core/scene_test.cpp core/scene_world_test.cpp
   LIBS CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json)
 
+semap_test(NAME semap_qsr_tests PARTS common qsr
+  SOURCES core/qsr_test.cpp core/qsr_qsrlib_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+
+semap_test(NAME semap_spatial_tests PARTS common geometry spatial
+  SOURCES core/planar_test.cpp core/solid_test.cpp
+  LIBS CGAL::CGAL Boost::boost fcl)
+
 # Headers of a module may not include a module to its right
 # (core <- incremental <- rules <- dds <- apps).
 add_test(NAME include_boundaries

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: Apache-2.0
+// What solid.cpp (convex kinds, dispatch of the 3D tests) and solid_mesh.cpp
+// (closed body meshes through FCL and CGAL, exact orientation) share: the
+// convex view of a 3D operand, the three-valued side of a point, and the
+// queries on a closed body mesh. Private to core/spatial; no FCL or CGAL
+// types appear here, so only solid_mesh.cpp pays for those includes.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/geometry/geometry_set.h"
+
+namespace semap::internal {
+
+/** Where a point lies relative to a closed set. */
+enum class Side { kInside, kBoundary, kOutside };
+
+/**
+ * A convex 3D operand in world coordinates: a point, an axis-aligned box, an
+ * oriented box or a convex hull (also the hull an open body falls back to).
+ * `dim` is the affine dimension (0 point, 1 segment, 2 flat, 3 solid).
+ * Not copyable: `vertices()` may point into `corners_`.
+ */
+class ConvexView {
+ public:
+  enum class Type { kPoint, kAabb, kObb, kHull };
+
+  static ConvexView Point(const Vec3& p);
+  static ConvexView Box(const Aabb3& box);
+  static ConvexView Box(const Obb3& box);
+  /** @pre hull has at least one vertex. */
+  static ConvexView Hull(const TriangleMesh& hull);
+
+  ConvexView(const ConvexView&) = delete;
+  ConvexView& operator=(const ConvexView&) = delete;
+  ConvexView(ConvexView&& other) noexcept { *this = std::move(other); }
+  ConvexView& operator=(ConvexView&& other) noexcept;
+
+  Type type() const { return type_; }
+  int dim() const { return dim_; }
+  const Vec3& point() const { return point_; }
+  const Aabb3& aabb() const { return aabb_; }
+  const Obb3& obb() const { return obb_; }
+  /** @pre type() == kHull */
+  const TriangleMesh& hull() const { return *hull_; }
+  /** Points whose convex hull is the set (box corners may repeat). */
+  std::span<const Vec3> vertices() const;
+  /** Boundary triangles in world coordinates (degenerate for dim < 2). */
+  std::vector<std::array<Vec3, 3>> Triangles() const;
+
+ private:
+  ConvexView() = default;
+
+  Type type_ = Type::kPoint;
+  int dim_ = 0;
+  Vec3 point_ = Vec3::Zero();
+  Aabb3 aabb_;
+  Obb3 obb_;
+  const TriangleMesh* hull_ = nullptr;
+  std::array<Vec3, 8> corners_{};
+};
+
+/** Side of p with respect to the convex set (solid.cpp). */
+Side SideOfConvex(const ConvexView& c, const Vec3& p);
+
+/**
+ * Sign of det[b - a, c - a, d - a], exact on doubles (CGAL's filtered
+ * orientation predicate): +1 when d is on the side (b - a) x (c - a) points
+ * to.
+ */
+int ExactOrientation(const Vec3& a, const Vec3& b, const Vec3& c,
+                     const Vec3& d);
+
+/** Closest points of two sets and their distance. */
+struct Proximity {
+  double distance = 0.0;
+  Vec3 on_a = Vec3::Zero();
+  Vec3 on_b = Vec3::Zero();
+};
+
+/**
+ * Per-mesh acceleration data (FCL BVH, CGAL AABB tree and side-of-mesh
+ * oracle, connected components), built once per shared body mesh and kept
+ * in a thread-safe cache in solid_mesh.cpp. Only closed meshes get one.
+ */
+struct MeshData;
+
+/** A closed body in world coordinates: its cached mesh data and pose. */
+struct BodyView {
+  const GeometrySet* set = nullptr;
+  std::shared_ptr<const MeshData> mesh;  // never null in a BodyView
+  const Transform& X() const { return set->X_body; }
+};
+
+/**
+ * The cached data of set.body when that mesh is closed (every edge shared
+ * by exactly two consistently oriented triangles after welding identical
+ * vertices, and accepted by CGAL as a closed surface); nullptr when it is
+ * open. Thread-safe; builds on first use.
+ */
+std::shared_ptr<const MeshData> FindClosedMesh(const GeometrySet& set);
+
+/** Side of p_W with respect to the solid the body bounds (ray parity). */
+Side SideOfBody(const BodyView& b, const Vec3& p_W);
+
+/**
+ * One vertex (world coordinates) per connected component of the body: a
+ * body whose surface does not meet a set X is inside X exactly when these
+ * are.
+ */
+std::vector<Vec3> ComponentSeeds(const BodyView& b);
+
+/** Surface meets surface (FCL collide); *common gets a shared point. */
+bool SurfacesIntersect(const BodyView& b, const ConvexView& c, Vec3* common);
+bool SurfacesIntersect(const BodyView& a, const BodyView& b, Vec3* common);
+
+/** Distance between the surfaces (FCL distance), world closest points. */
+Proximity SurfaceDistance(const BodyView& b, const Vec3& p);
+Proximity SurfaceDistance(const BodyView& b, const ConvexView& c);
+Proximity SurfaceDistance(const BodyView& a, const BodyView& b);
+
+/**
+ * True when an edge of one surface passes strictly through the inside of a
+ * triangle of the other (a transversal crossing; touching, sharing a face
+ * or an edge lying on a triangle is not a crossing). Exact predicates.
+ */
+bool SurfacesCross(const BodyView& b, const ConvexView& c);
+bool SurfacesCross(const BodyView& a, const BodyView& b);
+
+}  // namespace semap::internal
