@@ -64,6 +64,8 @@ class Model {
   std::vector<Link> links;
   std::vector<Joint> joints;
   int root_link = 0;
+  /** Non-fatal import notes (dropped shapes, parser warnings), in order. */
+  std::vector<std::string> warnings;
 
   std::optional<int> FindLink(const std::string& link_name) const;
   std::optional<int> FindJoint(const std::string& joint_name) const;
@@ -72,25 +74,34 @@ class Model {
 
   /**
    * Checks the tree (one root, every link reached once, joint links in range,
-   * unit axes, lower <= upper), then tessellates shapes into link bodies and
-   * computes their geometry sets and the topological order. Call once after
-   * filling links and joints.
-   * @throws Error kBadValue / kCycle / kDuplicateName / kBadMesh naming the
-   * model, link or joint.
+   * unit axes, lower <= upper, unique names), then tessellates shapes into
+   * link bodies and computes their geometry sets, the topological order and
+   * the rest geometry. Call once after filling links and joints; non-zero
+   * axes are normalised. On failure the model is left unchanged.
+   * @throws Error kBadValue / kNotANumber / kCycle / kDuplicateName /
+   * kBadMesh naming the model, link or joint.
    */
   void Finalize();
 
-  /** Joint indices in an order where each joint's parent link is already posed. */
+  /** Joint indices ordered so that each joint's parent link is posed first. */
   const std::vector<int>& joint_order() const { return joint_order_; }
   /** Joint whose child is link i, or -1 for the root. */
   int parent_joint(int link) const { return parent_joint_[link]; }
-  /** Links below joint j, j's child included. */
+  /**
+   * Links below joint j, j's child included, in ascending index order.
+   * @throws Error kUnknownJoint when j is not a joint index.
+   */
   std::vector<int> LinksBelowJoint(int joint) const;
 
-  /** X_ML for each link at the given configuration (root link at identity). */
+  /**
+   * X_ML for each link at the given configuration (root link at identity).
+   * Entries of `q` for fixed joints or indices that are not joints are
+   * ignored; positions are not clamped to the limits.
+   * @pre Finalize() has succeeded and the positions are finite.
+   */
   std::vector<Transform> ForwardKinematics(const JointPositions& q) const;
 
-  /** Transform of the joint's motion: rotation about / translation along axis. */
+  /** The joint's motion: rotation about, or translation along, its axis. */
   static Transform JointMotion(const Joint& joint, double position);
 
   /** Whole-object geometry in the model frame at the zero configuration. */
