@@ -27,6 +27,8 @@ enum class GeometryKind {
   kHull2d,
   kHull3d,
   kBody,
+  /** Exact xy footprint of the body (union of its projected triangles). */
+  kFootprint2d,
 };
 
 /** `position2d`, `aabb3d`, ... as the scene file and CLI write them. */
@@ -55,7 +57,10 @@ struct Obb3 {
   Obb3 Transformed(const Transform& X) const;
 };
 
-/** Oriented rectangle on the xy plane (axes columns are unit and orthogonal). */
+/**
+ * Oriented rectangle on the xy plane: axes columns are unit and orthogonal
+ * (right-handed when computed here), half extents along them.
+ */
 struct Obb2 {
   Vec2 center = Vec2::Zero();
   Eigen::Matrix2d axes = Eigen::Matrix2d::Identity();
@@ -65,7 +70,13 @@ struct Obb2 {
   std::array<Vec2, 4> Corners() const;
 };
 
-/** Convex polyhedron as a closed triangle mesh with outward-facing triangles. */
+/**
+ * Convex polyhedron as a closed triangle mesh with outward-facing triangles;
+ * its vertices are the extreme points of the input (a subset of it). For
+ * degenerate input: a flat set gives the planar hull polygon fanned twice,
+ * once per side (still closed); a collinear set gives its two end points and
+ * a single point itself, both without triangles.
+ */
 struct ConvexHull3 {
   TriangleMesh mesh;
 };
@@ -75,17 +86,54 @@ struct ConvexHull2 {
   std::vector<Vec2> points;
 };
 
-/** Which side of an oriented box a directional box extends from. */
+/**
+ * Relative tolerance of containment: every body vertex p lies inside the
+ * hulls and boxes computed here up to kContainmentTolerance * (1 + s), where
+ * s is the larger of the body AABB's largest extent and its largest absolute
+ * coordinate (the face planes of sliver hull triangles far from the origin
+ * carry rounding of that order). Characterized by the randomized tests in
+ * tests/core/geometry_set_test.cpp (SEMAP_GEOMETRY_SEEDS for the long run).
+ */
+inline constexpr double kContainmentTolerance = 1e-9;
+
+/**
+ * Which side of an oriented box a directional box extends from, in the box's
+ * own axes read as an object frame after ROS REP-103 (axes column 0 = x =
+ * front, column 1 = y = left, column 2 = z = up): kFront = +x, kBehind = -x,
+ * kLeft = +y, kRight = -y, kAbove = +z, kBelow = -z. Written `front`,
+ * `behind`, `left`, `right`, `above`, `below`.
+ */
 enum class Direction { kFront, kBehind, kLeft, kRight, kAbove, kBelow };
 const char* ToString(Direction d);
 
 /**
- * Projection box (paper 3.5, Fig. 8): the oriented box's face swept outward
- * along the direction by `scale` times the box's extent on that axis. Half-
- * space box: the whole half-space beyond that face, truncated to `scale` times
- * the box's largest extent in every direction it is unbounded in.
+ * The axis-aligned box as an oriented one (identity axes): the box to pass to
+ * ProjectionBox/HalfSpaceBox for the extrinsic (world-axes) directions, or
+ * with a body-frame AABB mapped by the pose for the intrinsic ones. An empty
+ * box gives a zero box at the origin.
+ */
+Obb3 MakeObb3(const Aabb3& box);
+
+/**
+ * Projection box (paper 3.5, Fig. 8). With a = the direction's axis of `box`,
+ * s = its sign and h = box.half_extents[a]: the box's face at s*h swept
+ * outward by `scale` * 2h (scale times the box's extent on that axis). The
+ * result has the same axes, the same half extents on the other two axes,
+ * half extent scale*h on a, and centre box.center + s*(h + scale*h)*axis_a;
+ * it touches the box along that face. Scale 0 gives the face itself.
+ * @throws Error kBadValue when scale is negative or not finite.
  */
 Obb3 ProjectionBox(const Obb3& box, Direction d, double scale);
+
+/**
+ * Half-space box (paper 3.5): the half-space beyond the same face, truncated
+ * at distance L = `scale` * (largest full extent of the box, 2 * max half
+ * extent) in every direction it is unbounded in. With a, s, h as above: depth
+ * L along s*axis_a from the face (half extent L/2, centre
+ * box.center + s*(h + L/2)*axis_a), and on each other axis i the box's
+ * own width plus L on both sides (half extent half_extents[i] + L).
+ * @throws Error kBadValue when scale is negative or not finite.
+ */
 Obb3 HalfSpaceBox(const Obb3& box, Direction d, double scale);
 
 /**
@@ -110,10 +158,15 @@ struct GeometrySet {
  * Computes every kind from a body mesh given in the body frame.
  * hull3d: CGAL's quickhull (convex_hull_3). hull2d: Andrew's monotone chain on
  * the xy projection of the hull vertices. obb3d: CGAL's optimal oriented
- * bounding box. obb2d: the minimum-area rectangle of hull2d (rotating
- * calipers). Degenerate (flat or linear) meshes give flat hulls and boxes
- * with zero extent on the missing axes.
- * @throws Error kBadMesh when the mesh has no vertices or a non-finite one.
+ * bounding box (its search runs on at most 256 evenly picked hull vertices
+ * with a fixed seed; the box is then fitted to all of them, and the AABB is
+ * taken instead when it is not larger, so volume(obb3) <= volume(aabb3)).
+ * obb2d: the minimum-area rectangle of hull2d (rotating calipers). Degenerate
+ * (flat or linear) meshes give flat hulls and boxes with zero extent on the
+ * missing axes. The result is repeatable: hull vertices are sorted
+ * lexicographically and triangles sorted.
+ * @throws Error kBadMesh when the mesh has no vertices, a non-finite one or a
+ * triangle index out of range.
  */
 GeometrySet ComputeGeometrySet(std::shared_ptr<const TriangleMesh> body);
 
@@ -125,7 +178,14 @@ GeometrySet ComputeGeometrySet(std::shared_ptr<const TriangleMesh> body);
  */
 GeometrySet TransformGeometrySet(const GeometrySet& set, const Transform& X_WB);
 
-/** Union of several sets already in one frame (e.g. the links of an object). */
+/**
+ * Union of several sets already in one frame (e.g. the links of an object):
+ * hull3d of the union of their hull3d vertices and every other kind from
+ * that; body = the bodies concatenated, each mapped through its X_body (so
+ * X_body is the identity; null when no set has a body); `position` as given.
+ * Null entries are skipped.
+ * @throws Error kBadMesh when no set has any hull vertex.
+ */
 GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
                               const Vec3& position);
 

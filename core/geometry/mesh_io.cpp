@@ -1,1 +1,462 @@
 // SPDX-License-Identifier: Apache-2.0
+// Mesh file reading through CGAL's polygon-soup readers, with the checks
+// CGAL 5.5 does not make on its own: file size and triangle limits before
+// anything is allocated, binary-vs-ASCII STL decided by size (CGAL decides by
+// a leading "solid" and, on a binary file whose header starts with "solid\t",
+// keeps the garbage of its failed binary attempt), OBJ line elements (which
+// CGAL rejects), PLY list counts wide enough to request gigabytes, OFF
+// headers that claim more elements than the file can hold, indices out of
+// range and non-finite coordinates. Binary STL is read here directly.
+#include "core/geometry/mesh_io.h"
+
+#include <CGAL/IO/OBJ.h>
+#include <CGAL/IO/OFF.h>
+#include <CGAL/IO/PLY.h>
+#include <CGAL/IO/STL.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "core/common/error.h"
+
+namespace semap {
+namespace {
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using Point = Kernel::Point_3;
+using Polygon = std::vector<std::size_t>;
+
+// Bytes of one binary STL facet and of its header (80 bytes + count).
+constexpr uint64_t kStlFacetBytes = 50;
+constexpr uint64_t kStlHeaderBytes = 84;
+
+[[noreturn]] void Fail(ErrorCode code, const std::string& path,
+                       const std::string& message) {
+  throw Error(code, path, message);
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(c));
+  return s;
+}
+
+std::string ReadAll(const std::string& path, uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
+  std::string data(size, '\0');
+  in.read(data.data(), static_cast<std::streamsize>(size));
+  if (static_cast<uint64_t>(in.gcount()) != size) {
+    Fail(ErrorCode::kBadMesh, path, "could not read the whole file");
+  }
+  return data;
+}
+
+// Turns a polygon soup into a triangle mesh: fans polygons, checks indices
+// and coordinates, applies the limits.
+TriangleMesh SoupToMesh(const std::vector<Point>& points,
+                        const std::vector<Polygon>& polygons,
+                        const std::string& path, const MeshLimits& limits) {
+  if (points.size() >= std::numeric_limits<uint32_t>::max()) {
+    Fail(ErrorCode::kTooLarge, path,
+         std::to_string(points.size()) + " vertices exceed 2^32 - 1");
+  }
+  uint64_t num_triangles = 0;
+  for (const Polygon& p : polygons) {
+    if (p.size() >= 3) num_triangles += p.size() - 2;
+  }
+  if (num_triangles > limits.max_triangles) {
+    Fail(ErrorCode::kTooLarge, path,
+         std::to_string(num_triangles) + " triangles exceed the limit of " +
+             std::to_string(limits.max_triangles));
+  }
+  if (num_triangles == 0) {
+    Fail(ErrorCode::kBadMesh, path,
+         "mesh has no triangles (" + std::to_string(points.size()) +
+             " vertices, " + std::to_string(polygons.size()) +
+             " faces; a point cloud?)");
+  }
+  TriangleMesh mesh;
+  mesh.vertices.reserve(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3 v(points[i].x(), points[i].y(), points[i].z());
+    if (!v.allFinite()) {
+      std::ostringstream os;
+      os << "vertex " << i << " is not finite: [" << v.x() << ", " << v.y()
+         << ", " << v.z() << "]";
+      Fail(ErrorCode::kBadMesh, path, os.str());
+    }
+    mesh.vertices.push_back(v);
+  }
+  mesh.triangles.reserve(num_triangles);
+  for (size_t f = 0; f < polygons.size(); ++f) {
+    const Polygon& p = polygons[f];
+    for (size_t idx : p) {
+      if (idx >= points.size()) {
+        // Negative OBJ indices arrive here wrapped around.
+        Fail(ErrorCode::kBadMesh, path,
+             "face " + std::to_string(f) + " refers to vertex " +
+                 std::to_string(static_cast<int64_t>(idx)) +
+                 " (0-based) but there are only " +
+                 std::to_string(points.size()) + " vertices");
+      }
+    }
+    for (size_t k = 2; k < p.size(); ++k) {
+      mesh.triangles.push_back({static_cast<uint32_t>(p[0]),
+                                static_cast<uint32_t>(p[k - 1]),
+                                static_cast<uint32_t>(p[k])});
+    }
+  }
+  return mesh;
+}
+
+float ReadFloatLe(const char* p) {
+  uint32_t bits = static_cast<uint32_t>(static_cast<unsigned char>(p[0])) |
+                  static_cast<uint32_t>(static_cast<unsigned char>(p[1])) << 8 |
+                  static_cast<uint32_t>(static_cast<unsigned char>(p[2]))
+                      << 16 |
+                  static_cast<uint32_t>(static_cast<unsigned char>(p[3])) << 24;
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+uint32_t ReadU32Le(const char* p) {
+  return static_cast<uint32_t>(static_cast<unsigned char>(p[0])) |
+         static_cast<uint32_t>(static_cast<unsigned char>(p[1])) << 8 |
+         static_cast<uint32_t>(static_cast<unsigned char>(p[2])) << 16 |
+         static_cast<uint32_t>(static_cast<unsigned char>(p[3])) << 24;
+}
+
+// Binary STL; vertices with identical coordinates are welded (as CGAL does).
+TriangleMesh ReadBinaryStl(const std::string& path, uint64_t n,
+                           const MeshLimits& limits, uint64_t size) {
+  if (n > limits.max_triangles) {
+    Fail(ErrorCode::kTooLarge, path,
+         "binary STL has " + std::to_string(n) +
+             " triangles, more than the limit of " +
+             std::to_string(limits.max_triangles));
+  }
+  if (n == 0) Fail(ErrorCode::kBadMesh, path, "binary STL has no triangles");
+  const std::string data = ReadAll(path, size);
+  struct KeyHash {
+    size_t operator()(const std::array<float, 3>& k) const {
+      uint32_t b[3];
+      std::memcpy(b, k.data(), sizeof b);
+      return (size_t{b[0]} * 73856093u) ^ (size_t{b[1]} * 19349663u) ^
+             (size_t{b[2]} * 83492791u);
+    }
+  };
+  std::unordered_map<std::array<float, 3>, uint32_t, KeyHash> index;
+  index.reserve(n);
+  TriangleMesh mesh;
+  mesh.triangles.reserve(n);
+  for (uint64_t t = 0; t < n; ++t) {
+    const char* rec = data.data() + kStlHeaderBytes + t * kStlFacetBytes;
+    std::array<uint32_t, 3> tri;
+    for (int j = 0; j < 3; ++j) {
+      std::array<float, 3> p;
+      for (int c = 0; c < 3; ++c) {
+        // + 0.0f folds -0 into 0 so that both weld.
+        p[c] = ReadFloatLe(rec + 12 + 12 * j + 4 * c) + 0.0f;
+      }
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) ||
+          !std::isfinite(p[2])) {
+        std::ostringstream os;
+        os << "triangle " << t << " has a non-finite vertex [" << p[0] << ", "
+           << p[1] << ", " << p[2] << "]";
+        Fail(ErrorCode::kBadMesh, path, os.str());
+      }
+      auto [it, inserted] =
+          index.emplace(p, static_cast<uint32_t>(mesh.vertices.size()));
+      if (inserted) mesh.vertices.emplace_back(p[0], p[1], p[2]);
+      tri[j] = it->second;
+    }
+    mesh.triangles.push_back(tri);
+  }
+  return mesh;
+}
+
+TriangleMesh ReadStl(const std::string& path, uint64_t size,
+                     const MeshLimits& limits) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
+  if (size >= kStlHeaderBytes) {
+    char header[kStlHeaderBytes];
+    in.read(header, kStlHeaderBytes);
+    const uint64_t n = ReadU32Le(header + 80);
+    if (kStlHeaderBytes + kStlFacetBytes * n == size) {
+      return ReadBinaryStl(path, n, limits, size);
+    }
+    in.clear();
+    in.seekg(0);
+  }
+  // Why it is not binary, for the messages below.
+  std::string why = "file of " + std::to_string(size) + " bytes";
+  if (size >= kStlHeaderBytes) {
+    in.clear();
+    in.seekg(80);
+    char count[4];
+    in.read(count, 4);
+    const uint64_t n = ReadU32Le(count);
+    why += " is not binary STL (its header claims " + std::to_string(n) +
+           " triangles, which needs " +
+           std::to_string(kStlHeaderBytes + kStlFacetBytes * n) + " bytes)";
+  } else {
+    why += " is too short for binary STL";
+  }
+  in.clear();
+  in.seekg(0);
+  std::string word;
+  in >> word;
+  if (word.rfind("solid", 0) != 0) {
+    Fail(ErrorCode::kBadMesh, path,
+         why + " and not ASCII STL (it does not begin with \"solid\")");
+  }
+  in.clear();
+  in.seekg(0);
+  std::vector<Point> points;
+  std::vector<std::array<std::size_t, 3>> facets;
+  // The ASCII parser itself: CGAL's read_STL would first try binary for a
+  // "solid\t" start and keep what that attempt read.
+  if (!CGAL::IO::internal::parse_ASCII_STL(in, points, facets, false)) {
+    Fail(ErrorCode::kBadMesh, path,
+         why +
+             " and malformed as ASCII STL (expected solid/facet/vertex/"
+             "endfacet/endsolid with 3 vertices per facet)");
+  }
+  std::vector<Polygon> polygons;
+  polygons.reserve(facets.size());
+  for (const auto& f : facets) polygons.push_back({f[0], f[1], f[2]});
+  return SoupToMesh(points, polygons, path, limits);
+}
+
+// True when the text has at least one face line.
+bool HasObjFaces(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    size_t i = line.find_first_not_of(" \t");
+    if (i != std::string::npos && line.compare(i, 2, "f ") == 0) return true;
+  }
+  return false;
+}
+
+TriangleMesh ReadObj(const std::string& path, uint64_t size,
+                     const MeshLimits& limits) {
+  // CGAL's reader rejects `l` (polyline) lines and splits face corners at
+  // spaces only: drop the former and turn tabs into spaces.
+  std::string raw = ReadAll(path, size);
+  std::string text;
+  text.reserve(raw.size());
+  std::istringstream lines(raw);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::replace(line.begin(), line.end(), '\t', ' ');
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t i = line.find_first_not_of(' ');
+    if (i != std::string::npos && line.compare(i, 2, "l ") == 0) continue;
+    text += line;
+    text += '\n';
+  }
+  raw.clear();
+  std::vector<Point> points;
+  std::vector<Polygon> polygons;
+  std::istringstream in(text);
+  if (!CGAL::IO::read_OBJ(in, points, polygons)) {
+    if (!HasObjFaces(text)) {
+      Fail(ErrorCode::kBadMesh, path, "OBJ has no faces (a point cloud?)");
+    }
+    Fail(ErrorCode::kBadMesh, path,
+         "malformed OBJ (an unknown statement, a bad vertex or a face index "
+         "out of range)");
+  }
+  return SoupToMesh(points, polygons, path, limits);
+}
+
+// Checks the PLY header for list counts that could request gigabytes.
+void CheckPlyHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
+    Fail(ErrorCode::kBadMesh, path, "not a PLY file (no \"ply\" magic)");
+  }
+  for (int n = 0; std::getline(in, line) && n < 10000; ++n) {
+    std::istringstream ls(line);
+    std::string kw, type, count_type;
+    ls >> kw;
+    if (kw == "end_header") return;
+    if (kw != "property") continue;
+    ls >> type;
+    if (type != "list") continue;
+    ls >> count_type;
+    static const char* const kSmall[] = {"uchar",  "uint8",  "char",  "int8",
+                                         "ushort", "uint16", "short", "int16"};
+    if (std::find(std::begin(kSmall), std::end(kSmall), count_type) ==
+        std::end(kSmall)) {
+      Fail(ErrorCode::kUnsupported, path,
+           "PLY list count type \"" + count_type +
+               "\" is not supported (use uchar or ushort)");
+    }
+  }
+  Fail(ErrorCode::kBadMesh, path, "PLY header has no end_header");
+}
+
+TriangleMesh ReadPly(const std::string& path, const MeshLimits& limits) {
+  CheckPlyHeader(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
+  std::vector<Point> points;
+  std::vector<Polygon> polygons;
+  if (!CGAL::IO::read_PLY(in, points, polygons)) {
+    Fail(ErrorCode::kBadMesh, path,
+         "malformed PLY (bad header, truncated data or no vertex_indices)");
+  }
+  return SoupToMesh(points, polygons, path, limits);
+}
+
+// Reads the OFF counts and refuses those the file cannot hold, since CGAL
+// allocates them up front.
+void CheckOffHeader(const std::string& path, uint64_t size,
+                    const MeshLimits& limits) {
+  std::ifstream in(path, std::ios::binary);
+  std::string token;
+  auto next = [&]() -> bool {
+    while (in >> token) {
+      if (token[0] == '#') {
+        std::string rest;
+        std::getline(in, rest);
+        continue;
+      }
+      return true;
+    }
+    return false;
+  };
+  if (!next() || token.size() < 3 ||
+      token.compare(token.size() - 3, 3, "OFF") != 0) {
+    Fail(ErrorCode::kBadMesh, path, "not an OFF file (no \"OFF\" magic)");
+  }
+  if (token.find('4') != std::string::npos || token[0] == 'n') {
+    Fail(ErrorCode::kUnsupported, path,
+         "OFF variant \"" + token + "\" is not supported (3D only)");
+  }
+  uint64_t nv = 0, nf = 0;
+  if (next() && token == "BINARY") {
+    in.get();  // the single whitespace after BINARY
+    unsigned char b[8];
+    in.read(reinterpret_cast<char*>(b), 8);
+    if (in.gcount() != 8) Fail(ErrorCode::kBadMesh, path, "truncated OFF");
+    nv = uint64_t{b[0]} << 24 | uint64_t{b[1]} << 16 | uint64_t{b[2]} << 8 |
+         b[3];
+    nf = uint64_t{b[4]} << 24 | uint64_t{b[5]} << 16 | uint64_t{b[6]} << 8 |
+         b[7];
+  } else {
+    std::istringstream a(token);
+    int64_t v = -1, f = -1;
+    a >> v;
+    in >> f;
+    if (!a || !in || v < 0 || f < 0) {
+      Fail(ErrorCode::kBadMesh, path, "OFF header has no valid counts");
+    }
+    nv = static_cast<uint64_t>(v);
+    nf = static_cast<uint64_t>(f);
+  }
+  // Smallest records: "0 0 0\n" and "3 0 1 2\n".
+  if (nv > size / 6 || nf > size / 8) {
+    Fail(ErrorCode::kBadMesh, path,
+         "OFF header claims " + std::to_string(nv) + " vertices and " +
+             std::to_string(nf) + " faces, more than a file of " +
+             std::to_string(size) + " bytes can hold");
+  }
+  if (nf > limits.max_triangles) {
+    Fail(ErrorCode::kTooLarge, path,
+         std::to_string(nf) + " faces exceed the limit of " +
+             std::to_string(limits.max_triangles) + " triangles");
+  }
+}
+
+TriangleMesh ReadOff(const std::string& path, uint64_t size,
+                     const MeshLimits& limits) {
+  CheckOffHeader(path, size, limits);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
+  std::vector<Point> points;
+  std::vector<Polygon> polygons;
+  if (!CGAL::IO::read_OFF(in, points, polygons)) {
+    Fail(ErrorCode::kBadMesh, path, "malformed OFF");
+  }
+  return SoupToMesh(points, polygons, path, limits);
+}
+
+}  // namespace
+
+TriangleMesh ReadMeshFile(const std::string& path, const MeshLimits& limits) {
+  namespace fs = std::filesystem;
+  const std::string ext = Lower(fs::path(path).extension().string());
+  if (ext == ".dae") {
+    Fail(ErrorCode::kUnsupported, path,
+         "COLLADA (.dae) meshes are not supported; convert to STL, OBJ, PLY "
+         "or OFF");
+  }
+  if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off") {
+    Fail(ErrorCode::kUnsupported, path,
+         "unsupported mesh extension \"" + ext +
+             "\" (expected .stl, .obj, .ply or .off)");
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) {
+    Fail(ErrorCode::kFileNotFound, path, "mesh file does not exist");
+  }
+  if (!fs::is_regular_file(st)) {
+    Fail(ErrorCode::kFileNotFound, path, "mesh path is not a regular file");
+  }
+  const uint64_t size = fs::file_size(path, ec);
+  if (ec) Fail(ErrorCode::kFileNotFound, path, "cannot read the file size");
+  if (size > limits.max_file_bytes) {
+    Fail(ErrorCode::kTooLarge, path,
+         "file of " + std::to_string(size) + " bytes exceeds the limit of " +
+             std::to_string(limits.max_file_bytes) + " bytes");
+  }
+  if (size == 0) Fail(ErrorCode::kBadMesh, path, "mesh file is empty");
+  try {
+    if (ext == ".stl") return ReadStl(path, size, limits);
+    if (ext == ".obj") return ReadObj(path, size, limits);
+    if (ext == ".ply") return ReadPly(path, limits);
+    return ReadOff(path, size, limits);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    Fail(ErrorCode::kBadMesh, path,
+         std::string("mesh reader failed: ") + e.what());
+  }
+}
+
+void WriteOffFile(const TriangleMesh& mesh, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) Fail(ErrorCode::kFileNotFound, path, "cannot open for writing");
+  out.precision(17);
+  out << "OFF\n"
+      << mesh.vertices.size() << ' ' << mesh.triangles.size() << " 0\n";
+  for (const Vec3& v : mesh.vertices) {
+    out << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+  }
+  for (const auto& t : mesh.triangles) {
+    out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  }
+  out.flush();
+  if (!out) Fail(ErrorCode::kBadValue, path, "writing the OFF file failed");
+}
+
+}  // namespace semap

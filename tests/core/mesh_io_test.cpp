@@ -1,1 +1,442 @@
 // SPDX-License-Identifier: Apache-2.0
+// Tests of mesh file reading on the third-party meshes in the shared data
+// (triangle counts from data/urdf/SOURCES.md), on malformed and absurd files
+// written here (huge claimed counts, oversized files, bad indices, NaN), and
+// of the OFF round trip.
+#include "core/geometry/mesh_io.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+
+#include "core/common/error.h"
+
+namespace semap {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kUrdf = std::string(SEMAP_SHARED_DATA) + "/urdf/";
+
+// File (relative to data/urdf) -> triangles, from SOURCES.md's mesh
+// inventory; PLY counts are the fanned face counts of the headers.
+const std::map<std::string, size_t>& ExpectedCounts() {
+  static const std::map<std::string, size_t> counts = {
+      {"assimp_meshes/OBJ/box.obj", 12},
+      {"assimp_meshes/OBJ/box_without_lineending.obj", 12},
+      {"assimp_meshes/OBJ/concave_polygon.obj", 64},
+      {"assimp_meshes/OBJ/cube_usemtl.obj", 12},
+      {"assimp_meshes/OBJ/cube_with_vertexcolors.obj", 12},
+      {"assimp_meshes/OBJ/mtl_different_folder.obj", 12},
+      {"assimp_meshes/OBJ/number_formats.obj", 1},
+      {"assimp_meshes/PLY/cube.ply", 12},
+      {"assimp_meshes/PLY/cube_binary.ply", 12},
+      {"assimp_meshes/PLY/cube_uv.ply", 12},
+      {"assimp_meshes/PLY/float-color.ply", 1},
+      {"assimp_meshes/STL/3DSMaxExport.STL", 2000},
+      {"assimp_meshes/STL/Spider_ascii.stl", 1368},
+      {"assimp_meshes/STL/Spider_binary.stl", 1368},
+      {"assimp_meshes/STL/sphereWithHole.stl", 285},
+      {"assimp_meshes/STL/triangle.stl", 1},
+      {"assimp_meshes/STL/triangle_with_empty_solid.stl", 1},
+      {"assimp_meshes/STL/triangle_with_two_solids.stl", 2},
+      {"bullet3/cube.obj", 12},
+      {"bullet3/l_finger.stl", 253},
+      {"bullet3/l_finger_collision.stl", 445},
+      {"bullet3/l_finger_tip.stl", 151},
+      {"bullet3/plane.obj", 2},
+      {"bullet3/franka_panda/meshes/collision/finger.obj", 32},
+      {"bullet3/franka_panda/meshes/collision/hand.obj", 200},
+      {"bullet3/franka_panda/meshes/collision/link0.obj", 200},
+      {"bullet3/franka_panda/meshes/collision/link1.obj", 300},
+      {"bullet3/franka_panda/meshes/collision/link2.obj", 300},
+      {"bullet3/franka_panda/meshes/collision/link3.obj", 300},
+      {"bullet3/franka_panda/meshes/collision/link4.obj", 300},
+      {"bullet3/franka_panda/meshes/collision/link5.obj", 300},
+      {"bullet3/franka_panda/meshes/collision/link6.obj", 1308},
+      {"bullet3/franka_panda/meshes/collision/link7.obj", 200},
+      {"bullet3/franka_panda/meshes/visual/finger.obj", 624},
+      {"bullet3/franka_panda/meshes/visual/hand.obj", 7078},
+      {"bullet3/franka_panda/meshes/visual/link1.obj", 12516},
+      {"bullet3/franka_panda/meshes/visual/link2.obj", 12716},
+      {"bullet3/franka_panda/meshes/visual/link3.obj", 14233},
+      {"bullet3/franka_panda/meshes/visual/link4.obj", 14621},
+      {"bullet3/franka_panda/meshes/visual/link5.obj", 18327},
+      {"bullet3/franka_panda/meshes/visual/link6.obj", 21620},
+      {"bullet3/husky/meshes/base_link.stl", 1208},
+      {"bullet3/husky/meshes/bumper.stl", 477},
+      {"bullet3/husky/meshes/top_plate.stl", 3078},
+      {"bullet3/husky/meshes/user_rail.stl", 2302},
+      {"bullet3/husky/meshes/wheel.stl", 7090},
+      {"bullet3/kuka_iiwa/meshes/link_0.obj", 3038},
+      {"bullet3/kuka_iiwa/meshes/link_0.stl", 3038},
+      {"bullet3/kuka_iiwa/meshes/link_1.obj", 2759},
+      {"bullet3/kuka_iiwa/meshes/link_1.stl", 2759},
+      {"bullet3/kuka_iiwa/meshes/link_2.obj", 1449},
+      {"bullet3/kuka_iiwa/meshes/link_2.stl", 1449},
+      {"bullet3/kuka_iiwa/meshes/link_3.obj", 1938},
+      {"bullet3/kuka_iiwa/meshes/link_3.stl", 1938},
+      {"bullet3/kuka_iiwa/meshes/link_4.obj", 1547},
+      {"bullet3/kuka_iiwa/meshes/link_4.stl", 1547},
+      {"bullet3/kuka_iiwa/meshes/link_5.obj", 1358},
+      {"bullet3/kuka_iiwa/meshes/link_5.stl", 1358},
+      {"bullet3/kuka_iiwa/meshes/link_6.obj", 1157},
+      {"bullet3/kuka_iiwa/meshes/link_6.stl", 1157},
+      {"bullet3/kuka_iiwa/meshes/link_7.obj", 1512},
+      {"bullet3/kuka_iiwa/meshes/link_7.stl", 1512},
+      {"bullet3/racecar/meshes/chassis.STL", 324},
+      {"bullet3/racecar/meshes/hokuyo.obj", 1250},
+      {"bullet3/racecar/meshes/left_front_wheel.obj", 1632},
+      {"bullet3/racecar/meshes/left_rear_wheel.obj", 1632},
+      {"bullet3/racecar/meshes/left_steering_hinge.STL", 2352},
+      {"bullet3/racecar/meshes/right_front_wheel.obj", 1632},
+      {"bullet3/racecar/meshes/right_rear_wheel.obj", 1632},
+      {"bullet3/racecar/meshes/right_steering_hinge.STL", 2352},
+      {"bullet3/table/table.obj", 12},
+      {"bullet3/tray/tray_textured4.obj", 72},
+      {"bullet3/widowx/meshes/base_link.stl", 532},
+      {"bullet3/widowx/meshes/biceps_link.stl", 376},
+      {"bullet3/widowx/meshes/forearm_link.stl", 420},
+      {"bullet3/widowx/meshes/gripper_hand_fixed_link.stl", 104},
+      {"bullet3/widowx/meshes/gripper_rail_link.stl", 348},
+      {"bullet3/widowx/meshes/shoulder_link.stl", 236},
+      {"bullet3/widowx/meshes/wrist_1_link.stl", 636},
+      {"bullet3/widowx/meshes/wrist_2_link.stl", 660},
+  };
+  return counts;
+}
+
+// Files that must fail, with the code.
+const std::map<std::string, ErrorCode>& ExpectedFailures() {
+  static const std::map<std::string, ErrorCode> failures = {
+      {"assimp_meshes/OBJ/point_cloud.obj", ErrorCode::kBadMesh},
+      {"assimp_meshes/PLY/points.ply", ErrorCode::kBadMesh},
+      {"urdf_tutorial/meshes/l_finger.dae", ErrorCode::kUnsupported},
+      {"urdf_tutorial/meshes/l_finger_tip.dae", ErrorCode::kUnsupported},
+  };
+  return failures;
+}
+
+template <class F>
+Error CatchError(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected an Error";
+  return Error(ErrorCode::kBadValue, "", "none");
+}
+
+std::string TempPath(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "semap_mesh_io_test";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+void PutU32(std::string* s, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s->push_back(static_cast<char>(v >> (8 * i)));
+}
+
+void PutF32(std::string* s, float f) {
+  uint32_t v;
+  std::memcpy(&v, &f, 4);
+  PutU32(s, v);
+}
+
+// A binary STL with `header` (padded to 80 bytes), `claimed` as the count
+// and the given triangles.
+std::string BinaryStl(const std::string& header, uint32_t claimed,
+                      const std::vector<std::array<Vec3, 3>>& tris) {
+  std::string s = header;
+  s.resize(80, ' ');
+  PutU32(&s, claimed);
+  for (const auto& t : tris) {
+    for (int i = 0; i < 3; ++i) PutF32(&s, 0.0f);
+    for (const Vec3& v : t) {
+      for (int i = 0; i < 3; ++i) PutF32(&s, static_cast<float>(v[i]));
+    }
+    s.push_back('\0');
+    s.push_back('\0');
+  }
+  return s;
+}
+
+TEST(ReadMeshFile, EveryInventoryMeshHasItsTriangleCount) {
+  for (const auto& [file, count] : ExpectedCounts()) {
+    SCOPED_TRACE(file);
+    try {
+      const TriangleMesh m = ReadMeshFile(kUrdf + file);
+      EXPECT_EQ(m.num_triangles(), count);
+      for (const auto& t : m.triangles) {
+        for (uint32_t i : t) ASSERT_LT(i, m.num_vertices());
+      }
+      for (const Vec3& v : m.vertices) ASSERT_TRUE(v.allFinite());
+    } catch (const Error& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+}
+
+TEST(ReadMeshFile, PointCloudsAndColladaFailCleanly) {
+  for (const auto& [file, code] : ExpectedFailures()) {
+    SCOPED_TRACE(file);
+    const Error e = CatchError([&] { ReadMeshFile(kUrdf + file); });
+    EXPECT_EQ(e.code(), code) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr(file));
+  }
+  const Error e = CatchError(
+      [&] { ReadMeshFile(kUrdf + "urdf_tutorial/meshes/l_finger.dae"); });
+  EXPECT_THAT(e.what(), HasSubstr("COLLADA"));
+  const Error p = CatchError(
+      [&] { ReadMeshFile(kUrdf + "assimp_meshes/OBJ/point_cloud.obj"); });
+  EXPECT_THAT(p.what(), HasSubstr("no faces"));
+}
+
+TEST(ReadMeshFile, EveryMeshFileInTheDataLoadsOrFailsCleanly) {
+  std::set<std::string> seen;
+  for (const auto& entry : fs::recursive_directory_iterator(kUrdf)) {
+    if (!entry.is_regular_file()) continue;
+    std::string ext = entry.path().extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(c));
+    if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off" &&
+        ext != ".dae") {
+      continue;
+    }
+    const std::string rel = fs::relative(entry.path(), kUrdf).string();
+    SCOPED_TRACE(rel);
+    seen.insert(rel);
+    const bool must_load = ExpectedCounts().count(rel) > 0;
+    const bool must_fail = ExpectedFailures().count(rel) > 0;
+    EXPECT_TRUE(must_load || must_fail) << "not in the inventory";
+    try {
+      const TriangleMesh m = ReadMeshFile(entry.path().string());
+      EXPECT_FALSE(must_fail);
+      EXPECT_GT(m.num_triangles(), 0u);
+    } catch (const Error& e) {
+      EXPECT_FALSE(must_load) << e.what();
+      EXPECT_TRUE(e.code() == ErrorCode::kBadMesh ||
+                  e.code() == ErrorCode::kUnsupported)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(seen.size(), ExpectedCounts().size() + ExpectedFailures().size());
+}
+
+TEST(ReadMeshFile, AsciiAndBinarySpiderAgree) {
+  const TriangleMesh a =
+      ReadMeshFile(kUrdf + "assimp_meshes/STL/Spider_ascii.stl");
+  const TriangleMesh b =
+      ReadMeshFile(kUrdf + "assimp_meshes/STL/Spider_binary.stl");
+  const Aabb3 ba = ComputeAabb(a.vertices);
+  const Aabb3 bb = ComputeAabb(b.vertices);
+  EXPECT_TRUE(ba.min.isApprox(bb.min, 1e-5));
+  EXPECT_TRUE(ba.max.isApprox(bb.max, 1e-5));
+  EXPECT_NEAR(ba.max.y(), 4.0, 1e-3);
+}
+
+TEST(ReadMeshFile, KukaObjAndStlHaveTheSameBox) {
+  const TriangleMesh obj =
+      ReadMeshFile(kUrdf + "bullet3/kuka_iiwa/meshes/link_3.obj");
+  const TriangleMesh stl =
+      ReadMeshFile(kUrdf + "bullet3/kuka_iiwa/meshes/link_3.stl");
+  const Aabb3 a = ComputeAabb(obj.vertices);
+  const Aabb3 b = ComputeAabb(stl.vertices);
+  EXPECT_LT((a.min - b.min).norm(), 1e-4);
+  EXPECT_LT((a.max - b.max).norm(), 1e-4);
+}
+
+TEST(ReadMeshFile, WidowxBinaryWithSolidHeaderIsBinary) {
+  const TriangleMesh m =
+      ReadMeshFile(kUrdf + "bullet3/widowx/meshes/base_link.stl");
+  EXPECT_EQ(m.num_triangles(), 532u);
+  const Aabb3 box = ComputeAabb(m.vertices);
+  EXPECT_NEAR(box.max.z(), 0.089, 1e-4);
+  EXPECT_NEAR(box.min.x(), -0.09535, 1e-4);
+}
+
+TEST(ReadMeshFile, BinaryStlWithSolidTabHeader) {
+  // CGAL 5.5 alone would first try binary, then ASCII on top of what the
+  // binary attempt left; size decides here.
+  const std::string path = TempPath("solid_tab.stl");
+  WriteBytes(path, BinaryStl("solid\tname", 2,
+                             {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)},
+                              {Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}}));
+  const TriangleMesh m = ReadMeshFile(path);
+  EXPECT_EQ(m.num_triangles(), 2u);
+  EXPECT_EQ(m.num_vertices(), 4u);  // welded
+}
+
+TEST(ReadMeshFile, AsciiStlWithSolidTab) {
+  const std::string path = TempPath("ascii_tab.stl");
+  WriteBytes(path,
+             "solid\tx\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+             "vertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n");
+  EXPECT_EQ(ReadMeshFile(path).num_triangles(), 1u);
+}
+
+TEST(ReadMeshFile, BinaryStlClaimingABillionTrianglesIsRefused) {
+  for (const std::string header : {"binary", "solid evil"}) {
+    SCOPED_TRACE(header);
+    const std::string path = TempPath("billion.stl");
+    WriteBytes(path,
+               BinaryStl(header, 1000000000u,
+                         {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}}));
+    const Error e = CatchError([&] { ReadMeshFile(path); });
+    EXPECT_EQ(e.code(), ErrorCode::kBadMesh) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr(path));
+  }
+  const Error e = CatchError([&] { ReadMeshFile(TempPath("billion.stl")); });
+  EXPECT_THAT(e.what(), HasSubstr("1000000000"));
+}
+
+TEST(ReadMeshFile, TriangleLimitIsEnforced) {
+  const std::string path = TempPath("three.stl");
+  const std::array<Vec3, 3> t = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  WriteBytes(path, BinaryStl("x", 3, {t, t, t}));
+  MeshLimits limits;
+  limits.max_triangles = 2;
+  const Error e = CatchError([&] { ReadMeshFile(path, limits); });
+  EXPECT_EQ(e.code(), ErrorCode::kTooLarge);
+  EXPECT_THAT(e.what(), HasSubstr("limit"));
+  // The same limit holds for OBJ after fanning.
+  const std::string obj = TempPath("quad.obj");
+  WriteBytes(obj, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  limits.max_triangles = 1;
+  EXPECT_EQ(CatchError([&] { ReadMeshFile(obj, limits); }).code(),
+            ErrorCode::kTooLarge);
+}
+
+TEST(ReadMeshFile, OversizedFileIsRefusedBeforeReading) {
+  // A sparse 600 MiB file: reading it would take visible time and memory.
+  const std::string path = TempPath("huge.stl");
+  { std::ofstream out(path, std::ios::binary); }
+  fs::resize_file(path, uint64_t{600} << 20);
+  const Error e = CatchError([&] { ReadMeshFile(path); });
+  EXPECT_EQ(e.code(), ErrorCode::kTooLarge);
+  EXPECT_THAT(e.what(), HasSubstr("629145600"));
+  fs::remove(path);
+  MeshLimits small;
+  small.max_file_bytes = 10;
+  EXPECT_EQ(CatchError([&] {
+              ReadMeshFile(kUrdf + "bullet3/cube.obj", small);
+            }).code(),
+            ErrorCode::kTooLarge);
+}
+
+TEST(ReadMeshFile, NonFiniteCoordinatesAreBadMesh) {
+  const std::string path = TempPath("nan.stl");
+  WriteBytes(
+      path,
+      BinaryStl("x", 1,
+                {{Vec3(0, 0, 0), Vec3(std::nan(""), 0, 0), Vec3(0, 1, 0)}}));
+  const Error e = CatchError([&] { ReadMeshFile(path); });
+  EXPECT_EQ(e.code(), ErrorCode::kBadMesh);
+  EXPECT_THAT(e.what(), HasSubstr("finite"));
+  const std::string obj = TempPath("inf.obj");
+  WriteBytes(obj, "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(CatchError([&] { ReadMeshFile(obj); }).code(), ErrorCode::kBadMesh);
+}
+
+TEST(ReadMeshFile, ObjIndicesOutOfRangeAreBadMesh) {
+  for (const std::string faces : {"f 1 2 4\n", "f 0 1 2\n", "f -4 -1 -2\n"}) {
+    SCOPED_TRACE(faces);
+    const std::string path = TempPath("bad_index.obj");
+    WriteBytes(path, "v 0 0 0\nv 1 0 0\nv 0 1 0\n" + faces);
+    const Error e = CatchError([&] { ReadMeshFile(path); });
+    EXPECT_EQ(e.code(), ErrorCode::kBadMesh) << e.what();
+  }
+}
+
+TEST(ReadMeshFile, ObjRelativeIndicesLinesAndTabs) {
+  const std::string path = TempPath("relative.obj");
+  WriteBytes(path,
+             "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nv 0 0 1\r\n"
+             "f -4 -3 -2\r\nf\t1/1/1\t2/2/2\t4/4/4\r\nl 1 2\r\n");
+  const TriangleMesh m = ReadMeshFile(path);
+  ASSERT_EQ(m.num_triangles(), 2u);
+  EXPECT_EQ(m.triangles[0], (std::array<uint32_t, 3>{0, 1, 2}));
+  EXPECT_EQ(m.triangles[1], (std::array<uint32_t, 3>{0, 1, 3}));
+}
+
+TEST(ReadMeshFile, PlyWideListCountsAreRefused) {
+  const std::string path = TempPath("wide.ply");
+  WriteBytes(path,
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+             "property float y\nproperty float z\nelement face 1\n"
+             "property list int int vertex_indices\nend_header\n"
+             "0 0 0\n1 0 0\n0 1 0\n2147483647 0 1 2\n");
+  const Error e = CatchError([&] { ReadMeshFile(path); });
+  EXPECT_EQ(e.code(), ErrorCode::kUnsupported);
+  EXPECT_THAT(e.what(), HasSubstr("int"));
+}
+
+TEST(ReadMeshFile, PlyIndexOutOfRange) {
+  const std::string path = TempPath("bad_index.ply");
+  WriteBytes(path,
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+             "property float y\nproperty float z\nelement face 1\n"
+             "property list uchar int vertex_indices\nend_header\n"
+             "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  const Error e = CatchError([&] { ReadMeshFile(path); });
+  EXPECT_EQ(e.code(), ErrorCode::kBadMesh);
+  EXPECT_THAT(e.what(), HasSubstr("vertex 7"));
+}
+
+TEST(ReadMeshFile, OffHeaderClaimingTooMuchIsRefused) {
+  const std::string path = TempPath("huge.off");
+  WriteBytes(path, "OFF\n1000000000 1000000000 0\n0 0 0\n");
+  const Error e = CatchError([&] { ReadMeshFile(path); });
+  EXPECT_EQ(e.code(), ErrorCode::kBadMesh);
+  EXPECT_THAT(e.what(), HasSubstr("1000000000"));
+}
+
+TEST(ReadMeshFile, MissingAndUnsupported) {
+  const Error missing = CatchError([] { ReadMeshFile("/nonexistent/a.stl"); });
+  EXPECT_EQ(missing.code(), ErrorCode::kFileNotFound);
+  EXPECT_THAT(missing.what(), HasSubstr("/nonexistent/a.stl"));
+  const Error ext = CatchError([] { ReadMeshFile("/tmp/model.3ds"); });
+  EXPECT_EQ(ext.code(), ErrorCode::kUnsupported);
+  EXPECT_THAT(ext.what(), HasSubstr(".3ds"));
+  const std::string empty = TempPath("empty.obj");
+  WriteBytes(empty, "");
+  EXPECT_EQ(CatchError([&] { ReadMeshFile(empty); }).code(),
+            ErrorCode::kBadMesh);
+  const std::string junk = TempPath("junk.stl");
+  WriteBytes(junk, std::string(200, 'x'));
+  EXPECT_EQ(CatchError([&] { ReadMeshFile(junk); }).code(),
+            ErrorCode::kBadMesh);
+}
+
+TEST(WriteOffFile, RoundTripsThroughReadMeshFile) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1.0 / 3.0, 0, 0}, {0, 1e-7, 0}, {0, 0, 12345.6789}};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  const std::string path = TempPath("round.off");
+  WriteOffFile(m, path);
+  const TriangleMesh r = ReadMeshFile(path);
+  ASSERT_EQ(r.num_vertices(), m.num_vertices());
+  EXPECT_EQ(r.triangles, m.triangles);
+  for (size_t i = 0; i < m.num_vertices(); ++i) {
+    EXPECT_EQ(r.vertices[i], m.vertices[i]);
+  }
+  EXPECT_EQ(
+      CatchError([&] { WriteOffFile(m, "/nonexistent/dir/x.off"); }).code(),
+      ErrorCode::kFileNotFound);
+}
+
+}  // namespace
+}  // namespace semap
