@@ -492,6 +492,10 @@ Obb3 HalfSpaceBox(const Obb3& box, Direction d, double scale) {
   return out;
 }
 
+ConvexHull2 ComputeConvexHull2(const std::vector<Vec2>& points) {
+  return ConvexHull2{ComputeHull2Points(points)};
+}
+
 GeometrySet ComputeGeometrySet(std::shared_ptr<const TriangleMesh> body) {
   if (body == nullptr || body->empty()) {
     throw Error(ErrorCode::kBadMesh, "", "body mesh has no vertices");
@@ -516,6 +520,7 @@ GeometrySet ComputeGeometrySet(std::shared_ptr<const TriangleMesh> body) {
   }
   GeometrySet set;
   FillFromPoints(body->vertices, &set);
+  set.frame_box = MakeObb3(set.aabb3);
   set.body = std::move(body);
   return set;
 }
@@ -526,6 +531,7 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
   out.position = X_WB * set.position;
   out.hull3.mesh = set.hull3.mesh.Transformed(X_WB);
   out.obb3 = set.obb3.Transformed(X_WB);
+  out.frame_box = set.frame_box.Transformed(X_WB);
   out.aabb3 = ComputeAabb(out.hull3.mesh.vertices);
   out.aabb2.min = out.aabb3.min.head<2>();
   out.aabb2.max = out.aabb3.max.head<2>();
@@ -557,6 +563,7 @@ GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
                     " geometry sets: none has any vertex");
   }
   FillFromPoints(pts, &out);
+  out.frame_box = MakeObb3(out.aabb3);
   if (!body->empty()) out.body = std::move(body);
   return out;
 }

@@ -150,9 +150,18 @@ struct GeometrySet {
   ConvexHull2 hull2;
   /** Shared: a body is immutable and used by every instance of its model. */
   std::shared_ptr<const TriangleMesh> body;
+  /**
+   * The body-frame AABB, mapped with the body: the box whose axes are the
+   * object's own (REP-103) axes. Directional tests grow their projection and
+   * half-space boxes from it (the intrinsic frame).
+   */
+  Obb3 frame_box;
   /** Body vertices are mapped through this to get the body in this frame. */
   Transform X_body = Transform::Identity();
 };
+
+/** Convex hull of points in the plane, counter-clockwise (monotone chain). */
+ConvexHull2 ComputeConvexHull2(const std::vector<Vec2>& points);
 
 /**
  * Computes every kind from a body mesh given in the body frame.

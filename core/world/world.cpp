@@ -514,6 +514,31 @@ const GeometrySet* World::link_geometry(InstanceId id, int link) const {
   return &*c.links[link];
 }
 
+const GeometrySet& World::LocalGeometry(const Instance& inst,
+                                        const ModelEntry& entry,
+                                        GeometryCache& c) const {
+  const Model& model = *entry.model;
+  if (model.num_movable_joints() == 0) return *model.rest_geometry();
+  if (c.local && c.local_q == inst.q_) return *c.local;
+  JointPositions q;
+  for (size_t j = 0; j < inst.q_.size(); ++j) {
+    q[static_cast<int>(j)] = inst.q_[j];
+  }
+  const std::vector<Transform> X_IL = model.ForwardKinematics(q);
+  std::vector<GeometrySet> mapped;
+  mapped.reserve(entry.link_order.size());
+  for (int l : entry.link_order) {
+    if (model.links[l].geometry) {
+      mapped.push_back(TransformGeometrySet(*model.links[l].geometry, X_IL[l]));
+    }
+  }
+  std::vector<const GeometrySet*> parts;
+  for (const GeometrySet& g : mapped) parts.push_back(&g);
+  c.local = MergeGeometrySets(parts, Vec3::Zero());
+  c.local_q = inst.q_;
+  return *c.local;
+}
+
 const GeometrySet* World::geometry(InstanceId id) const {
   SEMAP_DEMAND(contains(id));
   const Instance& inst = instances_[id.index()];
@@ -527,12 +552,8 @@ const GeometrySet* World::geometry(InstanceId id) const {
     c.whole = TransformGeometrySet(*model.links[model.root_link].geometry,
                                    frames_.world_pose(inst.frame_));
   } else {
-    std::vector<const GeometrySet*> parts;
-    for (int l : entry.link_order) {
-      if (const GeometrySet* g = link_geometry(id, l)) parts.push_back(g);
-    }
-    c.whole = MergeGeometrySets(parts,
-                                frames_.world_pose(inst.frame_).translation());
+    c.whole = TransformGeometrySet(LocalGeometry(inst, entry, c),
+                                   frames_.world_pose(inst.frame_));
   }
   c.whole_version = version;
   return &*c.whole;

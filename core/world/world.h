@@ -316,6 +316,11 @@ class World {
     uint64_t whole_version = 0;
     std::vector<std::optional<GeometrySet>> links;  // multi-link only
     std::vector<uint64_t> link_versions;
+    // Multi-link with movable joints: the merged set in the instance frame
+    // for the joint positions `local_q` (rigid models use the model's rest
+    // geometry instead), so a pose change only maps it, never re-merges.
+    std::optional<GeometrySet> local;
+    std::vector<double> local_q;
   };
 
   Expected<void> CheckInstance(InstanceId id,
@@ -332,6 +337,9 @@ class World {
                       std::vector<int>* changed) const;
   void SetOwner(FrameId frame, uint32_t instance);
   GeometryCache& cache(uint32_t index) const;
+  const GeometrySet& LocalGeometry(const Instance& inst,
+                                   const ModelEntry& entry,
+                                   GeometryCache& c) const;
 
   Taxonomy taxonomy_;
   std::vector<ModelEntry> models_;

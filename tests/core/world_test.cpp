@@ -170,18 +170,24 @@ std::optional<GeometrySet> FreshGeometry(const World& w, InstanceId id) {
     }
     return X;
   };
+  // The whole object is merged in the instance frame (links at their poses
+  // relative to it) and then mapped to the world, so that its oriented box
+  // and frame box do not depend on where the object stands.
+  const Transform X_WI = recompute(inst.frame());
   std::vector<GeometrySet> parts;
   for (size_t l = 0; l < model.links.size(); ++l) {
     if (!model.links[l].geometry) continue;
     parts.push_back(TransformGeometrySet(
         *model.links[l].geometry,
-        recompute(inst.link_frame(static_cast<int>(l)))));
+        X_WI.inverse() * recompute(inst.link_frame(static_cast<int>(l)))));
   }
   if (parts.empty()) return std::nullopt;
-  if (parts.size() == 1 && model.links.size() == 1) return parts.front();
+  if (parts.size() == 1 && model.links.size() == 1) {
+    return TransformGeometrySet(parts.front(), X_WI);
+  }
   std::vector<const GeometrySet*> ptrs;
   for (const auto& p : parts) ptrs.push_back(&p);
-  return MergeGeometrySets(ptrs, recompute(inst.frame()).translation());
+  return TransformGeometrySet(MergeGeometrySets(ptrs, Vec3::Zero()), X_WI);
 }
 
 void ExpectSameGeometry(const GeometrySet& a, const GeometrySet& b) {
