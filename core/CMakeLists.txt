@@ -40,13 +40,18 @@ semap_core_part(semap_core_spatial
   spatial/topology.cpp
   spatial/planar.cpp
   spatial/solid.cpp
-  spatial/solid_mesh.cpp)
+  spatial/solid_mesh.cpp
+  spatial/relation_test.cpp)
 target_link_libraries(semap_core_spatial PRIVATE Boost::boost CGAL::CGAL fcl)
 
 semap_core_part(semap_core_scene
   scene/scene.cpp
   scene/scene_world.cpp)
 target_link_libraries(semap_core_scene PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+semap_core_part(semap_core_query
+  query/relation_spec.cpp)
+target_link_libraries(semap_core_query PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(semap_core STATIC
   $<TARGET_OBJECTS:semap_core_common>
@@ -55,7 +60,8 @@ add_library(semap_core STATIC
   $<TARGET_OBJECTS:semap_core_world>
   $<TARGET_OBJECTS:semap_core_scene>
   $<TARGET_OBJECTS:semap_core_qsr>
-  $<TARGET_OBJECTS:semap_core_spatial>)
+  $<TARGET_OBJECTS:semap_core_spatial>
+  $<TARGET_OBJECTS:semap_core_query>)
 add_library(semap::core ALIAS semap_core)
 target_include_directories(semap_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

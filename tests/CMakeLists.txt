@@ -42,15 +42,16 @@ semap_test(NAME semap_world_tests PARTS common geometry model world
   SOURCES core/frame_tree_test.cpp core/taxonomy_test.cpp core/world_test.cpp
   LIBS CGAL::CGAL urdfdom::urdfdom_model)
 
-semap_test(NAME semap_scene_tests PARTS common geometry model world scene
+semap_test(NAME semap_scene_tests PARTS common geometry model world spatial qsr scene
   SOURCES core/scene_test.cpp core/scene_world_test.cpp
-  LIBS CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json)
+  LIBS CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
+    Boost::boost fcl)
 
 semap_test(NAME semap_qsr_tests PARTS common qsr
   SOURCES core/qsr_test.cpp core/qsr_qsrlib_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 
-semap_test(NAME semap_spatial_tests PARTS common geometry spatial
+semap_test(NAME semap_spatial_tests PARTS common geometry spatial qsr
   SOURCES core/planar_test.cpp core/solid_test.cpp
   LIBS CGAL::CGAL Boost::boost fcl)
 

@@ -47,8 +47,15 @@ bool IsMetric(TestKind kind);
 /** Tests whose outcome is a label (rcc8, rcc5, cardinal, rectangle). */
 bool IsCalculus(TestKind kind);
 
+/** `model` of the directional tests. */
 enum class DirectionModel { kProjection, kHalfSpace };
+/** `frame` of the directional tests: the object's own axes or the world's. */
 enum class FrameMode { kIntrinsic, kExtrinsic };
+
+/** `strict`, `relaxed`; `projection`, `halfspace`; `intrinsic`, `extrinsic`. */
+const char* ToString(Mode mode);
+const char* ToString(DirectionModel model);
+const char* ToString(FrameMode frame);
 
 /** Default vertical gap of `on` (metres). */
 inline constexpr double kDefaultOnGap = 0.02;
