@@ -31,8 +31,13 @@ class ConvexView {
   static ConvexView Point(const Vec3& p);
   static ConvexView Box(const Aabb3& box);
   static ConvexView Box(const Obb3& box);
-  /** @pre hull has at least one vertex. */
-  static ConvexView Hull(const TriangleMesh& hull);
+  /**
+   * @pre hull has at least one vertex. `owner`, when given, is the set whose
+   * hull3 this is; queries against closed bodies then reuse a BVH of the
+   * hull cached per body mesh (in the body frame, mapped by X_body).
+   */
+  static ConvexView Hull(const TriangleMesh& hull,
+                         const GeometrySet* owner = nullptr);
 
   ConvexView(const ConvexView&) = delete;
   ConvexView& operator=(const ConvexView&) = delete;
@@ -46,6 +51,7 @@ class ConvexView {
   const Obb3& obb() const { return obb_; }
   /** @pre type() == kHull */
   const TriangleMesh& hull() const { return *hull_; }
+  const GeometrySet* owner() const { return owner_; }
   /** Points whose convex hull is the set (box corners may repeat). */
   std::span<const Vec3> vertices() const;
   /** Boundary triangles in world coordinates (degenerate for dim < 2). */
@@ -60,6 +66,7 @@ class ConvexView {
   Aabb3 aabb_;
   Obb3 obb_;
   const TriangleMesh* hull_ = nullptr;
+  const GeometrySet* owner_ = nullptr;
   std::array<Vec3, 8> corners_{};
 };
 
