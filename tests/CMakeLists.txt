@@ -52,11 +52,36 @@ semap_test(NAME semap_qsr_tests PARTS common qsr
   LIBS nlohmann_json::nlohmann_json)
 
 semap_test(NAME semap_spatial_tests PARTS common geometry spatial qsr
-  SOURCES core/planar_test.cpp core/solid_test.cpp
+  SOURCES core/planar_test.cpp core/solid_test.cpp core/relation_test_test.cpp
   LIBS CGAL::CGAL Boost::boost fcl)
+
+# One-shot queries. Until core/CMakeLists.txt lists query/query.cpp in
+# semap_core_query, the test compiles it itself.
+get_target_property(_semap_query_sources semap_core_query SOURCES)
+set(_semap_query_extra)
+if(NOT "query/query.cpp" IN_LIST _semap_query_sources)
+  set(_semap_query_extra ${PROJECT_SOURCE_DIR}/core/query/query.cpp)
+endif()
+semap_test(NAME semap_query_tests PARTS common geometry model world spatial qsr scene query
+  SOURCES core/query_test.cpp ${_semap_query_extra}
+  LIBS CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
+    Boost::boost fcl)
 
 # Headers of a module may not include a module to its right
 # (core <- incremental <- rules <- dds <- apps).
 add_test(NAME include_boundaries
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
           -P ${PROJECT_SOURCE_DIR}/scripts/check_includes.cmake)
+
+semap_test(NAME semap_incremental_tests
+  PARTS common geometry model world spatial qsr scene query
+  SOURCES incremental/dynamic_bvh_test.cpp
+    incremental/update_batch_test.cpp incremental/engine_test.cpp
+    incremental/differential_test.cpp
+  LIBS semap_incremental CGAL::CGAL urdfdom::urdfdom_model yaml-cpp
+    nlohmann_json::nlohmann_json Boost::boost fcl)
+
+# The semap program (tests/apps/, label `cli`).
+if(TARGET semap)
+  add_subdirectory(apps)
+endif()

@@ -1,0 +1,380 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Behaviour tests of the `semap` program, one ctest per case:
+#   cli_test.sh CASE [ARGS...]
+# with SEMAP (the program), DATA (third-party test data), SRC (the source
+# tree) and WORK (an empty scratch directory for this case) in the
+# environment. A case fails with a message saying what it expected and what
+# it got; "bad input" always means exit status 2, exactly one line on stderr
+# naming the file, and never a signal.
+set -u
+
+fail() {
+  echo "FAIL: $*" >&2
+  if [[ -f "$WORK/out" ]]; then echo "--- stdout:" >&2; head -c 3000 "$WORK/out" >&2; fi
+  if [[ -f "$WORK/err" ]]; then echo "--- stderr:" >&2; head -c 3000 "$WORK/err" >&2; fi
+  exit 1
+}
+
+# run ARGS...: runs semap with stdout/stderr captured in $WORK/out, $WORK/err.
+run() {
+  "$SEMAP" "$@" >"$WORK/out" 2>"$WORK/err" </dev/null
+  rc=$?
+}
+
+# expect_ok: exit 0 and nothing on stderr.
+expect_ok() {
+  [[ $rc -eq 0 ]] || fail "expected exit 0, got $rc"
+  [[ ! -s "$WORK/err" ]] || fail "expected an empty stderr"
+}
+
+# expect_bad_input NEEDLE...: exit 2 (not a signal), one stderr line that
+# contains every NEEDLE (fixed strings), nothing on stdout.
+expect_bad_input() {
+  if [[ $rc -gt 128 ]]; then fail "killed by signal $((rc - 128))"; fi
+  [[ $rc -eq 2 ]] || fail "expected exit 2, got $rc"
+  local lines
+  lines=$(wc -l <"$WORK/err")
+  [[ $lines -eq 1 ]] || fail "expected one line on stderr, got $lines"
+  grep -q '^semap [a-z]*: error: ' "$WORK/err" || fail "message does not start with 'semap CMD: error: '"
+  local needle
+  for needle in "$@"; do
+    grep -qF -- "$needle" "$WORK/err" || fail "message does not contain '$needle'"
+  done
+  [[ ! -s "$WORK/out" ]] || fail "expected an empty stdout"
+}
+
+# expect_line REGEX: stdout has a line matching the extended regex.
+expect_line() {
+  grep -qE -- "$1" "$WORK/out" || fail "stdout has no line matching '$1'"
+}
+
+json_field() {  # json_field EXPR: evaluates EXPR on the JSON object j of stdout
+  "$PYTHON" -c "import json,sys; j=json.load(open(sys.argv[1])); print($1)" "$WORK/out"
+}
+
+write_scene() {  # write_scene NAME: stdin to $WORK/NAME
+  cat >"$WORK/$1"
+}
+
+# A valid base of small scenes: one box model.
+scene_header() {
+  cat <<'EOF'
+semap: 1
+taxonomy:
+  Object: null
+  Box: Object
+EOF
+}
+
+case_name=$1
+shift
+rm -rf "$WORK" && mkdir -p "$WORK" || { echo "FAIL: cannot create $WORK" >&2; exit 1; }
+case "$case_name" in
+
+  # ---- URDF ---------------------------------------------------------------
+  urdf_links)  # FILE LINKS [FLAGS...]: valid URDF, link count
+    file=$1 links=$2
+    shift 2
+    run check "$file" "$@"
+    expect_ok
+    expect_line "^kind: urdf$"
+    expect_line "^links: $links$"
+    expect_line "^models: 1$"
+    ;;
+
+  urdf_json)  # FILE LINKS: the same in JSON
+    run check "$1" --json
+    expect_ok
+    [[ "$(json_field "j['links']")" == "$2" ]] || fail "JSON links != $2"
+    [[ "$(json_field "j['kind']")" == "urdf" ]] || fail "JSON kind != urdf"
+    ;;
+
+  urdf_bad)  # FILE [NEEDLE...]: refused
+    file=$1
+    shift
+    run check "$file" "$@"
+    expect_bad_input "$file"
+    ;;
+
+  urdf_dae_refused)  # FILE: COLLADA meshes fail without the flag
+    run check "$1"
+    expect_bad_input "$1" ".dae" "unsupported"
+    ;;
+
+  urdf_joint_types)  # r2d2: joints by type
+    run check "$DATA/urdf/bullet3/r2d2.urdf"
+    expect_ok
+    expect_line "^joints: 15 \(fixed 7, revolute 2, continuous 5, prismatic 1\)$"
+    expect_line "^bounds: \[.*\] \.\. \[.*\]$"
+    ;;
+
+  urdf_no_geometry)  # pantilt: links without shapes still check
+    run check "$DATA/urdf/bullet3/pantilt.urdf"
+    expect_ok
+    expect_line "^links: 3$"
+    expect_line "^bounds: none"
+    ;;
+
+  urdf_by_content)  # a URDF without the .urdf extension
+    cp "$DATA/urdf/bullet3/cartpole.urdf" "$WORK/cartpole.xml"
+    run check "$WORK/cartpole.xml"
+    expect_ok
+    expect_line "^kind: urdf$"
+    expect_line "^links: 3$"
+    ;;
+
+  urdf_package_option)  # --package maps package:// URIs; malformed entry refused
+    run check "$DATA/urdf/urdf_tutorial/urdf/07-physics.urdf" \
+      --skip-unsupported-meshes --package "urdf_tutorial=$DATA/urdf/urdf_tutorial"
+    expect_ok
+    expect_line "^links: 16$"
+    run check "$DATA/urdf/bullet3/r2d2.urdf" --package nodir
+    expect_bad_input "nodir" "NAME=DIR"
+    ;;
+
+  urdf_huge)  # a sparse 5 GB .urdf is refused before reading
+    truncate -s 5G "$WORK/huge.urdf" || fail "truncate failed"
+    trap 'rm -f "$WORK/huge.urdf"' EXIT
+    ulimit -v 1048576
+    SECONDS=0
+    run check "$WORK/huge.urdf"
+    expect_bad_input "huge.urdf" "too_large"
+    [[ $SECONDS -lt 20 ]] || fail "took $SECONDS s"
+    ;;
+
+  urdf_all_listed)  # every .urdf outside invalid/ has a test (LIST in $@)
+    while IFS= read -r f; do
+      rel=${f#"$DATA/urdf/"}
+      found=0
+      for listed in "$@"; do [[ "$listed" == "$rel" ]] && found=1; done
+      [[ $found -eq 1 ]] || fail "$rel has no expected link count in tests/apps/CMakeLists.txt"
+    done < <(find "$DATA/urdf" -name '*.urdf' -not -path '*/invalid/*' | sort)
+    ;;
+
+  # ---- Scenes ---------------------------------------------------------------
+  scene_nan_pose)
+    { scene_header; cat <<'EOF'
+models:
+  - name: box
+    class: Box
+    links:
+      - name: body
+        geometry:
+          - box: {size: [1, 1, 1]}
+instances:
+  - name: box1
+    model: box
+    pose: {xyz: [.nan, 0, 0], rpy: [0, 0, 0]}
+EOF
+    } | write_scene nan.yaml
+    run check "$WORK/nan.yaml"
+    expect_bad_input "$WORK/nan.yaml" "instances[0].pose" "not_a_number"
+    ;;
+
+  scene_bad_quaternion)
+    { scene_header; cat <<'EOF'
+models:
+  - name: box
+    class: Box
+    links:
+      - name: body
+        geometry:
+          - box: {size: [1, 1, 1]}
+instances:
+  - name: box1
+    model: box
+  - name: box2
+    model: box
+    pose: {xyz: [1, 0, 0], quat: [0, 0, 0, 2]}
+EOF
+    } | write_scene quat.yaml
+    run check "$WORK/quat.yaml"
+    expect_bad_input "$WORK/quat.yaml" "instances[1].pose" "bad_quaternion"
+    ;;
+
+  scene_missing_mesh)
+    { scene_header; cat <<'EOF'
+models:
+  - name: thing
+    class: Box
+    links:
+      - name: body
+        geometry:
+          - mesh: {file: meshes/not_there.stl}
+EOF
+    } | write_scene missing_mesh.yaml
+    run check "$WORK/missing_mesh.yaml"
+    expect_bad_input "$WORK/missing_mesh.yaml" "models[0]" "not_there.stl" "file_not_found"
+    ;;
+
+  scene_empty_mesh_file)
+    : >"$WORK/empty.stl"
+    { scene_header; cat <<'EOF'
+models:
+  - name: thing
+    class: Box
+    links:
+      - name: body
+        geometry:
+          - mesh: {file: empty.stl}
+EOF
+    } | write_scene empty_mesh.yaml
+    run check "$WORK/empty_mesh.yaml"
+    expect_bad_input "$WORK/empty_mesh.yaml" "models[0]" "empty.stl"
+    ;;
+
+  scene_empty_inline_mesh)
+    { scene_header; cat <<'EOF'
+models:
+  - name: thing
+    class: Box
+    links:
+      - name: body
+        geometry:
+          - mesh: {vertices: [], triangles: []}
+EOF
+    } | write_scene empty_inline.yaml
+    run check "$WORK/empty_inline.yaml"
+    expect_bad_input "$WORK/empty_inline.yaml" "models[0]"
+    ;;
+
+  scene_joint_missing_link)
+    { scene_header; cat <<'EOF'
+models:
+  - name: thing
+    class: Box
+    links:
+      - name: base
+        geometry:
+          - box: {size: [1, 1, 1]}
+    joints:
+      - name: hinge
+        type: revolute
+        parent: base
+        child: lid
+        axis: [0, 0, 1]
+EOF
+    } | write_scene joint.yaml
+    run check "$WORK/joint.yaml"
+    expect_bad_input "$WORK/joint.yaml" "models[0].joints[0]" "lid" "unknown_link"
+    ;;
+
+  scene_json_syntax)
+    printf '{"semap": 1, "instances": [\n  {"name": "a",\n' >"$WORK/broken.json"
+    run check "$WORK/broken.json"
+    expect_bad_input "$WORK/broken.json" "parse"
+    ;;
+
+  scene_missing_file)
+    run check "$WORK/does_not_exist.yaml"
+    expect_bad_input "$WORK/does_not_exist.yaml" "file_not_found"
+    run check "$WORK"
+    expect_bad_input "$WORK"
+    ;;
+
+  scene_huge)  # a sparse 5 GB .json is refused before reading, in bounded memory
+    truncate -s 5G "$WORK/huge.json" || fail "truncate failed"
+    trap 'rm -f "$WORK/huge.json"' EXIT
+    ulimit -v 1048576
+    SECONDS=0
+    run check "$WORK/huge.json"
+    expect_bad_input "$WORK/huge.json" "too_large"
+    [[ $SECONDS -lt 20 ]] || fail "took $SECONDS s"
+    ;;
+
+  scene_deep_nesting)  # pathological nesting: an error, never a crash
+    nest() { head -c 200000 /dev/zero | tr '\0' "$1"; }
+    { printf 'semap: 1\nrules: '; nest '['; nest ']'; printf '\n'; } >"$WORK/deep.yaml"
+    run check "$WORK/deep.yaml"
+    expect_bad_input "$WORK/deep.yaml"
+    { printf '{"semap": 1, "rules": '; nest '['; nest ']'; printf '}'; } >"$WORK/deep.json"
+    run check "$WORK/deep.json"
+    expect_bad_input "$WORK/deep.json"
+    ;;
+
+  # ---- The office scene -----------------------------------------------------
+  office_text)
+    run check "$SRC/examples/office/office.yaml"
+    expect_ok
+    expect_line "^kind: scene$"
+    expect_line "^instances: 300$"
+    expect_line "^models: 53$"
+    expect_line "^relations: 17$"
+    ;;
+
+  office_json)
+    run check "$SRC/examples/office/office.yaml" --json
+    expect_ok
+    [[ "$(json_field "j['instances']")" == "300" ]] || fail "JSON instances != 300"
+    [[ "$(json_field "j['relations']")" == "17" ]] || fail "JSON relations != 17"
+    [[ "$(json_field "len(j['bounds']['min'])")" == "3" ]] || fail "JSON bounds"
+    ;;
+
+  office_bounds_match_world_geometry)  # streamed bounds == World::geometry
+    run check "$SRC/examples/office/office.yaml" --json
+    expect_ok
+    cp "$WORK/out" "$WORK/streamed"
+    run check "$SRC/examples/office/office.yaml" --json --world-geometry
+    expect_ok
+    "$PYTHON" - "$WORK/streamed" "$WORK/out" <<'EOF' || fail "bounds differ"
+import json, sys
+a, b = (json.load(open(f))["bounds"] for f in sys.argv[1:3])
+d = max(abs(x - y) for k in ("min", "max") for x, y in zip(a[k], b[k]))
+print("streamed", a, "world", b, "max difference", d)
+sys.exit(0 if d <= 1e-9 else 1)
+EOF
+    ;;
+
+  office_ground)
+    run ground "$SRC/examples/office/office.yaml"
+    expect_ok
+    cp "$WORK/out" "$WORK/first"
+    run ground "$SRC/examples/office/office.yaml"
+    expect_ok
+    cmp -s "$WORK/first" "$WORK/out" || fail "two runs differ"
+    [[ -s "$WORK/out" ]] || fail "no facts"
+    if grep -qv '^{"seq":0,"op":"+","rel":"' "$WORK/out"; then
+      fail "a line is not seq 0 / op +"
+    fi
+    grep -qF '"rel":"teapot_above_table","subject":"teapot_hover","object":"conference_table_fig8"' "$WORK/out" ||
+      fail "teapot_hover is not above conference_table_fig8"
+    if grep -qF '"rel":"teapot_on_table","subject":"teapot_hover"' "$WORK/out"; then
+      fail "teapot_hover is on a table"
+    fi
+    # Sorted by (op, rel, subject, object): compare with a sort of the keys.
+    "$PYTHON" - "$WORK/out" <<'EOF' || fail "lines are not sorted or not unique"
+import json, sys
+keys = [(j["op"], j["rel"], j["subject"], j.get("object", ""))
+        for j in map(json.loads, open(sys.argv[1]))]
+sys.exit(0 if keys == sorted(keys) and len(set(keys)) == len(keys) else 1)
+EOF
+    ;;
+
+  office_ground_spec)  # --spec selects; an unknown name is refused
+    run ground "$SRC/examples/office/office.yaml" --spec teapot_above_table --spec mug_on_table
+    expect_ok
+    if grep -vqE '"rel":"(teapot_above_table|mug_on_table)"' "$WORK/out"; then
+      fail "lines of other specs"
+    fi
+    expect_line '"rel":"mug_on_table"'
+    run ground "$SRC/examples/office/office.yaml" --spec no_such_spec
+    expect_bad_input "office.yaml" "no_such_spec"
+    ;;
+
+  # ---- Command line -----------------------------------------------------------
+  usage)
+    run
+    [[ $rc -eq 2 ]] || fail "no subcommand: expected 2, got $rc"
+    run check
+    [[ $rc -eq 2 ]] || fail "check without FILE: expected 2, got $rc"
+    run check --help
+    expect_ok
+    expect_line "skip-unsupported-meshes"
+    ;;
+
+  *)
+    fail "unknown case $case_name"
+    ;;
+esac
+echo "PASS: $case_name"
