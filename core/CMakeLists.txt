@@ -50,7 +50,8 @@ semap_core_part(semap_core_scene
 target_link_libraries(semap_core_scene PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 semap_core_part(semap_core_query
-  query/relation_spec.cpp)
+  query/relation_spec.cpp
+  query/query.cpp)
 target_link_libraries(semap_core_query PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(semap_core STATIC

@@ -55,15 +55,9 @@ semap_test(NAME semap_spatial_tests PARTS common geometry spatial qsr
   SOURCES core/planar_test.cpp core/solid_test.cpp core/relation_test_test.cpp
   LIBS CGAL::CGAL Boost::boost fcl)
 
-# One-shot queries. Until core/CMakeLists.txt lists query/query.cpp in
-# semap_core_query, the test compiles it itself.
-get_target_property(_semap_query_sources semap_core_query SOURCES)
-set(_semap_query_extra)
-if(NOT "query/query.cpp" IN_LIST _semap_query_sources)
-  set(_semap_query_extra ${PROJECT_SOURCE_DIR}/core/query/query.cpp)
-endif()
+# One-shot queries against the brute-force oracle.
 semap_test(NAME semap_query_tests PARTS common geometry model world spatial qsr scene query
-  SOURCES core/query_test.cpp ${_semap_query_extra}
+  SOURCES core/query_test.cpp
   LIBS CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
     Boost::boost fcl)
 
