@@ -174,8 +174,8 @@ TEST(DynamicBvh, RotationsKeepSortedInsertsShallow) {
 }
 
 TEST(DynamicBvh, RebuildKeepsHandlesAndBalancesTheTree) {
-  DynamicBvh bvh(DynamicBvhOptions{.margin = 0.0,
-                                   .rotation = BvhRotation::kNone});
+  DynamicBvh bvh(
+      DynamicBvhOptions{.margin = 0.0, .rotation = BvhRotation::kNone});
   std::vector<BvhLeafId> ids;
   for (int i = 0; i < 1000; ++i) {
     ids.push_back(bvh.Insert(Cube(Vec3(i, 0, 0), 0.4), i));
@@ -281,8 +281,7 @@ void CheckRayQuery(const DynamicBvh& bvh, const std::vector<Mirror>& live,
   bvh.RayCast(origin, direction, max_t,
               [&](uint32_t id) { got.push_back(id); });
   std::sort(got.begin(), got.end());
-  const internal::Segment s{origin, direction, direction.cwiseInverse(),
-                            max_t};
+  const internal::Segment s{origin, direction, direction.cwiseInverse(), max_t};
   std::vector<uint32_t> want;
   for (const Mirror& m : live) {
     if (internal::SegmentHitsBox(s, bvh.fat_box(m.leaf))) {
@@ -303,8 +302,7 @@ struct RandomCase {
 };
 
 void PrintTo(const RandomCase& c, std::ostream* os) {
-  *os << "rotation " << static_cast<int>(c.rotation) << ", margin "
-      << c.margin;
+  *os << "rotation " << static_cast<int>(c.rotation) << ", margin " << c.margin;
 }
 
 class DynamicBvhRandomTest : public ::testing::TestWithParam<RandomCase> {};
