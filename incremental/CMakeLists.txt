@@ -1,0 +1,27 @@
+# SPDX-License-Identifier: Apache-2.0
+# semap_incremental: the maintained side of semap (dependency graph, dynamic
+# BVH, relation specs, fact store, engine). The dynamic BVH is also its own
+# small library, semap_incremental_bvh: it needs only core's header-only Aabb3
+# and SEMAP_DEMAND from core/common, so programs that use just the broad
+# phase (bench/dynamic_bvh_bench) build while the rest of the module changes.
+add_library(semap_incremental_bvh STATIC
+  dynamic_bvh.cpp
+  $<TARGET_OBJECTS:semap_core_common>)
+target_include_directories(semap_incremental_bvh PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(semap_incremental_bvh PUBLIC Eigen3::Eigen)
+target_compile_features(semap_incremental_bvh PUBLIC cxx_std_20)
+semap_warnings(semap_incremental_bvh)
+
+add_library(semap_incremental STATIC
+  dynamic_bvh.cpp
+  update_batch.cpp
+  fact_store.cpp
+  engine.cpp
+  $<TARGET_OBJECTS:semap_core_common>)
+add_library(semap::incremental ALIAS semap_incremental)
+target_include_directories(semap_incremental PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(semap_incremental PUBLIC Eigen3::Eigen)
+target_compile_features(semap_incremental PUBLIC cxx_std_20)
+semap_warnings(semap_incremental)

@@ -1,0 +1,1426 @@
+// SPDX-License-Identifier: Apache-2.0
+// The incremental engine: batch validation against a shadow overlay, the
+// dependency walk (frame subtrees -> instances -> parties whose geometry
+// version moved), the per-spec broad phase (two DynamicBvh per spec, boxes
+// chosen so that a test can hold only when they overlap), the narrow phase
+// through EvaluateFact, the fact-store diff, bind and the sorted change set.
+#include "incremental/engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+#include "core/scene/scene_world.h"
+#include "incremental/dynamic_bvh.h"
+#include "incremental/fact_store.h"
+
+namespace semap::incremental {
+namespace {
+
+std::string Quote(const std::string& s) { return "\"" + s + "\""; }
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Broad-phase boxes are grown by this (relative to the coordinates) so that
+// rounding in the geometry kinds (hull vertices vs body vertices, region
+// corners) never drops a pair the exact test accepts.
+constexpr double kBoxPad = 1e-7;
+
+Aabb3 Pad(Aabb3 b) {
+  const double s =
+      kBoxPad * (1.0 + std::max(b.min.cwiseAbs().maxCoeff(),
+                                b.max.cwiseAbs().maxCoeff()));
+  b.min.array() -= s;
+  b.max.array() += s;
+  return b;
+}
+
+// The world box of one geometry kind of a set (the operand a test reads).
+Aabb3 OperandBox(const GeometrySet& g, GeometryKind kind) {
+  Aabb3 b;
+  switch (kind) {
+    case GeometryKind::kPosition2d:
+    case GeometryKind::kPosition3d:
+      b.Extend(g.position);
+      break;
+    case GeometryKind::kObb3d:
+      for (const Vec3& c : g.obb3.Corners()) b.Extend(c);
+      break;
+    case GeometryKind::kObb2d:
+      for (const Vec2& c : g.obb2.Corners()) {
+        b.Extend(Vec3(c.x(), c.y(), 0.0));
+      }
+      break;
+    default:
+      b = g.aabb3;
+      break;
+  }
+  return b;
+}
+
+enum class Cull {
+  kNone,         // every pair may hold
+  kOverlap,      // topological tests: the operand boxes overlap
+  kRange,        // subject box grown by the widest range
+  kDirectional,  // object box covers the direction region
+  kOn,           // object box is the slab above the top face
+};
+
+Cull CullOf(const RelationSpec& spec) {
+  switch (spec.test) {
+    case TestKind::kWithinRange:
+    case TestKind::kFullyWithinRange:
+      return Cull::kRange;
+    case TestKind::kMinDistance:
+    case TestKind::kMaxDistance:
+    case TestKind::kShortestLine:
+      return spec.params.range ? Cull::kRange : Cull::kNone;
+    case TestKind::kInside:
+    case TestKind::kIn:
+    case TestKind::kContains:
+    case TestKind::kIntersects:
+    case TestKind::kTouches:
+    case TestKind::kEquals:
+      return Cull::kOverlap;
+    case TestKind::kInFrontOf:
+    case TestKind::kBehind:
+    case TestKind::kLeftOf:
+    case TestKind::kRightOf:
+    case TestKind::kAbove:
+    case TestKind::kBelow:
+      return Cull::kDirectional;
+    case TestKind::kOn:
+      return Cull::kOn;
+    default:
+      return Cull::kNone;
+  }
+}
+
+Direction DirectionOf(TestKind kind) {
+  switch (kind) {
+    case TestKind::kInFrontOf: return Direction::kFront;
+    case TestKind::kBehind: return Direction::kBehind;
+    case TestKind::kLeftOf: return Direction::kLeft;
+    case TestKind::kRightOf: return Direction::kRight;
+    case TestKind::kBelow: return Direction::kBelow;
+    default: return Direction::kAbove;
+  }
+}
+
+Obb3 ReferenceBox(const GeometrySet& g, FrameMode frame) {
+  return frame == FrameMode::kExtrinsic ? MakeObb3(g.aabb3) : g.frame_box;
+}
+
+// A unit box, for checking that a spec's test is defined on its kinds.
+const GeometrySet& ProbeGeometry() {
+  static const GeometrySet kProbe = [] {
+    Shape box;
+    box.kind = ShapeKind::kBox;
+    box.size = Vec3(1.0, 1.0, 1.0);
+    return ComputeGeometrySet(
+        std::make_shared<const TriangleMesh>(Tessellate(box)));
+  }();
+  return kProbe;
+}
+
+// kBadValue when the test throws on the spec's kinds (e.g. rcc8 on bodies).
+std::optional<ErrorInfo> CheckEvaluable(const RelationSpec& spec,
+                                        const std::string& location) {
+  const GeometrySet& g = ProbeGeometry();
+  const Operand s{&g, spec.subject.geometry, "probe"};
+  const Operand o{&g, spec.object.geometry, "probe"};
+  try {
+    (void)EvaluateFact(spec, s, o, false);
+    (void)EvaluateFact(spec, s, o, true);
+  } catch (const Error& e) {
+    return ErrorInfo{ErrorCode::kBadValue, location,
+                     "relation " + Quote(spec.name) + ": test " +
+                         ToString(spec.test) + " is not defined on subject " +
+                         ToString(spec.subject.geometry) + " and object " +
+                         ToString(spec.object.geometry) + " (" +
+                         e.info().message + ")"};
+  }
+  return std::nullopt;
+}
+
+// ---- Engine state ----------------------------------------------------------
+
+struct PartyRec {
+  Party party;
+  std::string name;
+  FrameId frame;  // the party's frame (instance or link frame)
+  BvhLeafId leaf;
+  Aabb3 box;
+  bool alive = false;
+  bool unbounded = false;
+  uint32_t dirty_epoch = 0;
+  uint32_t seen = 0;
+};
+
+struct Side {
+  std::vector<PartyRec> parties;
+  std::vector<uint32_t> free;
+  std::vector<uint32_t> unbounded;
+  DynamicBvh bvh;
+  // Instance slot -> this side's party slots of the instance.
+  std::vector<std::vector<uint32_t>> by_instance;
+  size_t num_live = 0;
+
+  const std::vector<uint32_t>& of(uint32_t instance_slot) const {
+    static const std::vector<uint32_t> kEmpty;
+    return instance_slot < by_instance.size() ? by_instance[instance_slot]
+                                              : kEmpty;
+  }
+};
+
+struct SpecState {
+  RelationSpecDesc desc;
+  RelationSpec spec;
+  Cull cull = Cull::kNone;
+  bool is2d = false;
+  bool fresh = false;  // added in the current batch
+  Side subject;
+  Side object;
+  FactStore facts;
+  std::vector<uint32_t> dirty_subjects;
+  std::vector<uint32_t> dirty_objects;
+};
+
+struct InstRec {
+  InstanceId id;
+  bool alive = false;
+  uint64_t whole_version = 0;
+  std::vector<uint64_t> link_versions;  // multi-link instances
+  uint32_t touched_epoch = 0;
+  bool whole_dirty = false;
+  std::vector<uint8_t> link_dirty;
+};
+
+// A change before netting and sorting.
+struct PendingChange {
+  ChangeLine line;
+  SpecState* spec = nullptr;
+  uint32_t s = 0;
+  uint32_t o = 0;
+  std::optional<double> old_reported;  // '-' lines
+  std::string old_label;               // '-' lines
+};
+
+// What validation prepared for the apply step, parallel to the updates.
+struct Prepared {
+  std::vector<Transform> poses;             // pose and add updates
+  std::vector<RelationSpec> specs;          // add_relation updates
+};
+
+// ---- Shadow overlay for validation ---------------------------------------
+
+// The frames a batch adds, removes or reparents, over the unchanged world.
+class Overlay {
+ public:
+  static constexpr int kRootParent = -1;
+  static constexpr int kWorldParent = -2;
+
+  struct Node {
+    std::string name;
+    bool alive = true;
+    FrameId world;              // valid for frames of the world
+    int parent = kWorldParent;  // shadow index, kRootParent, kWorldParent
+    bool is_root = false;
+    bool is_instance = false;   // an instance frame
+    bool is_link = false;       // a non-root link frame
+    ModelId model;              // instance frames
+    std::vector<int> own;       // instance frames: own frames (self first)
+  };
+
+  explicit Overlay(const World& world) : world_(world) {}
+
+  // The live node named `name`, if any.
+  std::optional<int> Lookup(const std::string& name) {
+    auto it = by_name_.find(name);
+    if (it != by_name_.end()) {
+      if (!nodes_[it->second].alive) return std::nullopt;
+      return it->second;
+    }
+    const auto f = world_.frame_tree().Find(name);
+    if (!f) return std::nullopt;
+    return NodeOf(*f);
+  }
+
+  int NodeOf(FrameId f) {
+    auto it = by_world_.find(f.index());
+    if (it != by_world_.end()) return it->second;
+    Node n;
+    const FrameTree& tree = world_.frame_tree();
+    n.name = tree.name(f);
+    n.world = f;
+    n.is_root = tree.is_root(f);
+    if (auto owner = world_.instance_of(f)) {
+      const Instance& inst = world_.instance(*owner);
+      n.is_instance = inst.frame() == f;
+      n.is_link = !n.is_instance;
+      n.model = inst.model();
+    }
+    const int i = static_cast<int>(nodes_.size());
+    nodes_.push_back(std::move(n));
+    by_world_.emplace(f.index(), i);
+    if (!by_name_.count(nodes_[i].name)) by_name_.emplace(nodes_[i].name, i);
+    if (nodes_[i].is_instance) {
+      const Instance& inst = world_.instance(*world_.instance_of(f));
+      nodes_[i].own.push_back(i);
+      for (FrameId lf : inst.link_frames()) {
+        if (lf == f) continue;
+        const int link = NodeOf(lf);  // may grow nodes_
+        nodes_[i].own.push_back(link);
+      }
+    }
+    return i;
+  }
+
+  int Parent(int i) {
+    Node& n = nodes_[i];
+    if (n.parent != kWorldParent) return n.parent;
+    const FrameId p = world_.frame_tree().parent(n.world);
+    if (!p.is_valid()) return kRootParent;
+    return NodeOf(p);
+  }
+
+  // True when `ancestor` is `i` or above it.
+  bool IsSelfOrAncestor(int ancestor, int i) {
+    for (int k = i; k >= 0; k = Parent(k)) {
+      if (k == ancestor) return true;
+    }
+    return false;
+  }
+
+  int Add(const std::string& name, int parent, ModelId model,
+          bool is_instance) {
+    Node n;
+    n.name = name;
+    n.parent = parent;
+    n.is_instance = is_instance;
+    n.is_link = !is_instance;
+    n.model = model;
+    const int i = static_cast<int>(nodes_.size());
+    nodes_.push_back(std::move(n));
+    by_name_[name] = i;
+    return i;
+  }
+
+  void Remove(int instance_node) {
+    std::vector<int> own = nodes_[instance_node].own;
+    const int parent = Parent(instance_node);
+    std::unordered_set<int> own_set(own.begin(), own.end());
+    // Foreign children: world children of own world frames, and nodes whose
+    // parent is an own frame.
+    std::vector<int> candidates;
+    for (int f : own) {
+      if (nodes_[f].world.is_valid()) {
+        for (FrameId c : world_.frame_tree().children(nodes_[f].world)) {
+          candidates.push_back(NodeOf(c));
+        }
+      }
+    }
+    for (int i = 0; i < static_cast<int>(nodes_.size()); ++i) {
+      candidates.push_back(i);
+    }
+    for (int c : candidates) {
+      if (!nodes_[c].alive || own_set.count(c)) continue;
+      if (own_set.count(Parent(c))) nodes_[c].parent = parent;
+    }
+    for (int f : own) {
+      nodes_[f].alive = false;
+    }
+  }
+
+  Node& node(int i) { return nodes_[i]; }
+
+ private:
+  const World& world_;
+  std::vector<Node> nodes_;
+  std::unordered_map<std::string, int> by_name_;
+  std::unordered_map<uint32_t, int> by_world_;
+};
+
+bool HasLimits(const Joint& j) {
+  return j.has_limits &&
+         (j.type == JointType::kRevolute || j.type == JointType::kPrismatic);
+}
+
+// World::ValidateJoints, without the world.
+void ValidateJoints(const Model& model, const JointValues& joints,
+                    const std::string& location,
+                    std::vector<ErrorInfo>* errors) {
+  for (const auto& [name, value] : joints) {
+    const std::optional<int> j = model.FindJoint(name);
+    const std::string where = location + ", joint " + Quote(name);
+    if (!j) {
+      std::string known;
+      for (const Joint& joint : model.joints) {
+        if (joint.is_movable()) {
+          known += (known.empty() ? "" : ", ") + Quote(joint.name);
+        }
+      }
+      errors->push_back({ErrorCode::kUnknownJoint, where,
+                         "model " + Quote(model.name) + " has no joint " +
+                             Quote(name) + " (movable joints: " +
+                             (known.empty() ? "none" : known) + ")"});
+      continue;
+    }
+    const Joint& joint = model.joints[*j];
+    if (!std::isfinite(value)) {
+      errors->push_back({ErrorCode::kNotANumber, where,
+                         "position " + Num(value) +
+                             " is not a finite number"});
+      continue;
+    }
+    if (!joint.is_movable()) {
+      errors->push_back({ErrorCode::kBadValue, where,
+                         "the joint is fixed and takes no position (got " +
+                             Num(value) + ")"});
+      continue;
+    }
+    if (HasLimits(joint) && (value < joint.lower || value > joint.upper)) {
+      errors->push_back({ErrorCode::kBadValue, where,
+                         "position " + Num(value) +
+                             " is outside the limits [" + Num(joint.lower) +
+                             ", " + Num(joint.upper) + "]"});
+      continue;
+    }
+    if (auto ok = FrameTree::CheckTransform(
+            joint.origin * Model::JointMotion(joint, value), where);
+        !ok) {
+      errors->push_back(ok.errors().front());
+    }
+  }
+}
+
+Expected<Transform> MakePose(const PoseValue& p, const std::string& location) {
+  if (auto ok = CheckFinite(p.xyz.data(), 3, location + ", xyz"); !ok) {
+    return ok.errors();
+  }
+  const Vec3 xyz(p.xyz[0], p.xyz[1], p.xyz[2]);
+  if (p.quat) {
+    auto q = NormalizeQuaternion(*p.quat, location);
+    if (!q) return q.errors();
+    return MakeTransform(xyz, q->toRotationMatrix());
+  }
+  if (p.rpy) {
+    if (auto ok = CheckFinite(p.rpy->data(), 3, location + ", rpy"); !ok) {
+      return ok.errors();
+    }
+    return MakeTransformRpy(xyz, *p.rpy);
+  }
+  return MakeTransform(xyz, Mat3::Identity());
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+
+class Engine::Impl {
+ public:
+  explicit Impl(World world) : world_(std::move(world)) {}
+
+  void Init(const std::vector<RelationSpecDesc>& descs) {
+    std::unordered_set<std::string> names;
+    for (const RelationSpecDesc& d : descs) {
+      const std::string where = "relation " + Quote(d.name);
+      if (!names.insert(d.name).second) {
+        throw Error(ErrorCode::kDuplicateName, where,
+                    "a relation named " + Quote(d.name) + " already exists");
+      }
+      RelationSpec spec = CompileSpec(d, world_);
+      if (auto e = CheckEvaluable(spec, where)) throw Error(*e);
+    }
+    BeginBatch();
+    for (InstanceId id : world_.instances()) CreateInstRec(id);
+    for (const RelationSpecDesc& d : descs) {
+      AddSpec(d, CompileSpec(d, world_));
+    }
+    Reground();
+    // The initial grounding emits nothing; InitialGrounding() lists it.
+    pending_.clear();
+    counters_.instances_touched = static_cast<int>(world_.num_instances());
+  }
+
+  // ---- Queries ----------------------------------------------------------
+
+  const SpecState* Find(const std::string& name) const {
+    for (const auto& s : specs_) {
+      if (s->spec.name == name) return s.get();
+    }
+    return nullptr;
+  }
+
+  std::vector<PairFact> Facts(const std::string& name) const {
+    std::vector<PairFact> out;
+    const SpecState* st = Find(name);
+    if (st == nullptr) return out;
+    std::vector<std::tuple<const std::string*, const std::string*, PairFact>>
+        rows;
+    st->facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
+      const PartyRec& S = st->subject.parties[s];
+      const PartyRec& O = st->object.parties[o];
+      rows.emplace_back(&S.name, &O.name,
+                        PairFact{S.party, O.party, d.value, d.label});
+    });
+    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+      const int c = std::get<0>(a)->compare(*std::get<0>(b));
+      if (c != 0) return c < 0;
+      return *std::get<1>(a) < *std::get<1>(b);
+    });
+    out.reserve(rows.size());
+    for (auto& r : rows) out.push_back(std::move(std::get<2>(r)));
+    return out;
+  }
+
+  ChangeSet InitialGrounding() const {
+    ChangeSet cs;
+    cs.seq = 0;
+    for (const auto& st : specs_) {
+      st->facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
+        ChangeLine l;
+        l.seq = 0;
+        l.op = '+';
+        l.rel = st->spec.name;
+        l.subject = st->subject.parties[s].name;
+        l.object = st->object.parties[o].name;
+        l.value = d.value;
+        l.label = d.label;
+        cs.changes.push_back(std::move(l));
+      });
+    }
+    std::sort(cs.changes.begin(), cs.changes.end(), ChangeLineLess);
+    cs.counters = counters_;
+    return cs;
+  }
+
+  // ---- Apply ------------------------------------------------------------
+
+  Expected<ChangeSet> Apply(const UpdateBatch& batch) {
+    std::vector<ErrorInfo> errors;
+    Validate(batch, &errors);
+    if (!errors.empty()) return errors;
+    BeginBatch();
+    counters_.updates = static_cast<int>(batch.size());
+    size_t pose_i = 0;
+    size_t spec_i = 0;
+    for (const Update& u : batch.updates) {
+      std::visit([&](const auto& op) { ApplyOne(op, pose_i, spec_i); }, u.op);
+    }
+    Reground();
+    ++seq_;
+    ChangeSet cs;
+    cs.seq = seq_;
+    cs.changes.reserve(pending_.size());
+    for (PendingChange& p : pending_) {
+      p.line.seq = seq_;
+      cs.changes.push_back(std::move(p.line));
+    }
+    pending_.clear();
+    cs.counters = counters_;
+    return cs;
+  }
+
+  const World& world() const { return world_; }
+  uint64_t seq() const { return seq_; }
+  const BatchCounters& counters() const { return counters_; }
+  std::vector<std::string> spec_names() const {
+    std::vector<std::string> out;
+    for (const auto& s : specs_) out.push_back(s->spec.name);
+    return out;
+  }
+  size_t num_facts() const {
+    size_t n = 0;
+    for (const auto& s : specs_) n += s->facts.size();
+    return n;
+  }
+
+ private:
+  // ---- Validation -------------------------------------------------------
+
+  static std::string Where(const Update& u, size_t index) {
+    return u.line > 0 ? "update line " + std::to_string(u.line)
+                      : "update " + std::to_string(index + 1);
+  }
+
+  void Validate(const UpdateBatch& batch, std::vector<ErrorInfo>* errors) {
+    prepared_.poses.clear();
+    prepared_.specs.clear();
+    Overlay overlay(world_);
+    bool structural = false;  // the overlay differs from the world
+    // Spec names: live specs, minus removed, plus added in the batch.
+    std::vector<std::string> removed_specs;
+    std::vector<std::string> added_specs;
+    auto spec_exists = [&](const std::string& name) {
+      if (std::find(added_specs.begin(), added_specs.end(), name) !=
+          added_specs.end()) {
+        return true;
+      }
+      return Find(name) != nullptr &&
+             std::find(removed_specs.begin(), removed_specs.end(), name) ==
+                 removed_specs.end();
+    };
+
+    for (size_t i = 0; i < batch.updates.size(); ++i) {
+      const Update& u = batch.updates[i];
+      const std::string at = Where(u, i);
+      const size_t before = errors->size();
+      if (const auto* p = std::get_if<PoseUpdate>(&u.op)) {
+        const std::string loc = at + ", frame " + Quote(p->frame);
+        auto X = MakePose(p->pose, loc);
+        if (!X) {
+          errors->insert(errors->end(), X.errors().begin(), X.errors().end());
+        }
+        prepared_.poses.push_back(X ? *X : Transform::Identity());
+        if (!structural) {
+          const auto f = world_.frame_tree().Find(p->frame);
+          if (!f) {
+            errors->push_back({ErrorCode::kUnknownFrame, loc,
+                               "no frame named " + Quote(p->frame)});
+          } else if (world_.frame_tree().is_root(*f)) {
+            errors->push_back({ErrorCode::kInvalidState, loc,
+                               "the root frame \"map\" cannot be moved"});
+          } else if (auto owner = world_.instance_of(*f);
+                     owner && world_.instance(*owner).frame() != *f) {
+            errors->push_back(
+                {ErrorCode::kInvalidState, loc,
+                 "frame " + Quote(p->frame) + " is a link frame of " +
+                     Quote(world_.instance(*owner).name()) +
+                     "; it follows its joint (send joint positions, or move "
+                     "the instance frame)"});
+          }
+        } else {
+          const auto n = overlay.Lookup(p->frame);
+          if (!n) {
+            errors->push_back({ErrorCode::kUnknownFrame, loc,
+                               "no frame named " + Quote(p->frame)});
+          } else if (overlay.node(*n).is_root) {
+            errors->push_back({ErrorCode::kInvalidState, loc,
+                               "the root frame \"map\" cannot be moved"});
+          } else if (overlay.node(*n).is_link) {
+            errors->push_back({ErrorCode::kInvalidState, loc,
+                               "frame " + Quote(p->frame) +
+                                   " is a link frame; it follows its joint"});
+          }
+        }
+      } else if (const auto* j = std::get_if<JointsUpdate>(&u.op)) {
+        const std::string loc = at + ", instance " + Quote(j->instance);
+        std::optional<ModelId> model;
+        if (!structural) {
+          if (auto id = world_.FindInstance(j->instance)) {
+            model = world_.instance(*id).model();
+          }
+        } else if (auto n = overlay.Lookup(j->instance);
+                   n && overlay.node(*n).is_instance) {
+          model = overlay.node(*n).model;
+        }
+        if (!model) {
+          errors->push_back({ErrorCode::kUnknownInstance, loc,
+                             "no instance named " + Quote(j->instance)});
+        } else {
+          ValidateJoints(world_.model(*model), j->positions, loc, errors);
+        }
+      } else if (const auto* a = std::get_if<AddUpdate>(&u.op)) {
+        structural = true;
+        const std::string loc = at + ", instance " + Quote(a->name);
+        auto X = MakePose(a->pose, loc + ", pose");
+        if (!X) {
+          errors->insert(errors->end(), X.errors().begin(), X.errors().end());
+        }
+        prepared_.poses.push_back(X ? *X : Transform::Identity());
+        const auto model = world_.FindModel(a->model);
+        if (!model) {
+          errors->push_back({ErrorCode::kUnknownModel, loc,
+                             "no model named " + Quote(a->model)});
+        }
+        const auto parent = overlay.Lookup(a->parent);
+        if (!parent) {
+          errors->push_back({ErrorCode::kUnknownFrame, loc + ", parent",
+                             "no frame named " + Quote(a->parent)});
+        }
+        if (a->name.empty()) {
+          errors->push_back({ErrorCode::kBadValue, loc,
+                             "an instance name must not be empty"});
+        } else if (overlay.Lookup(a->name)) {
+          errors->push_back({ErrorCode::kDuplicateName, loc,
+                             "a frame named " + Quote(a->name) +
+                                 " already exists (instance names are frame "
+                                 "names)"});
+        }
+        if (model) {
+          const Model& m = world_.model(*model);
+          for (size_t l = 0; l < m.links.size() && !a->name.empty(); ++l) {
+            if (static_cast<int>(l) == m.root_link) continue;
+            const std::string ln = a->name + "/" + m.links[l].name;
+            if (overlay.Lookup(ln)) {
+              errors->push_back({ErrorCode::kDuplicateName, loc,
+                                 "link frame " + Quote(ln) +
+                                     " would clash with an existing frame"});
+            }
+          }
+          ValidateJoints(m, a->joints, loc, errors);
+        }
+        if (errors->size() == before) {
+          const Model& m = world_.model(*model);
+          const int self = overlay.Add(a->name, *parent, *model, true);
+          overlay.node(self).own.push_back(self);
+          if (m.links.size() > 1) {
+            // Link frames hang below their parent links; for cycle checks
+            // the instance frame as parent is enough (same subtree).
+            for (size_t l = 0; l < m.links.size(); ++l) {
+              if (static_cast<int>(l) == m.root_link) continue;
+              const int ln = overlay.Add(a->name + "/" + m.links[l].name, self,
+                                         *model, false);
+              overlay.node(self).own.push_back(ln);
+            }
+          }
+        }
+      } else if (const auto* r = std::get_if<RemoveUpdate>(&u.op)) {
+        structural = true;
+        const std::string loc = at + ", instance " + Quote(r->name);
+        const auto n = overlay.Lookup(r->name);
+        if (!n || !overlay.node(*n).is_instance) {
+          errors->push_back({ErrorCode::kUnknownInstance, loc,
+                             "no instance named " + Quote(r->name)});
+        } else {
+          overlay.Remove(*n);
+        }
+      } else if (const auto* rp = std::get_if<ReparentUpdate>(&u.op)) {
+        structural = true;
+        const std::string loc = at + ", frame " + Quote(rp->frame);
+        const auto f = overlay.Lookup(rp->frame);
+        const auto p = overlay.Lookup(rp->parent);
+        if (!f) {
+          errors->push_back({ErrorCode::kUnknownFrame, loc,
+                             "no frame named " + Quote(rp->frame)});
+        } else if (overlay.node(*f).is_root) {
+          errors->push_back({ErrorCode::kInvalidState, loc,
+                             "the root frame \"map\" cannot be reparented"});
+        } else if (overlay.node(*f).is_link) {
+          errors->push_back({ErrorCode::kInvalidState, loc,
+                             "frame " + Quote(rp->frame) +
+                                 " is a link frame; it stays on its joint"});
+        }
+        if (!p) {
+          errors->push_back({ErrorCode::kUnknownFrame, loc + ", parent",
+                             "no frame named " + Quote(rp->parent)});
+        }
+        if (errors->size() == before) {
+          if (overlay.IsSelfOrAncestor(*f, *p)) {
+            errors->push_back(
+                {ErrorCode::kCycle, loc + ", parent",
+                 "new parent " + Quote(rp->parent) +
+                     (*f == *p ? " is the frame itself"
+                               : " is below " + Quote(rp->frame)) +
+                     "; the frame tree would contain a cycle"});
+          } else {
+            overlay.node(*f).parent = *p;
+          }
+        }
+      } else if (const auto* ar = std::get_if<AddRelationUpdate>(&u.op)) {
+        const std::string loc = at + ", relation " + Quote(ar->spec.name);
+        if (ar->spec.name.empty()) {
+          errors->push_back({ErrorCode::kBadValue, loc,
+                             "a relation name must not be empty"});
+        } else if (spec_exists(ar->spec.name)) {
+          errors->push_back({ErrorCode::kDuplicateName, loc,
+                             "a relation named " + Quote(ar->spec.name) +
+                                 " already exists"});
+        }
+        std::optional<RelationSpec> spec;
+        try {
+          spec = CompileSpec(ar->spec, world_);
+        } catch (const Error& e) {
+          errors->push_back({e.code(), loc, e.info().message});
+        }
+        if (spec) {
+          if (auto e = CheckEvaluable(*spec, loc)) errors->push_back(*e);
+        }
+        prepared_.specs.push_back(spec ? *spec : RelationSpec());
+        if (errors->size() == before) added_specs.push_back(ar->spec.name);
+      } else if (const auto* rr = std::get_if<RemoveRelationUpdate>(&u.op)) {
+        const std::string loc = at + ", relation " + Quote(rr->name);
+        if (!spec_exists(rr->name)) {
+          errors->push_back({ErrorCode::kBadValue, loc,
+                             "no relation named " + Quote(rr->name)});
+        } else {
+          auto it = std::find(added_specs.begin(), added_specs.end(),
+                              rr->name);
+          if (it != added_specs.end()) {
+            added_specs.erase(it);
+          } else {
+            removed_specs.push_back(rr->name);
+          }
+        }
+      }
+    }
+  }
+
+  // ---- Applying ---------------------------------------------------------
+
+  void BeginBatch() {
+    ++epoch_;
+    counters_ = BatchCounters();
+    touched_.clear();
+    added_.clear();
+    removed_.clear();
+    pending_specs_.clear();
+    removed_specs_.clear();
+    bind_subjects_.clear();
+  }
+
+  // Marks the instances owning frames of the subtree of f as touched.
+  void Touch(FrameId f) {
+    for (FrameId g : world_.frame_tree().Subtree(f)) {
+      ++counters_.frames_touched;
+      const auto owner = world_.instance_of(g);
+      if (!owner) continue;
+      if (owner->index() >= insts_.size()) continue;  // added this batch
+      InstRec& rec = insts_[owner->index()];
+      if (!rec.alive || rec.id != *owner) continue;
+      if (rec.touched_epoch == epoch_) continue;
+      rec.touched_epoch = epoch_;
+      touched_.push_back(*owner);
+    }
+  }
+
+  void ApplyOne(const PoseUpdate& u, size_t& pose_i, size_t&) {
+    const FrameId f = *world_.frame_tree().Find(u.frame);
+    auto ok = world_.SetPose(f, prepared_.poses[pose_i++]);
+    SEMAP_DEMAND(ok.has_value());
+    Touch(f);
+  }
+
+  void ApplyOne(const JointsUpdate& u, size_t&, size_t&) {
+    const InstanceId id = *world_.FindInstance(u.instance);
+    auto ok = world_.SetJointPositions(id, u.positions);
+    SEMAP_DEMAND(ok.has_value());
+    Touch(world_.instance(id).frame());
+  }
+
+  void ApplyOne(const AddUpdate& u, size_t& pose_i, size_t&) {
+    const FrameId parent = *world_.frame_tree().Find(u.parent);
+    auto id = world_.AddInstance(u.name, *world_.FindModel(u.model), parent,
+                                 prepared_.poses[pose_i++], u.joints);
+    SEMAP_DEMAND(id.has_value());
+    added_.push_back(*id);
+  }
+
+  void ApplyOne(const RemoveUpdate& u, size_t&, size_t&) {
+    const InstanceId id = *world_.FindInstance(u.name);
+    auto it = std::find(added_.begin(), added_.end(), id);
+    if (it != added_.end()) {
+      added_.erase(it);
+    } else {
+      removed_.push_back(id);
+    }
+    auto ok = world_.RemoveInstance(id);
+    SEMAP_DEMAND(ok.has_value());
+  }
+
+  void ApplyOne(const ReparentUpdate& u, size_t&, size_t&) {
+    const FrameId f = *world_.frame_tree().Find(u.frame);
+    const FrameId p = *world_.frame_tree().Find(u.parent);
+    auto ok = world_.Reparent(f, p, u.keep);
+    SEMAP_DEMAND(ok.has_value());
+    if (u.keep == KeepPose::kRelative) Touch(f);
+  }
+
+  void ApplyOne(const AddRelationUpdate& u, size_t&, size_t& spec_i) {
+    pending_specs_.push_back({u.spec, prepared_.specs[spec_i++]});
+  }
+
+  void ApplyOne(const RemoveRelationUpdate& u, size_t&, size_t&) {
+    for (auto it = pending_specs_.begin(); it != pending_specs_.end(); ++it) {
+      if (it->second.name == u.name) {
+        pending_specs_.erase(it);
+        return;
+      }
+    }
+    removed_specs_.push_back(u.name);
+  }
+
+  // ---- Parties ----------------------------------------------------------
+
+  InstRec& Rec(InstanceId id) {
+    if (insts_.size() <= id.index()) insts_.resize(id.index() + 1);
+    return insts_[id.index()];
+  }
+
+  void CreateInstRec(InstanceId id) {
+    InstRec& rec = Rec(id);
+    rec = InstRec();
+    rec.id = id;
+    rec.alive = true;
+    const Instance& inst = world_.instance(id);
+    rec.whole_version = world_.geometry_version(id);
+    const auto& lf = inst.link_frames();
+    rec.link_versions.resize(lf.size());
+    rec.link_dirty.assign(lf.size(), 0);
+    for (size_t l = 0; l < lf.size(); ++l) {
+      rec.link_versions[l] = world_.frame_tree().world_version(lf[l]);
+    }
+  }
+
+  uint32_t NewParty(SpecState& st, Side& side, const Party& p) {
+    uint32_t slot;
+    if (!side.free.empty()) {
+      slot = side.free.back();
+      side.free.pop_back();
+    } else {
+      slot = static_cast<uint32_t>(side.parties.size());
+      side.parties.emplace_back();
+    }
+    PartyRec& rec = side.parties[slot];
+    rec = PartyRec();
+    rec.party = p;
+    rec.name = PartyName(world_, p);
+    const Instance& inst = world_.instance(p.instance);
+    rec.frame = p.link < 0 ? inst.frame() : inst.link_frame(p.link);
+    rec.alive = true;
+    const uint32_t is = p.instance.index();
+    if (side.by_instance.size() <= is) side.by_instance.resize(is + 1);
+    side.by_instance[is].push_back(slot);
+    ++side.num_live;
+    MarkDirty(st, side, slot);
+    return slot;
+  }
+
+  void MarkDirty(SpecState& st, Side& side, uint32_t slot) {
+    PartyRec& rec = side.parties[slot];
+    if (rec.dirty_epoch == epoch_) return;
+    rec.dirty_epoch = epoch_;
+    (&side == &st.subject ? st.dirty_subjects : st.dirty_objects)
+        .push_back(slot);
+  }
+
+  void AddParties(SpecState& st, Side& side, const Selector& sel,
+                  InstanceId id) {
+    if (!sel.Matches(world_, id)) return;
+    const Model& model = world_.model(world_.instance(id).model());
+    if (!sel.per_link || model.links.size() == 1) {
+      bool any = false;
+      for (const Link& l : model.links) any = any || l.geometry.has_value();
+      if (any) NewParty(st, side, Party{id, -1});
+      return;
+    }
+    for (size_t l = 0; l < model.links.size(); ++l) {
+      if (model.links[l].geometry) {
+        NewParty(st, side, Party{id, static_cast<int>(l)});
+      }
+    }
+  }
+
+  void Emit(SpecState& st, char op, uint32_t s, uint32_t o,
+            const FactData& d) {
+    PendingChange p;
+    p.line.op = op;
+    p.line.rel = st.spec.name;
+    p.line.subject = st.subject.parties[s].name;
+    p.line.object = st.object.parties[o].name;
+    p.spec = &st;
+    p.s = s;
+    p.o = o;
+    if (op == '-') {
+      p.old_reported = d.reported;
+      p.old_label = d.label;
+      ++counters_.facts_removed;
+    } else {
+      p.line.value = d.value;
+      p.line.label = d.label;
+      ++(op == '+' ? counters_.facts_added : counters_.facts_changed);
+    }
+    if (st.spec.bind) bind_subjects_.push_back(st.subject.parties[s].party);
+    pending_.push_back(std::move(p));
+  }
+
+  void EraseFact(SpecState& st, uint32_t s, uint32_t o) {
+    FactData* d = st.facts.Find(s, o);
+    SEMAP_DEMAND(d != nullptr);
+    Emit(st, '-', s, o, *d);
+    st.facts.Erase(s, o);
+  }
+
+  void RemoveParty(SpecState& st, Side& side, uint32_t slot) {
+    const bool subject = &side == &st.subject;
+    scratch_ = subject ? st.facts.objects_of(slot) : st.facts.subjects_of(slot);
+    for (uint32_t other : scratch_) {
+      if (subject) {
+        EraseFact(st, slot, other);
+      } else {
+        EraseFact(st, other, slot);
+      }
+    }
+    PartyRec& rec = side.parties[slot];
+    if (rec.leaf.is_valid()) side.bvh.Remove(rec.leaf);
+    if (rec.unbounded) {
+      auto it = std::find(side.unbounded.begin(), side.unbounded.end(), slot);
+      *it = side.unbounded.back();
+      side.unbounded.pop_back();
+    }
+    rec.alive = false;
+    rec.leaf = BvhLeafId();
+    rec.unbounded = false;
+    side.free.push_back(slot);
+    --side.num_live;
+  }
+
+  void RemoveInstanceParties(SpecState& st, Side& side, uint32_t is) {
+    if (is >= side.by_instance.size()) return;
+    std::vector<uint32_t> slots = std::move(side.by_instance[is]);
+    side.by_instance[is].clear();
+    for (uint32_t slot : slots) RemoveParty(st, side, slot);
+  }
+
+  void AddSpec(const RelationSpecDesc& desc, RelationSpec spec) {
+    auto st = std::make_unique<SpecState>();
+    st->desc = desc;
+    st->spec = std::move(spec);
+    st->cull = CullOf(st->spec);
+    st->is2d = Is2d(st->spec.subject.geometry);
+    st->fresh = true;
+    for (InstanceId id : world_.instances()) {
+      AddParties(*st, st->subject, st->spec.subject, id);
+      AddParties(*st, st->object, st->spec.object, id);
+    }
+    specs_.push_back(std::move(st));
+  }
+
+  // ---- Broad phase boxes -------------------------------------------------
+
+  // Sets rec.box and rec.unbounded for a party of `side`.
+  void ComputeBox(const SpecState& st, bool subject, PartyRec& rec) {
+    const Selector& sel = subject ? st.spec.subject : st.spec.object;
+    const Operand op = MakeOperand(world_, rec.party, sel);
+    const GeometrySet& g = *op.set;
+    Aabb3 b = OperandBox(g, sel.geometry);
+    rec.unbounded = false;
+    switch (st.cull) {
+      case Cull::kNone:
+      case Cull::kOverlap:
+        break;
+      case Cull::kRange:
+        if (subject) {
+          const double r = WidestBound(st.spec);
+          b.min.array() -= r;
+          b.max.array() += r;
+        }
+        break;
+      case Cull::kDirectional:
+        if (!subject) {
+          const Obb3 ref = ReferenceBox(g, st.spec.params.frame);
+          const Direction d = DirectionOf(st.spec.test);
+          const Obb3 region =
+              st.spec.params.model == DirectionModel::kProjection
+                  ? ProjectionBox(ref, d, st.spec.params.scale)
+                  : HalfSpaceBox(ref, d, st.spec.params.scale);
+          for (const Vec3& c : region.Corners()) b.Extend(c);
+        }
+        break;
+      case Cull::kOn:
+        if (subject) {
+          b.Extend(g.aabb3);
+        } else {
+          const Obb3 ref = ReferenceBox(g, st.spec.params.frame);
+          const Vec3 a = ref.axes.col(2);
+          if (a.x() != 0.0 || a.y() != 0.0 || !(a.z() > 0.0)) {
+            rec.unbounded = true;
+          } else {
+            const auto corners = ref.Corners();
+            Aabb3 top;
+            for (int i = 4; i < 8; ++i) top.Extend(corners[i]);
+            Aabb3 slab;
+            slab.min = Vec3(top.min.x(), top.min.y(), top.min.z());
+            slab.max = Vec3(top.max.x(), top.max.y(),
+                            std::max(top.min.z(),
+                                     g.aabb3.max.z() + WidestBound(st.spec)));
+            b = slab;
+          }
+        }
+        break;
+    }
+    b = Pad(b);
+    if (st.is2d) {
+      b.min.z() = 0.0;
+      b.max.z() = 0.0;
+    }
+    rec.box = b;
+  }
+
+  void RefreshBox(SpecState& st, Side& side, uint32_t slot) {
+    PartyRec& rec = side.parties[slot];
+    if (st.cull == Cull::kNone) return;
+    const bool was_unbounded = rec.unbounded;
+    ComputeBox(st, &side == &st.subject, rec);
+    if (rec.unbounded) {
+      if (rec.leaf.is_valid()) {
+        side.bvh.Remove(rec.leaf);
+        rec.leaf = BvhLeafId();
+      }
+      if (!was_unbounded) side.unbounded.push_back(slot);
+      return;
+    }
+    if (was_unbounded) {
+      auto it = std::find(side.unbounded.begin(), side.unbounded.end(), slot);
+      *it = side.unbounded.back();
+      side.unbounded.pop_back();
+    }
+    if (rec.leaf.is_valid()) {
+      side.bvh.Move(rec.leaf, rec.box);
+    } else {
+      rec.leaf = side.bvh.Insert(rec.box, slot);
+    }
+  }
+
+  // ---- Narrow phase -----------------------------------------------------
+
+  void TestPair(SpecState& st, uint32_t s, uint32_t o) {
+    const PartyRec& S = st.subject.parties[s];
+    const PartyRec& O = st.object.parties[o];
+    ++counters_.narrow_phase_tests;
+    FactData* f = st.facts.Find(s, o);
+    const Operand so = MakeOperand(world_, S.party, st.spec.subject);
+    const Operand oo = MakeOperand(world_, O.party, st.spec.object);
+    TestOutcome out = EvaluateFact(st.spec, so, oo, f != nullptr);
+    if (!out.holds) {
+      if (f != nullptr) EraseFact(st, s, o);
+      return;
+    }
+    if (f == nullptr) {
+      FactData d{out.value, out.value, std::move(out.label)};
+      Emit(st, '+', s, o, d);
+      st.facts.Insert(s, o, std::move(d));
+      return;
+    }
+    f->value = out.value;
+    bool changed = false;
+    if (f->label != out.label) {
+      f->label = std::move(out.label);
+      changed = true;
+    }
+    if (st.spec.threshold && f->value && f->reported &&
+        *f->value != *f->reported &&
+        std::abs(*f->value - *f->reported) >= *st.spec.threshold) {
+      changed = true;
+    }
+    if (changed) {
+      f->reported = f->value;
+      Emit(st, '~', s, o, *f);
+    }
+  }
+
+  void ProcessSubjects(SpecState& st) {
+    Side& objects = st.object;
+    for (uint32_t s : st.dirty_subjects) {
+      const PartyRec& X = st.subject.parties[s];
+      const uint32_t stamp = ++stamp_;
+      candidates_.clear();
+      if (st.cull == Cull::kNone) {
+        for (uint32_t o = 0; o < objects.parties.size(); ++o) {
+          if (objects.parties[o].alive) candidates_.push_back(o);
+        }
+      } else {
+        ++counters_.bvh_queries;
+        objects.bvh.Query(X.box,
+                          [&](uint32_t o) { candidates_.push_back(o); });
+        candidates_.insert(candidates_.end(), objects.unbounded.begin(),
+                           objects.unbounded.end());
+      }
+      const InstanceId xi = X.party.instance;
+      for (uint32_t o : candidates_) {
+        PartyRec& O = objects.parties[o];
+        O.seen = stamp;
+        if (O.party.instance == xi) continue;
+        ++counters_.candidate_pairs;
+        TestPair(st, s, o);
+      }
+      scratch_ = st.facts.objects_of(s);
+      for (uint32_t o : scratch_) {
+        if (objects.parties[o].seen != stamp) EraseFact(st, s, o);
+      }
+    }
+  }
+
+  void ProcessObjects(SpecState& st) {
+    Side& subjects = st.subject;
+    for (uint32_t o : st.dirty_objects) {
+      const PartyRec& Y = st.object.parties[o];
+      const uint32_t stamp = ++stamp_;
+      candidates_.clear();
+      auto add = [&](uint32_t s) {
+        PartyRec& S = subjects.parties[s];
+        if (S.seen == stamp) return;
+        S.seen = stamp;
+        candidates_.push_back(s);
+      };
+      if (st.cull == Cull::kNone || Y.unbounded) {
+        for (uint32_t s = 0; s < subjects.parties.size(); ++s) {
+          if (subjects.parties[s].alive) add(s);
+        }
+      } else {
+        ++counters_.bvh_queries;
+        subjects.bvh.Query(Y.box, add);
+        for (uint32_t s : subjects.unbounded) add(s);
+        for (uint32_t s : st.facts.subjects_of(o)) add(s);
+      }
+      const InstanceId yi = Y.party.instance;
+      for (uint32_t s : candidates_) {
+        const PartyRec& S = subjects.parties[s];
+        if (S.dirty_epoch == epoch_ || S.party.instance == yi) continue;
+        ++counters_.candidate_pairs;
+        TestPair(st, s, o);
+      }
+    }
+  }
+
+  // ---- Re-grounding -----------------------------------------------------
+
+  void Reground() {
+    bool may_collide = false;
+    // 1. Removed specs: their facts go.
+    std::vector<std::unique_ptr<SpecState>> graveyard;
+    for (const std::string& name : removed_specs_) {
+      for (auto it = specs_.begin(); it != specs_.end(); ++it) {
+        if ((*it)->spec.name != name) continue;
+        SpecState& st = **it;
+        st.facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
+          Emit(st, '-', s, o, d);
+        });
+        graveyard.push_back(std::move(*it));
+        specs_.erase(it);
+        may_collide = true;
+        break;
+      }
+    }
+    for (auto& st : specs_) st->fresh = false;
+    // 2. Removed instances.
+    for (InstanceId id : removed_) {
+      InstRec& rec = Rec(id);
+      if (!rec.alive || rec.id != id) continue;
+      for (auto& st : specs_) {
+        RemoveInstanceParties(*st, st->subject, id.index());
+        RemoveInstanceParties(*st, st->object, id.index());
+      }
+      rec.alive = false;
+      may_collide = true;
+    }
+    // 3. Added instances: records and parties of the existing specs.
+    for (InstanceId id : added_) {
+      if (!world_.contains(id)) continue;
+      CreateInstRec(id);
+      ++counters_.instances_touched;
+      for (auto& st : specs_) {
+        AddParties(*st, st->subject, st->spec.subject, id);
+        AddParties(*st, st->object, st->spec.object, id);
+      }
+    }
+    // 4. Added specs: every instance is a new party.
+    for (auto& [desc, spec] : pending_specs_) {
+      AddSpec(desc, std::move(spec));
+    }
+    // 5. Touched instances: parties whose geometry version moved.
+    for (InstanceId id : touched_) {
+      InstRec& rec = Rec(id);
+      if (!rec.alive || rec.id != id || !world_.contains(id)) continue;
+      ++counters_.instances_touched;
+      const uint64_t v = world_.geometry_version(id);
+      rec.whole_dirty = v != rec.whole_version;
+      if (!rec.whole_dirty) continue;  // no frame of it moved
+      rec.whole_version = v;
+      const auto& lf = world_.instance(id).link_frames();
+      for (size_t l = 0; l < lf.size(); ++l) {
+        const uint64_t lv = world_.frame_tree().world_version(lf[l]);
+        rec.link_dirty[l] = lv != rec.link_versions[l];
+        rec.link_versions[l] = lv;
+      }
+      for (auto& st : specs_) {
+        if (st->fresh) continue;
+        for (Side* side : {&st->subject, &st->object}) {
+          for (uint32_t slot : side->of(id.index())) {
+            const PartyRec& p = side->parties[slot];
+            if (p.party.link < 0 || rec.link_dirty[p.party.link]) {
+              MarkDirty(*st, *side, slot);
+            }
+          }
+        }
+      }
+    }
+    // 6. Boxes, then the pairs of dirty parties.
+    for (auto& stp : specs_) {
+      SpecState& st = *stp;
+      for (uint32_t s : st.dirty_subjects) RefreshBox(st, st.subject, s);
+      for (uint32_t o : st.dirty_objects) RefreshBox(st, st.object, o);
+      counters_.parties_refreshed += static_cast<int>(
+          st.dirty_subjects.size() + st.dirty_objects.size());
+      ProcessSubjects(st);
+      ProcessObjects(st);
+      st.dirty_subjects.clear();
+      st.dirty_objects.clear();
+      st.fresh = false;
+    }
+    // 7. bind.
+    if (!bind_subjects_.empty()) Rebind();
+    // 8. Net out (same rel, subject, object) lines and sort.
+    if (may_collide && !pending_.empty()) NetChanges();
+    std::sort(pending_.begin(), pending_.end(),
+              [](const PendingChange& a, const PendingChange& b) {
+                return ChangeLineLess(a.line, b.line);
+              });
+  }
+
+  // A fact removed and one added under the same names in one batch (an
+  // instance or spec removed and re-added) is one `~` or nothing.
+  void NetChanges() {
+    std::sort(pending_.begin(), pending_.end(),
+              [](const PendingChange& a, const PendingChange& b) {
+                return std::tie(a.line.rel, a.line.subject, a.line.object,
+                                a.line.op) < std::tie(b.line.rel,
+                                                      b.line.subject,
+                                                      b.line.object, b.line.op);
+              });
+    std::vector<PendingChange> out;
+    out.reserve(pending_.size());
+    for (size_t i = 0; i < pending_.size(); ++i) {
+      PendingChange& a = pending_[i];
+      if (i + 1 < pending_.size()) {
+        PendingChange& b = pending_[i + 1];
+        if (a.line.rel == b.line.rel && a.line.subject == b.line.subject &&
+            a.line.object == b.line.object && a.line.op == '+' &&
+            b.line.op == '-') {
+          // a is the new fact, b the old one.
+          FactData* f = a.spec->facts.Find(a.s, a.o);
+          SEMAP_DEMAND(f != nullptr);
+          const std::optional<double>& threshold = a.spec->spec.threshold;
+          bool changed = f->label != b.old_label;
+          if (threshold && f->value && b.old_reported &&
+              *f->value != *b.old_reported &&
+              std::abs(*f->value - *b.old_reported) >= *threshold) {
+            changed = true;
+          }
+          --counters_.facts_added;
+          --counters_.facts_removed;
+          if (changed) {
+            a.line.op = '~';
+            f->reported = f->value;
+            ++counters_.facts_changed;
+            out.push_back(std::move(a));
+          } else {
+            f->reported = b.old_reported;
+          }
+          ++i;
+          continue;
+        }
+      }
+      out.push_back(std::move(a));
+    }
+    pending_ = std::move(out);
+  }
+
+  void Rebind() {
+    std::sort(bind_subjects_.begin(), bind_subjects_.end());
+    bind_subjects_.erase(
+        std::unique(bind_subjects_.begin(), bind_subjects_.end()),
+        bind_subjects_.end());
+    const FrameTree& tree = world_.frame_tree();
+    for (const Party& p : bind_subjects_) {
+      if (p.link >= 0 || !world_.contains(p.instance)) continue;
+      const FrameId self = world_.instance(p.instance).frame();
+      FrameId target = tree.root();
+      bool found = false;
+      for (const auto& st : specs_) {
+        if (!st->spec.bind) continue;
+        const PartyRec* best = nullptr;
+        for (uint32_t s : st->subject.of(p.instance.index())) {
+          if (st->subject.parties[s].party.link >= 0) continue;
+          for (uint32_t o : st->facts.objects_of(s)) {
+            const PartyRec& O = st->object.parties[o];
+            if (best == nullptr || O.name < best->name) best = &O;
+          }
+        }
+        if (best != nullptr) {
+          target = best->frame;
+          found = true;
+          break;
+        }
+      }
+      (void)found;
+      if (tree.parent(self) == target) continue;
+      if (target == self || tree.IsAncestor(self, target)) continue;
+      auto ok = world_.Reparent(self, target, KeepPose::kWorld);
+      SEMAP_DEMAND(ok.has_value());
+      ++counters_.rebinds;
+    }
+  }
+
+  World world_;
+  std::vector<std::unique_ptr<SpecState>> specs_;
+  std::vector<InstRec> insts_;
+  uint64_t seq_ = 0;
+  uint32_t epoch_ = 0;
+  uint32_t stamp_ = 0;
+  BatchCounters counters_;
+  Prepared prepared_;
+
+  // Per batch.
+  std::vector<InstanceId> touched_;
+  std::vector<InstanceId> added_;
+  std::vector<InstanceId> removed_;
+  std::vector<std::pair<RelationSpecDesc, RelationSpec>> pending_specs_;
+  std::vector<std::string> removed_specs_;
+  std::vector<PendingChange> pending_;
+  std::vector<Party> bind_subjects_;
+  std::vector<uint32_t> candidates_;
+  std::vector<uint32_t> scratch_;
+};
+
+// ---------------------------------------------------------------------------
+
+Engine::Engine(World world, const std::vector<RelationSpecDesc>& specs)
+    : impl_(std::make_unique<Impl>(std::move(world))) {
+  impl_->Init(specs);
+}
+
+Engine::Engine(const SceneDescription& scene)
+    : Engine(BuildWorld(scene), scene.relations) {}
+
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+Engine::~Engine() = default;
+
+ChangeSet Engine::InitialGrounding() const { return impl_->InitialGrounding(); }
+
+Expected<ChangeSet> Engine::Apply(const UpdateBatch& batch) {
+  return impl_->Apply(batch);
+}
+
+std::vector<PairFact> Engine::Facts(const std::string& spec) const {
+  return impl_->Facts(spec);
+}
+
+const RelationSpec* Engine::FindSpec(const std::string& name) const {
+  const SpecState* st = impl_->Find(name);
+  return st == nullptr ? nullptr : &st->spec;
+}
+
+std::vector<std::string> Engine::spec_names() const {
+  return impl_->spec_names();
+}
+
+size_t Engine::num_facts() const { return impl_->num_facts(); }
+
+const World& Engine::world() const { return impl_->world(); }
+uint64_t Engine::seq() const { return impl_->seq(); }
+const BatchCounters& Engine::last_counters() const {
+  return impl_->counters();
+}
+
+}  // namespace semap::incremental

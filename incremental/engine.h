@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: Apache-2.0
+// Engine: the incremental grounding of docs/incremental.md. It owns the
+// World and the maintained relation specs; Apply() validates a batch against
+// a shadow overlay of the world, applies it, re-grounds only the parties the
+// batch can have changed (frame subtrees -> instances -> parties whose
+// geometry version moved), culls candidate pairs with one dynamic BVH per
+// spec side, diffs against the fact store, applies `bind` reparents and emits
+// the sorted change set with the next `seq`.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/error.h"
+#include "core/query/relation_spec.h"
+#include "core/scene/scene.h"
+#include "core/world/world.h"
+#include "incremental/update_batch.h"
+
+namespace semap::incremental {
+
+/** What one Apply (or the initial grounding) did; counters for benches. */
+struct BatchCounters {
+  int updates = 0;
+  int frames_touched = 0;      // frames walked below moved frames
+  int instances_touched = 0;   // instances owning a walked frame, or added
+  int parties_refreshed = 0;   // dirty parties (all specs, both sides)
+  int bvh_queries = 0;
+  int candidate_pairs = 0;     // pairs the broad phase let through
+  int narrow_phase_tests = 0;  // EvaluateFact calls
+  int facts_added = 0;
+  int facts_removed = 0;
+  int facts_changed = 0;  // `~` lines
+  int rebinds = 0;        // frames reparented by `bind` specs
+};
+
+/**
+ * The changes of one batch, sorted (op, rel, subject, object), at most one
+ * line per (rel, subject, object): a fact removed and re-added under the
+ * same names in one batch (instance or spec removed and re-added) is one `~`
+ * line or none. `+` and `~` lines carry the value and label; `~` is emitted
+ * when the label changed or the value moved by at least the spec's threshold
+ * since it was last reported; `-` lines carry neither.
+ */
+struct ChangeSet {
+  uint64_t seq = 0;
+  std::vector<ChangeLine> changes;
+  BatchCounters counters;
+};
+
+/**
+ * The incremental engine. Move-only (it owns the World).
+ *
+ * Invariant: after construction and after every Apply, Facts(spec) equals
+ * GroundBruteForce(world(), spec, facts before the batch) for every spec.
+ */
+class Engine {
+ public:
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+  Engine(Engine&&) noexcept;
+  Engine& operator=(Engine&&) noexcept;
+  ~Engine();
+
+  /**
+   * Takes the world and grounds the specs (in order).
+   * @throws Error kDuplicateName (two specs with one name), the errors of
+   *   CompileSpec, and kBadValue for a spec whose test is not defined on
+   *   its geometry kinds.
+   */
+  Engine(World world, const std::vector<RelationSpecDesc>& specs);
+
+  /** BuildWorld(scene) and scene.relations. @throws Error as above. */
+  explicit Engine(const SceneDescription& scene);
+
+  /**
+   * The current facts as a change set: seq 0, every fact `+` (the first
+   * part of `semap replay`'s output before any Apply).
+   */
+  ChangeSet InitialGrounding() const;
+
+  /**
+   * Validates and applies a batch, re-grounds, and returns its changes with
+   * the next seq (also for a batch that changes nothing).
+   * @returns every validation error (kNotANumber, kBadQuaternion,
+   *   kUnknownFrame, kUnknownInstance, kUnknownModel, kUnknownJoint,
+   *   kBadValue (limits, fixed joint, link frame), kInvalidState (moving
+   *   the root or a link frame), kDuplicateName, kCycle, kUnknownClass and
+   *   the spec errors), each located `update line N, <element>` (or
+   *   `update K` for API batches, 1-based). On error the world, the facts
+   *   and seq are exactly as before.
+   * Invalidates: FactData/geometry pointers obtained before.
+   */
+  Expected<ChangeSet> Apply(const UpdateBatch& batch);
+
+  /** The facts of a spec, sorted (subject name, object name); empty for an
+   * unknown spec. */
+  std::vector<PairFact> Facts(const std::string& spec) const;
+  /** The compiled spec, or nullptr. */
+  const RelationSpec* FindSpec(const std::string& name) const;
+  /** Names of the live specs, in the order they were added. */
+  std::vector<std::string> spec_names() const;
+  size_t num_facts() const;
+
+  const World& world() const;
+  /** seq of the last applied batch (0 before any). */
+  uint64_t seq() const;
+  /** Counters of the last Apply (or of the initial grounding). */
+  const BatchCounters& last_counters() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semap::incremental

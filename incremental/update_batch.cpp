@@ -1,0 +1,635 @@
+// SPDX-License-Identifier: Apache-2.0
+// Batch builders and the JSON-Lines update stream reader (nlohmann_json).
+#include "incremental/update_batch.h"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+namespace semap::incremental {
+namespace {
+
+using nlohmann::json;
+
+std::string Quote(const std::string& s) { return "\"" + s + "\""; }
+
+std::string Describe(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+// Collects errors for one line; every accessor reports and returns a
+// default so that decoding goes on and finds every problem of the line.
+class LineDecoder {
+ public:
+  explicit LineDecoder(std::string prefix) : prefix_(std::move(prefix)) {}
+
+  std::vector<ErrorInfo>& errors() { return errors_; }
+
+  void Fail(ErrorCode code, const std::string& path, std::string message) {
+    errors_.push_back({code, path.empty() ? prefix_ : prefix_ + ", " + path,
+                       std::move(message)});
+  }
+
+  bool ExpectObject(const json& v, const std::string& path) {
+    if (v.is_object()) return true;
+    Fail(ErrorCode::kBadValue, path,
+         "expected an object, got " + Describe(v));
+    return false;
+  }
+
+  void CheckKeys(const json& v, const std::string& path,
+                 std::initializer_list<const char*> allowed) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) {
+          list += (list.empty() ? "" : ", ") + std::string(a);
+        }
+        Fail(ErrorCode::kBadValue, Join(path, it.key()),
+             "unknown key " + Quote(it.key()) + " (expected " + list + ")");
+      }
+    }
+  }
+
+  const json* Get(const json& v, const char* key) {
+    auto it = v.find(key);
+    return it == v.end() ? nullptr : &*it;
+  }
+
+  const json* Require(const json& v, const std::string& path,
+                      const char* key) {
+    const json* r = Get(v, key);
+    if (r == nullptr) {
+      Fail(ErrorCode::kMissingField, path,
+           "missing required key " + Quote(key));
+    }
+    return r;
+  }
+
+  std::string String(const json& v, const std::string& path) {
+    if (v.is_string() && !v.get_ref<const std::string&>().empty()) {
+      return v.get<std::string>();
+    }
+    Fail(ErrorCode::kBadValue, path,
+         "expected a non-empty string, got " + Describe(v));
+    return {};
+  }
+
+  double Number(const json& v, const std::string& path) {
+    if (v.is_number()) return v.get<double>();
+    Fail(ErrorCode::kBadValue, path, "expected a number, got " + Describe(v));
+    return 0.0;
+  }
+
+  double NonNegative(const json& v, const std::string& path) {
+    const double d = Number(v, path);
+    if (v.is_number() && !(std::isfinite(d) && d >= 0)) {
+      Fail(std::isfinite(d) ? ErrorCode::kBadValue : ErrorCode::kNotANumber,
+           path, "expected a finite number >= 0, got " + Describe(v));
+    }
+    return d;
+  }
+
+  double Positive(const json& v, const std::string& path) {
+    const double d = Number(v, path);
+    if (v.is_number() && !(std::isfinite(d) && d > 0)) {
+      Fail(std::isfinite(d) ? ErrorCode::kBadValue : ErrorCode::kNotANumber,
+           path, "expected a finite number > 0, got " + Describe(v));
+    }
+    return d;
+  }
+
+  bool Bool(const json& v, const std::string& path) {
+    if (v.is_boolean()) return v.get<bool>();
+    Fail(ErrorCode::kBadValue, path, "expected true or false, got " +
+                                         Describe(v));
+    return false;
+  }
+
+  template <size_t N>
+  std::array<double, N> Numbers(const json& v, const std::string& path) {
+    std::array<double, N> out{};
+    if (!v.is_array() || v.size() != N) {
+      Fail(ErrorCode::kBadValue, path,
+           "expected an array of " + std::to_string(N) + " numbers, got " +
+               Describe(v));
+      return out;
+    }
+    for (size_t i = 0; i < N; ++i) {
+      out[i] = Number(v[i], path + "[" + std::to_string(i) + "]");
+    }
+    return out;
+  }
+
+  int Enum(const json& v, const std::string& path,
+           std::initializer_list<const char*> names) {
+    if (v.is_string()) {
+      int i = 0;
+      for (const char* n : names) {
+        if (v.get_ref<const std::string&>() == n) return i;
+        ++i;
+      }
+    }
+    std::string list;
+    for (const char* n : names) list += (list.empty() ? "" : ", ") +
+                                        std::string(n);
+    Fail(ErrorCode::kBadValue, path,
+         "expected one of " + list + ", got " + Describe(v));
+    return 0;
+  }
+
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  PoseValue Pose(const json& v, const std::string& path,
+                 std::initializer_list<const char*> extra_keys = {}) {
+    PoseValue pose;
+    if (!ExpectObject(v, path)) return pose;
+    std::vector<const char*> keys = {"xyz", "quat", "rpy"};
+    keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      bool ok = false;
+      for (const char* k : keys) ok = ok || it.key() == k;
+      if (!ok) {
+        std::string list;
+        for (const char* k : keys) list += (list.empty() ? "" : ", ") +
+                                           std::string(k);
+        Fail(ErrorCode::kBadValue, Join(path, it.key()),
+             "unknown key " + Quote(it.key()) + " (expected " + list + ")");
+      }
+    }
+    if (const json* xyz = Get(v, "xyz")) {
+      pose.xyz = Numbers<3>(*xyz, Join(path, "xyz"));
+    }
+    const json* quat = Get(v, "quat");
+    const json* rpy = Get(v, "rpy");
+    if (quat != nullptr && rpy != nullptr) {
+      Fail(ErrorCode::kBadValue, path, "give `quat` or `rpy`, not both");
+    }
+    if (quat != nullptr) pose.quat = Numbers<4>(*quat, Join(path, "quat"));
+    if (rpy != nullptr) pose.rpy = Numbers<3>(*rpy, Join(path, "rpy"));
+    return pose;
+  }
+
+  JointValues Joints(const json& v, const std::string& path) {
+    JointValues q;
+    if (!ExpectObject(v, path)) return q;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      q[it.key()] = Number(it.value(), Join(path, it.key()));
+    }
+    return q;
+  }
+
+  SelectorDesc Selector(const json& v, const std::string& path) {
+    SelectorDesc s;
+    if (!ExpectObject(v, path)) return s;
+    CheckKeys(v, path, {"class", "names", "geometry"});
+    const json* cls = Get(v, "class");
+    const json* names = Get(v, "names");
+    if ((cls != nullptr) == (names != nullptr)) {
+      Fail(cls == nullptr ? ErrorCode::kMissingField : ErrorCode::kBadValue,
+           path, "give exactly one of `class` or `names`");
+    }
+    if (cls != nullptr) s.class_name = String(*cls, Join(path, "class"));
+    if (names != nullptr) {
+      const std::string np = Join(path, "names");
+      if (!names->is_array() || names->empty()) {
+        Fail(ErrorCode::kBadValue, np,
+             "expected a non-empty array of instance names, got " +
+                 Describe(*names));
+      } else {
+        for (size_t i = 0; i < names->size(); ++i) {
+          std::string n =
+              String((*names)[i], np + "[" + std::to_string(i) + "]");
+          for (const std::string& seen : s.names) {
+            if (seen == n && !n.empty()) {
+              Fail(ErrorCode::kDuplicateName,
+                   np + "[" + std::to_string(i) + "]",
+                   "instance " + Quote(n) + " is listed twice");
+            }
+          }
+          s.names.push_back(std::move(n));
+        }
+      }
+    }
+    if (const json* g = Get(v, "geometry")) {
+      const std::string kind = String(*g, Join(path, "geometry"));
+      s.geometry = ParseGeometryKind(kind);
+      if (!s.geometry && !kind.empty()) {
+        Fail(ErrorCode::kBadValue, Join(path, "geometry"),
+             "unknown geometry kind " + Quote(kind) +
+                 " (expected position2d, position3d, aabb2d, aabb3d, obb2d, "
+                 "obb3d, hull2d, hull3d, footprint2d, body)");
+      }
+    }
+    return s;
+  }
+
+  RelationSpecDesc Relation(const json& e, const std::string& rp) {
+    RelationSpecDesc spec;
+    if (!ExpectObject(e, rp)) return spec;
+    CheckKeys(e, rp,
+              {"name", "test", "subject", "object", "range", "gap", "mode",
+               "model", "scale", "hysteresis", "threshold", "per_link", "bind",
+               "frame"});
+    if (const json* n = Require(e, rp, "name")) {
+      spec.name = String(*n, Join(rp, "name"));
+    }
+    if (const json* t = Require(e, rp, "test")) {
+      spec.test = String(*t, Join(rp, "test"));
+      if (!spec.test.empty() && !IsSceneTestName(spec.test)) {
+        std::string list;
+        for (const auto& name : SceneTestNames()) {
+          list += (list.empty() ? "" : " ") + name;
+        }
+        Fail(ErrorCode::kBadValue, Join(rp, "test"),
+             "unknown test " + Quote(spec.test) + " (expected one of: " +
+                 list + ")");
+      }
+    }
+    if (const json* s = Require(e, rp, "subject")) {
+      spec.subject = Selector(*s, Join(rp, "subject"));
+    }
+    if (const json* o = Require(e, rp, "object")) {
+      spec.object = Selector(*o, Join(rp, "object"));
+    }
+    const std::string& t = spec.test;
+    const bool metric = t == "min_distance" || t == "max_distance" ||
+                        t == "within_range" || t == "fully_within_range" ||
+                        t == "shortest_line";
+    const bool directional = t == "in_front_of" || t == "behind" ||
+                             t == "left_of" || t == "right_of" ||
+                             t == "above" || t == "below";
+    const bool on = t == "on";
+    const bool containment = t == "inside" || t == "contains" || t == "in";
+    auto refuse = [&](const char* key, bool allowed, const char* who) {
+      const json* v = Get(e, key);
+      if (v != nullptr && !allowed) {
+        Fail(ErrorCode::kBadValue, Join(rp, key),
+             "test " + Quote(t) + " takes no `" + key + "` (only " + who +
+                 " do)");
+        return static_cast<const json*>(nullptr);
+      }
+      return v;
+    };
+    if (const json* v = refuse("range", metric, "the metric tests")) {
+      spec.range = NonNegative(*v, Join(rp, "range"));
+    } else if ((t == "within_range" || t == "fully_within_range") &&
+               Get(e, "range") == nullptr) {
+      Fail(ErrorCode::kMissingField, rp,
+           "test " + Quote(t) + " requires `range`");
+    }
+    if (const json* v = refuse("gap", on, "`on`")) {
+      spec.gap = NonNegative(*v, Join(rp, "gap"));
+    }
+    if (const json* v = refuse("mode", directional || on || containment,
+                               "directional tests, on, inside, contains, in")) {
+      spec.mode =
+          static_cast<Mode>(Enum(*v, Join(rp, "mode"), {"strict", "relaxed"}));
+    }
+    if (const json* v =
+            refuse("model", directional || on, "directional tests and on")) {
+      spec.model = static_cast<DirectionModel>(
+          Enum(*v, Join(rp, "model"), {"projection", "halfspace"}));
+    }
+    if (const json* v =
+            refuse("scale", directional || on, "directional tests and on")) {
+      spec.scale = Positive(*v, Join(rp, "scale"));
+    }
+    if (const json* v =
+            refuse("frame", directional || on, "directional tests and on")) {
+      spec.frame = static_cast<FrameMode>(
+          Enum(*v, Join(rp, "frame"), {"intrinsic", "extrinsic"}));
+    }
+    if (const json* v = Get(e, "hysteresis")) {
+      const std::string hp = Join(rp, "hysteresis");
+      if (v->is_object()) {
+        CheckKeys(*v, hp, {"enter", "exit"});
+        const json* enter = Require(*v, hp, "enter");
+        const json* exit = Require(*v, hp, "exit");
+        if (enter) spec.hysteresis_enter = NonNegative(*enter, Join(hp, "enter"));
+        if (exit) spec.hysteresis_exit = NonNegative(*exit, Join(hp, "exit"));
+      } else {
+        const double h = NonNegative(*v, hp);
+        spec.hysteresis_enter = h;
+        spec.hysteresis_exit = h;
+      }
+    }
+    if (const json* v = Get(e, "threshold")) {
+      spec.threshold = NonNegative(*v, Join(rp, "threshold"));
+    }
+    if (const json* v = Get(e, "per_link")) {
+      spec.per_link = Bool(*v, Join(rp, "per_link"));
+    }
+    if (const json* v = Get(e, "bind")) spec.bind = Bool(*v, Join(rp, "bind"));
+    return spec;
+  }
+
+  // Decodes the update of one line; nothing on error.
+  std::optional<UpdateOp> Op(const std::string& key, const json& v) {
+    if (key == "pose") {
+      PoseUpdate u;
+      if (!ExpectObject(v, "pose")) return std::nullopt;
+      if (const json* f = Require(v, "pose", "frame")) {
+        u.frame = String(*f, "pose.frame");
+      }
+      u.pose = Pose(v, "pose", {"frame"});
+      return u;
+    }
+    if (key == "joints") {
+      JointsUpdate u;
+      if (!ExpectObject(v, "joints")) return std::nullopt;
+      CheckKeys(v, "joints", {"instance", "positions"});
+      if (const json* i = Require(v, "joints", "instance")) {
+        u.instance = String(*i, "joints.instance");
+      }
+      if (const json* p = Require(v, "joints", "positions")) {
+        u.positions = Joints(*p, "joints.positions");
+      }
+      return u;
+    }
+    if (key == "add") {
+      AddUpdate u;
+      if (!ExpectObject(v, "add")) return std::nullopt;
+      CheckKeys(v, "add", {"name", "model", "parent", "pose", "joints"});
+      if (const json* n = Require(v, "add", "name")) {
+        u.name = String(*n, "add.name");
+      }
+      if (const json* m = Require(v, "add", "model")) {
+        u.model = String(*m, "add.model");
+      }
+      if (const json* p = Get(v, "parent")) u.parent = String(*p, "add.parent");
+      if (const json* p = Get(v, "pose")) u.pose = Pose(*p, "add.pose");
+      if (const json* j = Get(v, "joints")) u.joints = Joints(*j, "add.joints");
+      return u;
+    }
+    if (key == "remove") {
+      return RemoveUpdate{String(v, "remove")};
+    }
+    if (key == "reparent") {
+      ReparentUpdate u;
+      if (!ExpectObject(v, "reparent")) return std::nullopt;
+      CheckKeys(v, "reparent", {"frame", "parent", "keep"});
+      if (const json* f = Require(v, "reparent", "frame")) {
+        u.frame = String(*f, "reparent.frame");
+      }
+      if (const json* p = Require(v, "reparent", "parent")) {
+        u.parent = String(*p, "reparent.parent");
+      }
+      if (const json* k = Get(v, "keep")) {
+        u.keep = Enum(*k, "reparent.keep", {"world", "relative"}) == 0
+                     ? KeepPose::kWorld
+                     : KeepPose::kRelative;
+      }
+      return u;
+    }
+    if (key == "add_relation") {
+      return AddRelationUpdate{Relation(v, "add_relation")};
+    }
+    if (key == "remove_relation") {
+      return RemoveRelationUpdate{String(v, "remove_relation")};
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::string prefix_;
+  std::vector<ErrorInfo> errors_;
+};
+
+constexpr const char* kUpdateKeys[] = {"pose",   "joints",       "add",
+                                       "remove", "reparent",     "add_relation",
+                                       "remove_relation"};
+
+struct ParsedLine {
+  std::optional<Update> update;
+  bool commit = false;
+  bool has_commit_key = false;
+};
+
+Expected<ParsedLine> ParseLine(std::string_view text, int line_number) {
+  const std::string prefix = "update line " + std::to_string(line_number);
+  json v;
+  try {
+    v = json::parse(text.begin(), text.end());
+  } catch (const json::exception& e) {
+    return ErrorInfo{ErrorCode::kParse, prefix,
+                     std::string("not valid JSON: ") + e.what()};
+  }
+  if (!v.is_object()) {
+    return ErrorInfo{ErrorCode::kParse, prefix,
+                     "expected one JSON object, got " + Describe(v)};
+  }
+  LineDecoder d(prefix);
+  ParsedLine out;
+  std::string update_key;
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    const std::string& k = it.key();
+    bool is_update = false;
+    for (const char* u : kUpdateKeys) is_update = is_update || k == u;
+    if (is_update) {
+      if (!update_key.empty()) {
+        d.Fail(ErrorCode::kBadValue, k,
+               "a line holds one update; it already has " + Quote(update_key));
+      } else {
+        update_key = k;
+      }
+    } else if (k != "t" && k != "commit") {
+      d.Fail(ErrorCode::kBadValue, k,
+             "unknown key " + Quote(k) +
+                 " (expected pose, joints, add, remove, reparent, "
+                 "add_relation, remove_relation, t, commit)");
+    }
+  }
+  std::optional<double> t;
+  if (const json* tv = d.Get(v, "t")) {
+    const double s = d.Number(*tv, "t");
+    if (tv->is_number() && !std::isfinite(s)) {
+      d.Fail(ErrorCode::kNotANumber, "t",
+             "expected a finite number of seconds, got " + Describe(*tv));
+    }
+    t = s;
+  }
+  if (const json* c = d.Get(v, "commit")) {
+    out.has_commit_key = true;
+    out.commit = d.Bool(*c, "commit");
+  }
+  if (update_key.empty() && !out.has_commit_key) {
+    d.Fail(ErrorCode::kMissingField, "",
+           "the line holds no update (expected one of pose, joints, add, "
+           "remove, reparent, add_relation, remove_relation)");
+  }
+  if (!update_key.empty()) {
+    std::optional<UpdateOp> op = d.Op(update_key, v[update_key]);
+    if (op) out.update = Update{std::move(*op), line_number, t};
+  }
+  if (!d.errors().empty()) return std::move(d.errors());
+  return out;
+}
+
+}  // namespace
+
+PoseValue PoseValue::FromTransform(const Transform& X) {
+  PoseValue p;
+  const Vec3 t = X.translation();
+  p.xyz = {t.x(), t.y(), t.z()};
+  const Eigen::Quaterniond q(X.linear());
+  p.quat = std::array<double, 4>{q.x(), q.y(), q.z(), q.w()};
+  return p;
+}
+
+UpdateBatch& UpdateBatch::Pose(const std::string& frame,
+                               const Transform& X_PF) {
+  return Pose(frame, PoseValue::FromTransform(X_PF));
+}
+
+UpdateBatch& UpdateBatch::Pose(const std::string& frame,
+                               const PoseValue& pose) {
+  updates.push_back({PoseUpdate{frame, pose}, 0, std::nullopt});
+  return *this;
+}
+
+UpdateBatch& UpdateBatch::Joints(const std::string& instance,
+                                 const JointValues& q) {
+  updates.push_back({JointsUpdate{instance, q}, 0, std::nullopt});
+  return *this;
+}
+
+UpdateBatch& UpdateBatch::Add(const std::string& name,
+                              const std::string& model,
+                              const std::string& parent,
+                              const Transform& X_PI,
+                              const JointValues& joints) {
+  updates.push_back(
+      {AddUpdate{name, model, parent, PoseValue::FromTransform(X_PI), joints},
+       0, std::nullopt});
+  return *this;
+}
+
+UpdateBatch& UpdateBatch::Remove(const std::string& name) {
+  updates.push_back({RemoveUpdate{name}, 0, std::nullopt});
+  return *this;
+}
+
+UpdateBatch& UpdateBatch::Reparent(const std::string& frame,
+                                   const std::string& parent, KeepPose keep) {
+  updates.push_back({ReparentUpdate{frame, parent, keep}, 0, std::nullopt});
+  return *this;
+}
+
+UpdateBatch& UpdateBatch::AddRelation(const RelationSpecDesc& spec) {
+  updates.push_back({AddRelationUpdate{spec}, 0, std::nullopt});
+  return *this;
+}
+
+UpdateBatch& UpdateBatch::RemoveRelation(const std::string& name) {
+  updates.push_back({RemoveRelationUpdate{name}, 0, std::nullopt});
+  return *this;
+}
+
+Expected<std::optional<UpdateBatch>> UpdateStreamReader::ReadLine(
+    std::string_view line) {
+  ++line_;
+  bool blank = true;
+  for (char c : line) {
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n') blank = false;
+  }
+  if (blank) return std::optional<UpdateBatch>();
+  Expected<ParsedLine> parsed = ParseLine(line, line_);
+  if (!parsed) {
+    open_ = false;
+    pending_ = UpdateBatch();
+    return parsed.errors();
+  }
+  ParsedLine& p = parsed.value();
+  if (grouping_ == BatchGrouping::kEveryLine) {
+    if (p.has_commit_key) {
+      return ErrorInfo{ErrorCode::kBadValue,
+                       "update line " + std::to_string(line_) + ", commit",
+                       "`commit` is not used in a stream where every line "
+                       "is its own batch"};
+    }
+    UpdateBatch b;
+    b.updates.push_back(std::move(*p.update));
+    return std::optional<UpdateBatch>(std::move(b));
+  }
+  if (!open_) {
+    open_ = true;
+    open_line_ = line_;
+  }
+  if (p.update) pending_.updates.push_back(std::move(*p.update));
+  if (!p.commit) return std::optional<UpdateBatch>();
+  open_ = false;
+  UpdateBatch b = std::move(pending_);
+  pending_ = UpdateBatch();
+  return std::optional<UpdateBatch>(std::move(b));
+}
+
+Expected<void> UpdateStreamReader::Finish() {
+  if (grouping_ == BatchGrouping::kCommit && open_) {
+    return ErrorInfo{ErrorCode::kParse,
+                     "update line " + std::to_string(open_line_),
+                     "the batch opened here is not closed by a line with "
+                     "\"commit\": true before the end of the stream"};
+  }
+  return {};
+}
+
+Expected<std::vector<UpdateBatch>> ParseUpdateStream(const std::string& text) {
+  // Grouping: kCommit when some line has a `commit` key.
+  BatchGrouping grouping = BatchGrouping::kEveryLine;
+  {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.find("\"commit\"") == std::string::npos) continue;
+      json v = json::parse(line, nullptr, /*allow_exceptions=*/false);
+      if (v.is_object() && v.contains("commit")) {
+        grouping = BatchGrouping::kCommit;
+        break;
+      }
+    }
+  }
+  UpdateStreamReader reader(grouping);
+  std::vector<UpdateBatch> batches;
+  std::vector<ErrorInfo> errors;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    auto r = reader.ReadLine(line);
+    if (!r) {
+      errors.insert(errors.end(), r.errors().begin(), r.errors().end());
+    } else if (r.value()) {
+      batches.push_back(std::move(*r.value()));
+    }
+  }
+  if (auto f = reader.Finish(); !f) {
+    errors.insert(errors.end(), f.errors().begin(), f.errors().end());
+  }
+  if (!errors.empty()) return errors;
+  return batches;
+}
+
+Expected<RelationSpecDesc> ParseRelationJson(const std::string& json_text,
+                                             const std::string& location) {
+  json v;
+  try {
+    v = json::parse(json_text);
+  } catch (const json::exception& e) {
+    return ErrorInfo{ErrorCode::kParse, location,
+                     std::string("not valid JSON: ") + e.what()};
+  }
+  LineDecoder d(location);
+  RelationSpecDesc spec = d.Relation(v, "");
+  if (!d.errors().empty()) return std::move(d.errors());
+  return spec;
+}
+
+}  // namespace semap::incremental
