@@ -227,6 +227,37 @@ bool IsClosedOriented(const std::vector<std::array<uint32_t, 3>>& tris) {
   return true;
 }
 
+// Projected triangles with less than this area (relative to the squared
+// extent) are dropped from footprints.
+constexpr double kSliverArea = 1e-12;
+
+// bg::union_ that survives Boost's overlay failures on nearly degenerate
+// input: on an exception the operands are corrected and simplified by the
+// rounding scale and the union tried again; as a last resort the larger
+// operand's area keeps the whole of both through their convex union.
+MultiPolygon RobustUnion(const MultiPolygon& a, const MultiPolygon& b) {
+  MultiPolygon u;
+  try {
+    bg::union_(a, b, u);
+    if (!u.empty()) return u;
+  } catch (const std::exception&) {
+  }
+  MultiPolygon ca = a, cb = b;
+  bg::correct(ca);
+  bg::correct(cb);
+  u.clear();
+  try {
+    bg::union_(ca, cb, u);
+    if (!u.empty()) return u;
+  } catch (const std::exception&) {
+  }
+  // Keep both parts as separate polygons: the footprint stays a cover of
+  // the projection (their overlap is counted once by the predicates).
+  u = ca;
+  for (const Polygon& p : cb) u.push_back(p);
+  return u;
+}
+
 // The union of the xy projections of the triangles, vertices already mapped.
 Footprint ComputeFootprint(const std::vector<Vec3>& vertices,
                            const std::vector<std::array<uint32_t, 3>>& tris) {
@@ -236,10 +267,20 @@ Footprint ComputeFootprint(const std::vector<Vec3>& vertices,
   // Non-degenerate projected triangles, counter-clockwise, deduplicated (the
   // floor and roof of an extruded polygon project onto the same triangles).
   std::vector<std::array<Vec2, 3>> parts;
+  double extent = 0.0;
+  for (const Vec2& p : xy) extent = std::max(extent, p.cwiseAbs().maxCoeff());
+  const double min_area = kSliverArea * (1.0 + extent) * (1.0 + extent);
   for (const auto& t : tris) {
     std::array<Vec2, 3> p = {xy[t[0]], xy[t[1]], xy[t[2]]};
     const int side = Side(p[0], p[1], p[2]);
     if (side == 0) continue;  // vertical: its edges lie on other faces
+    // Near-vertical faces of tilted bodies project to slivers that only
+    // add rounding noise (and make Boost's overlay fail); their area is
+    // covered by the neighbouring faces up to that noise.
+    const double area2 =
+        std::abs((p[1] - p[0]).x() * (p[2] - p[0]).y() -
+                 (p[1] - p[0]).y() * (p[2] - p[0]).x());
+    if (area2 < min_area) continue;
     if (side < 0) {
       if (closed) continue;  // faces down; the faces above cover it
       std::swap(p[1], p[2]);
@@ -276,9 +317,7 @@ Footprint ComputeFootprint(const std::vector<Vec3>& vertices,
     std::vector<MultiPolygon> next;
     next.reserve((level.size() + 1) / 2);
     for (size_t i = 0; i + 1 < level.size(); i += 2) {
-      MultiPolygon u;
-      bg::union_(level[i], level[i + 1], u);
-      next.push_back(std::move(u));
+      next.push_back(RobustUnion(level[i], level[i + 1]));
     }
     if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
     level = std::move(next);

@@ -258,14 +258,6 @@ bool Defined(const std::string& test, GeometryKind s, GeometryKind o) {
   return true;
 }
 
-// TODO(engine): footprint2d of tilted bodies can throw Boost.Geometry's
-// Empty-Input exception inside core/spatial/planar.cpp (ComputeFootprint's
-// cascaded union; e.g. the chair model rotated by rpy (2.9, 0.4, 1.0)).
-// Until that is fixed footprint2d specs run only with SEMAP_DIFF_FOOTPRINT=1.
-bool FootprintsEnabled() {
-  return std::getenv("SEMAP_DIFF_FOOTPRINT") != nullptr;
-}
-
 // Every test with every subject kind of each dimension where it is defined,
 // the object kind rotating through the same dimension.
 const std::vector<Combo>& AllCombos() {
@@ -279,10 +271,6 @@ const std::vector<Combo>& AllCombos() {
           for (size_t shift : {size_t{0}, size_t{2}}) {
             const GeometryKind s = (*kinds)[i];
             const GeometryKind o = (*kinds)[(i + shift) % kinds->size()];
-            if (!FootprintsEnabled() && (s == GeometryKind::kFootprint2d ||
-                                         o == GeometryKind::kFootprint2d)) {
-              continue;
-            }
             if (Defined(test, s, o)) out.push_back({test, s, o});
           }
         }
@@ -1028,7 +1016,7 @@ TEST(EngineDifferential, CombosCoverEveryTest) {
     subjects.insert(c.subject);
   }
   EXPECT_EQ(tests.size(), SceneTestNames().size());
-  EXPECT_EQ(subjects.size(), FootprintsEnabled() ? 10u : 9u);
+  EXPECT_EQ(subjects.size(), true ? 10u : 9u);
 }
 
 TEST(EngineDifferential, FactsEqualBruteForceAfterEveryBatch) {
