@@ -1,1 +1,24 @@
-# apps
+# SPDX-License-Identifier: Apache-2.0
+# The programs: `semap` (command line: check, ground, query, replay). semapd (the DDS
+# daemon) joins here when SEMAP_BUILD_DDS is on.
+
+add_executable(semap
+  semap/main.cpp
+  semap/check_command.cpp
+  semap/ground_command.cpp
+  semap/query_command.cpp
+  semap/replay_command.cpp)
+target_include_directories(semap PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_features(semap PRIVATE cxx_std_20)
+target_link_libraries(semap PRIVATE semap::incremental semap::core CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+semap_warnings(semap)
+
+# semapd: the DDS daemon (SEMAP_BUILD_DDS).
+if(TARGET semap_dds)
+  add_executable(semapd semapd/main.cpp)
+  target_include_directories(semapd PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_features(semapd PRIVATE cxx_std_20)
+  target_link_libraries(semapd PRIVATE semap::dds CLI11::CLI11)
+  semap_warnings(semapd)
+endif()

@@ -14,14 +14,14 @@ target_compile_features(semap_incremental_bvh PUBLIC cxx_std_20)
 semap_warnings(semap_incremental_bvh)
 
 add_library(semap_incremental STATIC
-  dynamic_bvh.cpp
   update_batch.cpp
   fact_store.cpp
-  engine.cpp
-  $<TARGET_OBJECTS:semap_core_common>)
+  engine.cpp)
 add_library(semap::incremental ALIAS semap_incremental)
 target_include_directories(semap_incremental PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(semap_incremental PUBLIC Eigen3::Eigen)
+target_link_libraries(semap_incremental
+  PUBLIC semap::core semap_incremental_bvh
+  PRIVATE nlohmann_json::nlohmann_json)
 target_compile_features(semap_incremental PUBLIC cxx_std_20)
 semap_warnings(semap_incremental)

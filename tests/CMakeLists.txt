@@ -68,12 +68,10 @@ add_test(NAME include_boundaries
           -P ${PROJECT_SOURCE_DIR}/scripts/check_includes.cmake)
 
 semap_test(NAME semap_incremental_tests
-  PARTS common geometry model world spatial qsr scene query
   SOURCES incremental/dynamic_bvh_test.cpp
     incremental/update_batch_test.cpp incremental/engine_test.cpp
     incremental/differential_test.cpp
-  LIBS semap_incremental CGAL::CGAL urdfdom::urdfdom_model yaml-cpp
-    nlohmann_json::nlohmann_json Boost::boost fcl)
+  LIBS semap_incremental nlohmann_json::nlohmann_json)
 
 # The semap program (tests/apps/, label `cli`).
 if(TARGET semap)

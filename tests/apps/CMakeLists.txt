@@ -106,7 +106,8 @@ endforeach()
 
 if(Python3_Interpreter_FOUND)
   foreach(case office_text office_json office_bounds_match_world_geometry
-               office_ground office_ground_spec)
+               office_ground office_ground_spec office_replay
+               replay_bad_batch)
     cli_test(NAME cli_${case} CASE ${case} LABELS office)
   endforeach()
 endif()

@@ -362,6 +362,46 @@ EOF
     expect_bad_input "office.yaml" "no_such_spec"
     ;;
 
+  office_replay)  # deterministic; seq 0 is the grounding; the carried mug
+    scene="$SRC/examples/office/office.yaml"
+    updates="$SRC/examples/office/carry_mug.jsonl"
+    "$SEMAP" replay "$scene" "$updates" >"$WORK/first" 2>"$WORK/err" ||
+      fail "replay failed"
+    grep -q 'batches (0 rejected)' "$WORK/err" || fail "no summary on stderr"
+    "$SEMAP" replay --quiet "$scene" "$updates" >"$WORK/out" 2>/dev/null
+    cmp -s "$WORK/first" "$WORK/out" || fail "two replays differ"
+    "$SEMAP" ground "$scene" >"$WORK/ground" 2>/dev/null || fail "ground failed"
+    grep '^{"seq":0,' "$WORK/out" | cmp -s - "$WORK/ground" ||
+      fail "seq 0 of replay differs from semap ground"
+    expect_line '^\{"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11","object":"desk_fig11"\}$'
+    expect_line '^\{"seq":30,"op":"\+","rel":"mug_on_table","subject":"mug_fig11","object":"desk_fig11"'
+    "$PYTHON" - "$WORK/out" <<'EOF' || fail "seq does not rise by batch or a batch is unsorted"
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+seqs = [r["seq"] for r in rows]
+assert seqs == sorted(seqs), "seq not monotone"
+for s in set(seqs):
+    keys = [(r["op"], r["rel"], r["subject"], r.get("object", ""))
+            for r in rows if r["seq"] == s]
+    assert keys == sorted(keys) and len(set(keys)) == len(keys), s
+EOF
+    ;;
+
+  replay_bad_batch)  # a rejected batch is reported; later batches still apply
+    printf '%s\n' '{"pose": {"frame": "no_such_frame", "xyz": [0, 0, 0], "quat": [0, 0, 0, 1]}}' \
+      '{"pose": {"frame": "mug_fig11", "xyz": [1, 1, 0.75], "quat": [0, 0, 0, 0.3]}}' \
+      '{"pose": {"frame": "mug_fig11", "xyz": [1, 1, 2.0], "quat": [0, 0, 0, 1]}}' >"$WORK/u.jsonl"
+    run replay "$SRC/examples/office/office.yaml" "$WORK/u.jsonl"
+    [[ $rc -eq 2 ]] || fail "expected exit 2 after rejected batches, got $rc"
+    grep -qF 'no_such_frame' "$WORK/err" || fail "unknown frame not named"
+    grep -qF '0.3' "$WORK/err" || fail "quaternion norm not named"
+    expect_line '^\{"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11"'
+    printf '%s\n' '{"pose": {"frame": "mug_fig11", "xyz": [1, 1]}}' >"$WORK/v.jsonl"
+    run replay "$SRC/examples/office/office.yaml" "$WORK/v.jsonl"
+    [[ $rc -eq 2 ]] || fail "malformed stream: expected exit 2, got $rc"
+    grep -qF 'line 1' "$WORK/err" || fail "malformed line not named"
+    ;;
+
   # ---- Command line -----------------------------------------------------------
   usage)
     run

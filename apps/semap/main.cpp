@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+// The `semap` command line: subcommands check, ground, query and replay. Exit status
+// 0 on success, 2 for bad input or a usage error (one message on stderr).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <new>
+
+#include "apps/semap/check_command.h"
+#include "apps/semap/ground_command.h"
+#include "apps/semap/query_command.h"
+#include "apps/semap/replay_command.h"
+
+int main(int argc, char** argv) {
+  try {
+    CLI::App app{
+        "semap: qualitative spatial relations of a robot's semantic map",
+        "semap"};
+    app.require_subcommand(1);
+    semap::apps::AddCheckCommand(app);
+    semap::apps::AddGroundCommand(app);
+    semap::apps::AddQueryCommand(app);
+    semap::apps::AddReplayCommand(app);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      // RuntimeError carries a command's own exit status (already
+      // reported); help and version exit 0; other parse errors are usage
+      // errors, which CLI11 prints.
+      const int status = app.exit(e);
+      if (e.get_name() == "RuntimeError" || status == 0) return status;
+      return semap::apps::kExitBadInput;
+    }
+  } catch (const std::bad_alloc&) {
+    std::fputs("semap: error: out of memory\n", stderr);
+    return semap::apps::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "semap: error: %s\n", e.what());
+    return semap::apps::kExitBadInput;
+  }
+  return semap::apps::kExitOk;
+}

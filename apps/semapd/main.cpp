@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: Apache-2.0
+// semapd: the DDS daemon. Loads a scene, grounds its relations and keeps
+// them true while pose, joint and object updates arrive over DDS (semap's
+// topics and ROS 2's rt/tf, rt/tf_static, rt/joint_states), publishing the
+// change stream, the current fact set and its Status. Stops cleanly on
+// SIGINT / SIGTERM. Run it inside scripts/netns.sh.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/common/error.h"
+#include "core/scene/scene.h"
+#include "dds/daemon.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"semapd: keeps a semantic map's spatial relations true over DDS"};
+  std::string scene_path;
+  semap::dds::DaemonOptions options;
+  bool no_ros = false;
+  app.add_option("SCENE", scene_path, "scene file (YAML or JSON)")->required();
+  app.add_option("--domain", options.endpoint.domain, "DDS domain id");
+  app.add_option("--coalesce-us", options.coalesce_us,
+                 "apply samples arriving within U microseconds as one batch")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--topic-prefix", options.endpoint.topic_prefix,
+                 "prefix of semap's topics (default semap/)");
+  app.add_option("--wait-subscribers", options.wait_subscribers,
+                 "wait for N change subscribers before publishing seq 0");
+  app.add_option("--wait-ms", options.wait_ms, "how long to wait for them");
+  app.add_flag("--no-ros", no_ros, "do not subscribe rt/tf, rt/joint_states");
+  CLI11_PARSE(app, argc, argv);
+  options.ros = !no_ros;
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    const semap::SceneDescription scene = semap::LoadScene(scene_path);
+    semap::dds::Daemon daemon(scene, options);
+    std::fprintf(stderr, "semapd: serving %s on domain %u (prefix %s)\n",
+                 scene_path.c_str(), options.endpoint.domain,
+                 options.endpoint.topic_prefix.c_str());
+    daemon.Run(g_stop);
+    const semap::dds::DaemonCounters c = daemon.counters();
+    std::fprintf(stderr,
+                 "semapd: stopped: seq %llu, %llu samples, %llu applied, "
+                 "%llu rejected, %llu ignored, %llu changes, %llu write "
+                 "errors\n",
+                 static_cast<unsigned long long>(c.seq),
+                 static_cast<unsigned long long>(c.samples),
+                 static_cast<unsigned long long>(c.applied),
+                 static_cast<unsigned long long>(c.rejected),
+                 static_cast<unsigned long long>(c.ignored),
+                 static_cast<unsigned long long>(c.changes),
+                 static_cast<unsigned long long>(c.write_errors));
+  } catch (const semap::Error& e) {
+    std::fprintf(stderr, "semapd: %s\n", e.info().ToString().c_str());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "semapd: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
