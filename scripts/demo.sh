@@ -1,12 +1,23 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# The main job on the office example: installs what is missing, builds, then
-# validates the scene and prints the facts of its maintained relations in the
-# change-stream format (seq 0, all "+").
+# The main job on the office example: installs what is missing, builds,
+# validates the scene, prints the first facts of its maintained relations
+# (seq 0), then replays a person carrying a mug off the desk and back (plus a
+# mug added, a chair pushed, the mug removed) and prints the relation changes
+# batch by batch.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 build_dir="${SEMAP_BUILD_DIR:-build}"
+semap="$build_dir/apps/semap"
 scene=examples/office/office.yaml
-"$build_dir/apps/semap" check "$scene"
-"$build_dir/apps/semap" ground "$scene"
+updates=examples/office/carry_mug.jsonl
+
+echo "== semap check $scene"
+"$semap" check "$scene"
+echo
+echo "== semap ground $scene (first 10 of $("$semap" ground "$scene" | wc -l) facts)"
+"$semap" ground "$scene" | head -n 10
+echo
+echo "== semap replay $scene $updates (the changes after seq 0)"
+"$semap" replay "$scene" "$updates" | grep -v '^{"seq":0,'
