@@ -16,8 +16,11 @@ updates=examples/office/carry_mug.jsonl
 echo "== semap check $scene"
 "$semap" check "$scene"
 echo
-echo "== semap ground $scene (first 10 of $("$semap" ground "$scene" | wc -l) facts)"
-"$semap" ground "$scene" | head -n 10
+facts=$(mktemp)
+trap 'rm -f "$facts"' EXIT
+"$semap" ground "$scene" >"$facts"
+echo "== semap ground $scene (first 10 of $(wc -l <"$facts") facts)"
+head -n 10 "$facts"
 echo
 echo "== semap replay $scene $updates (the changes after seq 0)"
 "$semap" replay "$scene" "$updates" | grep -v '^{"seq":0,'
