@@ -13,7 +13,7 @@ endif()
 
 option(SEMAP_WERROR "Treat warnings as errors" OFF)
 option(SEMAP_BUILD_BENCH "Build the benchmarks" ON)
-option(SEMAP_BUILD_DDS "Build the DDS module and semapd" OFF)
+option(SEMAP_BUILD_DDS "Build the DDS module and semapd" ON)
 
 include(CTest)
 
@@ -37,6 +37,9 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(incremental)
+if(SEMAP_BUILD_DDS)
+  add_subdirectory(dds)
+endif()
 add_subdirectory(apps)
 add_subdirectory(examples)
 if(SEMAP_BUILD_BENCH)

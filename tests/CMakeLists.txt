@@ -77,3 +77,8 @@ semap_test(NAME semap_incremental_tests
 if(TARGET semap)
   add_subdirectory(apps)
 endif()
+
+# DDS tests with real processes (tests/dds/, label `dds`).
+if(TARGET semapd)
+  add_subdirectory(dds)
+endif()

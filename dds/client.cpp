@@ -1,0 +1,492 @@
+// SPDX-License-Identifier: Apache-2.0
+// Client-side publishers and subscribers of semapd's topics (client.h).
+#include "dds/client.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+#include <variant>
+
+#include "core/common/pose.h"
+#include "dds/convert_internal.h"
+#include "dds/dds_internal.h"
+
+namespace semap::dds {
+namespace {
+
+using internal::Check;
+using internal::Entity;
+using internal::Qos;
+
+char* Borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
+
+void Write(dds_entity_t w, const void* sample, const char* call) {
+  Check(dds_write(w, sample), call);
+}
+
+// Waits until writer w has >= n matched readers.
+bool WaitPublicationMatched(dds_entity_t w, uint32_t n, int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(timeout_ms);
+  for (;;) {
+    dds_publication_matched_status_t st{};
+    Check(dds_get_publication_matched_status(w, &st),
+          "dds_get_publication_matched_status");
+    if (st.current_count >= n) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+bool WaitSubscriptionMatched(dds_entity_t r, uint32_t n, int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(timeout_ms);
+  for (;;) {
+    dds_subscription_matched_status_t st{};
+    Check(dds_get_subscription_matched_status(r, &st),
+          "dds_get_subscription_matched_status");
+    if (st.current_count >= n) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+// A participant with a waitset and helpers to make entities.
+struct Node {
+  explicit Node(uint32_t domain) {
+    participant = Entity(dds_create_participant(domain, nullptr, nullptr),
+                         "dds_create_participant");
+    waitset = Entity(dds_create_waitset(participant.get()), "dds_create_waitset");
+  }
+  dds_entity_t Topic(const dds_topic_descriptor_t* d, const std::string& n) {
+    children.push_back(internal::MakeTopic(participant.get(), d, n));
+    return children.back().get();
+  }
+  dds_entity_t Writer(dds_entity_t t, const Qos& q) {
+    children.push_back(Entity(
+        dds_create_writer(participant.get(), t, q.get(), nullptr),
+        "dds_create_writer"));
+    return children.back().get();
+  }
+  dds_entity_t Reader(dds_entity_t t, const Qos& q) {
+    children.push_back(Entity(
+        dds_create_reader(participant.get(), t, q.get(), nullptr),
+        "dds_create_reader"));
+    const dds_entity_t r = children.back().get();
+    const dds_entity_t c = Check(dds_create_readcondition(r, DDS_ANY_STATE),
+                                 "dds_create_readcondition");
+    Check(dds_waitset_attach(waitset.get(), c, r), "dds_waitset_attach");
+    return r;
+  }
+  // Waits for data on any attached reader, up to timeout_us.
+  void Wait(int64_t timeout_us) {
+    Check(dds_waitset_wait(waitset.get(), nullptr, 0, DDS_USECS(timeout_us)),
+          "dds_waitset_wait");
+  }
+  ~Node() {
+    // Children first, then the participant.
+    while (!children.empty()) children.pop_back();
+  }
+
+  Entity participant;
+  Entity waitset;
+  std::vector<Entity> children;
+};
+
+// Takes all samples of reader r, calling f(sample, info) for each.
+template <class T, class F>
+int TakeAll(dds_entity_t r, F&& f) {
+  constexpr int kChunk = 64;
+  void* samples[kChunk];
+  dds_sample_info_t infos[kChunk];
+  int total = 0;
+  for (;;) {
+    std::fill(std::begin(samples), std::end(samples), nullptr);
+    const dds_return_t n =
+        Check(dds_take(r, samples, infos, kChunk, kChunk), "dds_take");
+    for (int i = 0; i < n; ++i) {
+      f(*static_cast<const T*>(samples[i]), infos[i]);
+    }
+    if (n > 0) dds_return_loan(r, samples, n);
+    total += n;
+    if (n < kChunk) return total;
+  }
+}
+
+std::array<double, 4> QuatOf(const incremental::PoseValue& p) {
+  if (p.quat) return *p.quat;
+  if (p.rpy) {
+    const Eigen::Quaterniond q(
+        RotationFromRpy((*p.rpy)[0], (*p.rpy)[1], (*p.rpy)[2]));
+    return {q.x(), q.y(), q.z(), q.w()};
+  }
+  return {0, 0, 0, 1};
+}
+
+}  // namespace
+
+int64_t MonotonicNanoseconds() { return internal::MonotonicNs(); }
+
+// --- UpdatePublisher -------------------------------------------------------
+
+class UpdatePublisher::Impl {
+ public:
+  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+    Qos q;
+    internal::SetReliableKeepAll(q);
+    pose = node.Writer(node.Topic(&semap_PoseUpdate_desc, ep.pose_topic()), q);
+    joints =
+        node.Writer(node.Topic(&semap_JointUpdate_desc, ep.joints_topic()), q);
+    command = node.Writer(
+        node.Topic(&semap_ObjectCommand_desc, ep.command_topic()), q);
+  }
+  Node node;
+  dds_entity_t pose = 0, joints = 0, command = 0;
+};
+
+UpdatePublisher::UpdatePublisher(const Endpoint& endpoint)
+    : impl_(std::make_unique<Impl>(endpoint)) {}
+UpdatePublisher::UpdatePublisher(UpdatePublisher&&) noexcept = default;
+UpdatePublisher& UpdatePublisher::operator=(UpdatePublisher&&) noexcept =
+    default;
+UpdatePublisher::~UpdatePublisher() = default;
+
+bool UpdatePublisher::WaitForDaemon(int timeout_ms) {
+  return WaitPublicationMatched(impl_->pose, 1, timeout_ms) &&
+         WaitPublicationMatched(impl_->joints, 1, timeout_ms) &&
+         WaitPublicationMatched(impl_->command, 1, timeout_ms);
+}
+
+void UpdatePublisher::PublishPose(const std::string& frame,
+                                  const std::array<double, 3>& xyz,
+                                  const std::array<double, 4>& q) {
+  semap_PoseUpdate s{};
+  s.frame = Borrow(frame);
+  std::copy(xyz.begin(), xyz.end(), s.position);
+  std::copy(q.begin(), q.end(), s.orientation);
+  s.stamp = internal::MonotonicNs();
+  Write(impl_->pose, &s, "dds_write(PoseUpdate)");
+}
+
+void UpdatePublisher::Publish(const incremental::UpdateBatch& batch) {
+  for (const incremental::Update& u : batch.updates) {
+    if (const auto* p = std::get_if<incremental::PoseUpdate>(&u.op)) {
+      PublishPose(p->frame, p->pose.xyz, QuatOf(p->pose));
+    } else if (const auto* j = std::get_if<incremental::JointsUpdate>(&u.op)) {
+      std::vector<char*> names;
+      std::vector<double> values;
+      for (const auto& [name, v] : j->positions) {
+        names.push_back(Borrow(name));
+        values.push_back(v);
+      }
+      semap_JointUpdate s{};
+      s.instance = Borrow(j->instance);
+      s.names._length = s.names._maximum = static_cast<uint32_t>(names.size());
+      s.names._buffer = names.data();
+      s.positions._length = s.positions._maximum =
+          static_cast<uint32_t>(values.size());
+      s.positions._buffer = values.data();
+      s.stamp = internal::MonotonicNs();
+      Write(impl_->joints, &s, "dds_write(JointUpdate)");
+    } else {
+      static const std::string kEmpty;
+      static const std::string kAdd = "add", kRemove = "remove",
+                               kReparent = "reparent";
+      semap_ObjectCommand s{};
+      s.orientation[3] = 1.0;
+      s.model = s.parent = Borrow(kEmpty);
+      if (const auto* a = std::get_if<incremental::AddUpdate>(&u.op)) {
+        if (!a->joints.empty()) {
+          throw Error(ErrorCode::kUnsupported, "ObjectCommand",
+                      "add with joint positions (send a JointUpdate after)");
+        }
+        s.op = Borrow(kAdd);
+        s.name = Borrow(a->name);
+        s.model = Borrow(a->model);
+        s.parent = Borrow(a->parent);
+        std::copy(a->pose.xyz.begin(), a->pose.xyz.end(), s.position);
+        const auto q = QuatOf(a->pose);
+        std::copy(q.begin(), q.end(), s.orientation);
+      } else if (const auto* r = std::get_if<incremental::RemoveUpdate>(&u.op)) {
+        s.op = Borrow(kRemove);
+        s.name = Borrow(r->name);
+      } else if (const auto* rp =
+                     std::get_if<incremental::ReparentUpdate>(&u.op)) {
+        if (rp->keep != KeepPose::kWorld) {
+          throw Error(ErrorCode::kUnsupported, "ObjectCommand",
+                      "reparent keeps the world pose only");
+        }
+        s.op = Borrow(kReparent);
+        s.name = Borrow(rp->frame);
+        s.parent = Borrow(rp->parent);
+      } else {
+        throw Error(ErrorCode::kUnsupported, "UpdatePublisher",
+                    "relation updates have no DDS topic yet");
+      }
+      Write(impl_->command, &s, "dds_write(ObjectCommand)");
+      // Topics are not ordered among each other. Once the daemon's reader
+      // acknowledged the command, it takes it before any later pose or joint
+      // sample (semapd takes commands first on every wake).
+      const dds_return_t rc = dds_wait_for_acks(impl_->command, DDS_SECS(5));
+      if (rc != DDS_RETCODE_TIMEOUT) Check(rc, "dds_wait_for_acks");
+    }
+  }
+}
+
+bool UpdatePublisher::WaitForAcks(int timeout_ms) {
+  for (dds_entity_t w : {impl_->pose, impl_->joints, impl_->command}) {
+    const dds_return_t rc = dds_wait_for_acks(w, DDS_MSECS(timeout_ms));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    Check(rc, "dds_wait_for_acks");
+  }
+  return true;
+}
+
+// --- ChangeSubscriber ------------------------------------------------------
+
+class ChangeSubscriber::Impl {
+ public:
+  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+    Qos q;
+    internal::SetReliableKeepAll(q);
+    changes = node.Reader(
+        node.Topic(&semap_RelationChange_desc, ep.changes_topic()), q);
+    Qos s;
+    internal::SetTransientLocal(s, 1);
+    status = node.Reader(node.Topic(&semap_Status_desc, ep.status_topic()), s);
+  }
+  void Drain(std::vector<ChangeLine>* out) {
+    TakeAll<semap_RelationChange>(
+        changes, [&](const semap_RelationChange& c, const dds_sample_info_t& i) {
+          if (i.valid_data) out->push_back(internal::FromSample(c));
+        });
+    TakeAll<semap_Status>(
+        status, [&](const semap_Status& s, const dds_sample_info_t& i) {
+          if (!i.valid_data) return;
+          last = DaemonStatus{s.seq, s.applied, s.rejected, s.ignored,
+                              internal::Str(s.last_error)};
+        });
+  }
+  Node node;
+  dds_entity_t changes = 0, status = 0;
+  std::optional<DaemonStatus> last;
+};
+
+ChangeSubscriber::ChangeSubscriber(const Endpoint& endpoint)
+    : impl_(std::make_unique<Impl>(endpoint)) {}
+ChangeSubscriber::ChangeSubscriber(ChangeSubscriber&&) noexcept = default;
+ChangeSubscriber& ChangeSubscriber::operator=(ChangeSubscriber&&) noexcept =
+    default;
+ChangeSubscriber::~ChangeSubscriber() = default;
+
+bool ChangeSubscriber::WaitForDaemon(int timeout_ms) {
+  return WaitSubscriptionMatched(impl_->changes, 1, timeout_ms);
+}
+
+std::vector<ChangeLine> ChangeSubscriber::Take(int64_t timeout_us) {
+  std::vector<ChangeLine> out;
+  impl_->Drain(&out);
+  if (out.empty() && timeout_us > 0) {
+    impl_->node.Wait(timeout_us);
+    impl_->Drain(&out);
+  }
+  return out;
+}
+
+std::optional<DaemonStatus> ChangeSubscriber::Status() {
+  TakeAll<semap_Status>(
+      impl_->status, [&](const semap_Status& s, const dds_sample_info_t& i) {
+        if (!i.valid_data) return;
+        impl_->last = DaemonStatus{s.seq, s.applied, s.rejected, s.ignored,
+                                   internal::Str(s.last_error)};
+      });
+  return impl_->last;
+}
+
+// --- FactSubscriber --------------------------------------------------------
+
+class FactSubscriber::Impl {
+ public:
+  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+    Qos q;
+    internal::SetTransientLocal(q, 1);
+    facts =
+        node.Reader(node.Topic(&semap_RelationFact_desc, ep.facts_topic()), q);
+  }
+  int Drain() {
+    return TakeAll<semap_RelationFact>(
+        facts, [&](const semap_RelationFact& f, const dds_sample_info_t& i) {
+          ChangeLine l = internal::FromFactSample(f);
+          Key k{l.rel, l.subject, l.object};
+          if (i.valid_data && i.instance_state == DDS_IST_ALIVE) {
+            current[k] = std::move(l);
+          } else if (i.instance_state != DDS_IST_ALIVE) {
+            current.erase(k);
+          }
+        });
+  }
+  Node node;
+  dds_entity_t facts = 0;
+  std::map<Key, ChangeLine> current;
+};
+
+FactSubscriber::FactSubscriber(const Endpoint& endpoint)
+    : impl_(std::make_unique<Impl>(endpoint)) {}
+FactSubscriber::FactSubscriber(FactSubscriber&&) noexcept = default;
+FactSubscriber& FactSubscriber::operator=(FactSubscriber&&) noexcept = default;
+FactSubscriber::~FactSubscriber() = default;
+
+int FactSubscriber::Update(int64_t timeout_us) {
+  int n = impl_->Drain();
+  if (n == 0 && timeout_us > 0) {
+    impl_->node.Wait(timeout_us);
+    n = impl_->Drain();
+  }
+  return n;
+}
+
+const std::map<FactSubscriber::Key, ChangeLine>& FactSubscriber::facts()
+    const {
+  return impl_->current;
+}
+
+// --- RosPublisher ----------------------------------------------------------
+
+class RosPublisher::Impl {
+ public:
+  explicit Impl(uint32_t domain) : node(domain) {
+    // The rmw disables autodispose (writer_data_lifecycle false).
+    Qos tfq;
+    dds_qset_reliability(tfq.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(tfq.get(), DDS_HISTORY_KEEP_LAST, 100);
+    dds_qset_writer_data_lifecycle(tfq.get(), false);
+    tf = node.Writer(
+        node.Topic(&tf2_msgs_msg_dds__TFMessage__desc, kRosTfTopic), tfq);
+    Qos sq;
+    internal::SetTransientLocal(sq, 1);
+    dds_qset_writer_data_lifecycle(sq.get(), false);
+    tf_static = node.Writer(
+        node.Topic(&tf2_msgs_msg_dds__TFMessage__desc, kRosTfStaticTopic), sq);
+    Qos jq;
+    dds_qset_reliability(jq.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(jq.get(), DDS_HISTORY_KEEP_LAST, 10);
+    dds_qset_writer_data_lifecycle(jq.get(), false);
+    joints = node.Writer(node.Topic(&sensor_msgs_msg_dds__JointState__desc,
+                                    kRosJointStatesTopic),
+                         jq);
+  }
+  Node node;
+  dds_entity_t tf = 0, tf_static = 0, joints = 0;
+};
+
+RosPublisher::RosPublisher(uint32_t domain)
+    : impl_(std::make_unique<Impl>(domain)) {}
+RosPublisher::RosPublisher(RosPublisher&&) noexcept = default;
+RosPublisher& RosPublisher::operator=(RosPublisher&&) noexcept = default;
+RosPublisher::~RosPublisher() = default;
+
+bool RosPublisher::WaitForSubscribers(int timeout_ms) {
+  return WaitPublicationMatched(impl_->tf, 1, timeout_ms) &&
+         WaitPublicationMatched(impl_->tf_static, 1, timeout_ms) &&
+         WaitPublicationMatched(impl_->joints, 1, timeout_ms);
+}
+
+void RosPublisher::PublishTf(const std::vector<RosTransform>& transforms,
+                             bool is_static) {
+  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+  std::vector<geometry_msgs_msg_dds__TransformStamped_> ts(transforms.size());
+  for (size_t i = 0; i < transforms.size(); ++i) {
+    const RosTransform& t = transforms[i];
+    auto& m = ts[i];
+    m.header_.stamp_.sec_ = static_cast<int32_t>(now / 1000000000);
+    m.header_.stamp_.nanosec_ = static_cast<uint32_t>(now % 1000000000);
+    m.header_.frame_id_ = Borrow(t.parent);
+    m.child_frame_id_ = Borrow(t.child);
+    m.transform_.translation_ = {t.xyz[0], t.xyz[1], t.xyz[2]};
+    m.transform_.rotation_ = {t.quat_xyzw[0], t.quat_xyzw[1], t.quat_xyzw[2],
+                              t.quat_xyzw[3]};
+  }
+  tf2_msgs_msg_dds__TFMessage_ msg{};
+  msg.transforms_._length = msg.transforms_._maximum =
+      static_cast<uint32_t>(ts.size());
+  msg.transforms_._buffer = ts.data();
+  Write(is_static ? impl_->tf_static : impl_->tf, &msg,
+        "dds_write(TFMessage)");
+}
+
+void RosPublisher::PublishJointState(const std::vector<std::string>& names,
+                                     const std::vector<double>& positions) {
+  std::vector<char*> n;
+  for (const std::string& s : names) n.push_back(Borrow(s));
+  std::vector<double> p = positions;
+  static const std::string kEmpty;
+  sensor_msgs_msg_dds__JointState_ m{};
+  m.header_.frame_id_ = Borrow(kEmpty);
+  m.name_._length = m.name_._maximum = static_cast<uint32_t>(n.size());
+  m.name_._buffer = n.data();
+  m.position_._length = m.position_._maximum = static_cast<uint32_t>(p.size());
+  m.position_._buffer = p.data();
+  Write(impl_->joints, &m, "dds_write(JointState)");
+}
+
+bool RosPublisher::WaitForAcks(int timeout_ms) {
+  for (dds_entity_t w : {impl_->tf, impl_->tf_static, impl_->joints}) {
+    const dds_return_t rc = dds_wait_for_acks(w, DDS_MSECS(timeout_ms));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    Check(rc, "dds_wait_for_acks");
+  }
+  return true;
+}
+
+// --- Pinger ----------------------------------------------------------------
+
+class Pinger::Impl {
+ public:
+  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+    Qos q;
+    internal::SetReliableKeepAll(q);
+    ping = node.Writer(node.Topic(&semap_PoseUpdate_desc, ep.ping_topic()), q);
+    pong = node.Reader(node.Topic(&semap_PoseUpdate_desc, ep.pong_topic()), q);
+  }
+  Node node;
+  dds_entity_t ping = 0, pong = 0;
+  std::string frame = "mug_fig11";  // same size as a real pose sample
+  int64_t counter = 0;
+};
+
+Pinger::Pinger(const Endpoint& endpoint)
+    : impl_(std::make_unique<Impl>(endpoint)) {}
+Pinger::Pinger(Pinger&&) noexcept = default;
+Pinger& Pinger::operator=(Pinger&&) noexcept = default;
+Pinger::~Pinger() = default;
+
+bool Pinger::WaitForDaemon(int timeout_ms) {
+  return WaitPublicationMatched(impl_->ping, 1, timeout_ms) &&
+         WaitSubscriptionMatched(impl_->pong, 1, timeout_ms);
+}
+
+std::optional<double> Pinger::RoundTrip(int64_t timeout_us) {
+  semap_PoseUpdate s{};
+  s.frame = Borrow(impl_->frame);
+  s.orientation[3] = 1.0;
+  const int64_t id = ++impl_->counter;
+  s.stamp = id;
+  const int64_t t0 = internal::MonotonicNs();
+  Write(impl_->ping, &s, "dds_write(ping)");
+  const int64_t deadline = t0 + timeout_us * 1000;
+  for (;;) {
+    bool got = false;
+    TakeAll<semap_PoseUpdate>(
+        impl_->pong, [&](const semap_PoseUpdate& r, const dds_sample_info_t& i) {
+          if (i.valid_data && r.stamp == id) got = true;
+        });
+    const int64_t now = internal::MonotonicNs();
+    if (got) return (now - t0) / 1e3;
+    if (now >= deadline) return std::nullopt;
+    impl_->node.Wait((deadline - now) / 1000 + 1);
+  }
+}
+
+}  // namespace semap::dds

@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: Apache-2.0
+// The client side of semapd's topics in semap value types, for examples,
+// tests and benches (which may not include DDS headers): publish updates
+// (UpdateBatch, or ROS 2 tf / joint states), follow the change stream, the
+// current fact set and the daemon's Status, and a plain ping for the
+// latency baseline. Every DDS failure throws Error(kInvalidState) naming the
+// call and dds_strretcode.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/query/relation_spec.h"
+#include "dds/topics.h"
+#include "incremental/update_batch.h"
+
+namespace semap::dds {
+
+/** Publishes updates on the pose / joints / command topics. Move-only. */
+class UpdatePublisher {
+ public:
+  explicit UpdatePublisher(const Endpoint& endpoint);
+  UpdatePublisher(const UpdatePublisher&) = delete;
+  UpdatePublisher& operator=(const UpdatePublisher&) = delete;
+  UpdatePublisher(UpdatePublisher&&) noexcept;
+  UpdatePublisher& operator=(UpdatePublisher&&) noexcept;
+  ~UpdatePublisher();
+
+  /** Waits until the daemon's readers of all three topics matched.
+   * @returns false on timeout. */
+  bool WaitForDaemon(int timeout_ms);
+  /**
+   * Publishes every update of the batch as one sample on its topic (pose,
+   * joints, add / remove / reparent commands; an rpy pose is sent as a
+   * quaternion). The daemon applies each sample as its own batch unless it
+   * coalesces. Each command waits for its acknowledgement, so a later
+   * pose of an added instance is never taken before the add.
+   * @throws Error kUnsupported for relation updates, kInvalidState for DDS.
+   */
+  void Publish(const incremental::UpdateBatch& batch);
+  void PublishPose(const std::string& frame, const std::array<double, 3>& xyz,
+                   const std::array<double, 4>& quat_xyzw);
+  /** Waits until every reader acknowledged what was written. */
+  bool WaitForAcks(int timeout_ms);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/** The daemon's Status sample. Copyable value type. */
+struct DaemonStatus {
+  uint64_t seq = 0;
+  uint64_t applied = 0;
+  uint64_t rejected = 0;
+  uint64_t ignored = 0;
+  std::string last_error;
+};
+
+/** Follows the change stream and the Status topic. Move-only. */
+class ChangeSubscriber {
+ public:
+  explicit ChangeSubscriber(const Endpoint& endpoint);
+  ChangeSubscriber(const ChangeSubscriber&) = delete;
+  ChangeSubscriber& operator=(const ChangeSubscriber&) = delete;
+  ChangeSubscriber(ChangeSubscriber&&) noexcept;
+  ChangeSubscriber& operator=(ChangeSubscriber&&) noexcept;
+  ~ChangeSubscriber();
+
+  /** Waits until the daemon's change writer matched. @returns false on
+   * timeout. */
+  bool WaitForDaemon(int timeout_ms);
+  /** Waits up to timeout_us for change lines; returns those that arrived
+   * (in order; possibly none). */
+  std::vector<ChangeLine> Take(int64_t timeout_us);
+  /** The latest Status, if any arrived. */
+  std::optional<DaemonStatus> Status();
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/** Mirrors the current fact set (transient-local: a late joiner starts with
+ * every live fact). Move-only. */
+class FactSubscriber {
+ public:
+  using Key = std::tuple<std::string, std::string, std::string>;
+
+  explicit FactSubscriber(const Endpoint& endpoint);
+  FactSubscriber(const FactSubscriber&) = delete;
+  FactSubscriber& operator=(const FactSubscriber&) = delete;
+  FactSubscriber(FactSubscriber&&) noexcept;
+  FactSubscriber& operator=(FactSubscriber&&) noexcept;
+  ~FactSubscriber();
+
+  /** Waits up to timeout_us for fact samples and applies them (writes add
+   * or update, disposes remove). @returns how many samples arrived. */
+  int Update(int64_t timeout_us);
+  /** The mirrored facts keyed (rel, subject, object), as `+` lines. */
+  const std::map<Key, ChangeLine>& facts() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/** One geometry_msgs/TransformStamped. */
+struct RosTransform {
+  std::string parent;  // header.frame_id
+  std::string child;   // child_frame_id
+  std::array<double, 3> xyz{0, 0, 0};
+  std::array<double, 4> quat_xyzw{0, 0, 0, 1};
+};
+
+/** Publishes ROS 2 messages exactly as rmw_cyclonedds does: rt/tf
+ * (reliable, volatile, keep-last 100), rt/tf_static (reliable,
+ * transient-local, keep-last 1), rt/joint_states (reliable, volatile,
+ * keep-last 10). Move-only. */
+class RosPublisher {
+ public:
+  explicit RosPublisher(uint32_t domain);
+  RosPublisher(const RosPublisher&) = delete;
+  RosPublisher& operator=(const RosPublisher&) = delete;
+  RosPublisher(RosPublisher&&) noexcept;
+  RosPublisher& operator=(RosPublisher&&) noexcept;
+  ~RosPublisher();
+
+  bool WaitForSubscribers(int timeout_ms);
+  /** One tf2_msgs/TFMessage. */
+  void PublishTf(const std::vector<RosTransform>& transforms, bool is_static);
+  /** One sensor_msgs/JointState (positions only). */
+  void PublishJointState(const std::vector<std::string>& names,
+                         const std::vector<double>& positions);
+  bool WaitForAcks(int timeout_ms);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/** Plain DDS ping through the daemon's echo (a PoseUpdate sample, as the
+ * pose topic's), the baseline of the end-to-end latency. Move-only. */
+class Pinger {
+ public:
+  explicit Pinger(const Endpoint& endpoint);
+  Pinger(const Pinger&) = delete;
+  Pinger& operator=(const Pinger&) = delete;
+  Pinger(Pinger&&) noexcept;
+  Pinger& operator=(Pinger&&) noexcept;
+  ~Pinger();
+
+  bool WaitForDaemon(int timeout_ms);
+  /** Sends one sample and waits for the echo. @returns the round trip in
+   * microseconds, or nothing on timeout. */
+  std::optional<double> RoundTrip(int64_t timeout_us);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/** CLOCK_MONOTONIC in nanoseconds (the clock of PoseUpdate.stamp). */
+int64_t MonotonicNanoseconds();
+
+}  // namespace semap::dds

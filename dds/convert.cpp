@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: Apache-2.0
+// Sample <-> semap value conversions at the edge of dds/ (see
+// convert_internal.h), including the ROS 2 frame and joint name mapping.
+#include "dds/convert_internal.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dds/dds_internal.h"
+
+namespace semap::dds::internal {
+namespace {
+
+using incremental::AddUpdate;
+using incremental::JointsUpdate;
+using incremental::PoseValue;
+using incremental::RemoveUpdate;
+using incremental::ReparentUpdate;
+using incremental::Update;
+using incremental::UpdateBatch;
+
+PoseValue MakePose(const double p[3], const double q[4]) {
+  PoseValue v;
+  v.xyz = {p[0], p[1], p[2]};
+  v.quat = std::array<double, 4>{q[0], q[1], q[2], q[3]};
+  return v;
+}
+
+char* Borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
+
+}  // namespace
+
+int64_t MonotonicNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t{ts.tv_sec} * 1000000000 + ts.tv_nsec;
+}
+
+Expected<UpdateBatch> ToBatch(const semap_PoseUpdate& s) {
+  UpdateBatch b;
+  b.Pose(Str(s.frame), MakePose(s.position, s.orientation));
+  return b;
+}
+
+Expected<UpdateBatch> ToBatch(const semap_JointUpdate& s) {
+  const std::string inst = Str(s.instance);
+  if (s.names._length != s.positions._length) {
+    return ErrorInfo{ErrorCode::kBadValue, "JointUpdate \"" + inst + "\"",
+                     std::to_string(s.names._length) + " names but " +
+                         std::to_string(s.positions._length) + " positions"};
+  }
+  JointValues q;
+  for (uint32_t i = 0; i < s.names._length; ++i) {
+    q[Str(s.names._buffer[i])] = s.positions._buffer[i];
+  }
+  UpdateBatch b;
+  b.Joints(inst, q);
+  return b;
+}
+
+Expected<UpdateBatch> ToBatch(const semap_ObjectCommand& s) {
+  const std::string op = Str(s.op), name = Str(s.name);
+  UpdateBatch b;
+  if (op == "add") {
+    AddUpdate a;
+    a.name = name;
+    a.model = Str(s.model);
+    if (s.parent && *s.parent) a.parent = s.parent;
+    a.pose = MakePose(s.position, s.orientation);
+    b.updates.push_back(Update{a, 0, std::nullopt});
+  } else if (op == "remove") {
+    b.Remove(name);
+  } else if (op == "reparent") {
+    b.Reparent(name, Str(s.parent));
+  } else {
+    return ErrorInfo{ErrorCode::kBadValue, "ObjectCommand \"" + name + "\"",
+                     "op \"" + op +
+                         "\" is not one of \"add\", \"remove\", \"reparent\""};
+  }
+  return b;
+}
+
+std::string RosFrameName(const char* frame_id) {
+  std::string s = Str(frame_id);
+  if (!s.empty() && s[0] == '/') s.erase(0, 1);
+  return s;
+}
+
+UpdateBatch TfToBatch(const tf2_msgs_msg_dds__TFMessage_& m,
+                      const World& world, uint64_t* ignored) {
+  UpdateBatch b;
+  const FrameTree& tree = world.frame_tree();
+  for (uint32_t i = 0; i < m.transforms_._length; ++i) {
+    const auto& t = m.transforms_._buffer[i];
+    const std::string child = RosFrameName(t.child_frame_id_);
+    const std::string parent = RosFrameName(t.header_.frame_id_);
+    std::optional<FrameId> f = tree.Find(child);
+    if (!f || tree.is_root(*f) || tree.name(tree.parent(*f)) != parent) {
+      ++*ignored;
+      continue;
+    }
+    const auto& tr = t.transform_.translation_;
+    const auto& r = t.transform_.rotation_;
+    const double p[3] = {tr.x_, tr.y_, tr.z_};
+    const double q[4] = {r.x_, r.y_, r.z_, r.w_};
+    b.Pose(child, MakePose(p, q));
+  }
+  return b;
+}
+
+void JointIndex::Rebuild(const World& world) {
+  bare_.clear();
+  for (InstanceId id : world.instances()) {
+    const Instance& inst = world.instance(id);
+    const Model& model = world.model(inst.model());
+    for (const Joint& j : model.joints) {
+      if (!j.is_movable()) continue;
+      auto [it, inserted] = bare_.emplace(j.name, inst.name());
+      if (!inserted && it->second != inst.name()) it->second.clear();
+    }
+  }
+}
+
+Expected<UpdateBatch> JointIndex::ToBatch(
+    const sensor_msgs_msg_dds__JointState_& m, const World& world,
+    uint64_t* ignored) const {
+  if (m.position_._length != m.name_._length) {
+    return ErrorInfo{ErrorCode::kBadValue, "JointState",
+                     std::to_string(m.name_._length) + " names but " +
+                         std::to_string(m.position_._length) + " positions"};
+  }
+  std::vector<std::pair<std::string, JointValues>> groups;
+  for (uint32_t i = 0; i < m.name_._length; ++i) {
+    const std::string full = Str(m.name_._buffer[i]);
+    std::string inst, joint;
+    const size_t slash = full.rfind('/');
+    if (slash != std::string::npos) {
+      inst = full.substr(0, slash);
+      joint = full.substr(slash + 1);
+      if (!world.FindInstance(inst)) inst.clear();
+    } else {
+      auto it = bare_.find(full);
+      if (it != bare_.end()) inst = it->second;
+      joint = full;
+    }
+    if (inst.empty()) {
+      ++*ignored;
+      continue;
+    }
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const auto& e) { return e.first == inst; });
+    if (g == groups.end()) {
+      groups.emplace_back(inst, JointValues{});
+      g = groups.end() - 1;
+    }
+    g->second[joint] = m.position_._buffer[i];
+  }
+  UpdateBatch b;
+  for (auto& [inst, q] : groups) b.Joints(inst, q);
+  return b;
+}
+
+semap_RelationChange ToSample(const ChangeLine& line) {
+  semap_RelationChange s{};
+  s.seq = line.seq;
+  s.op = line.op;
+  s.rel = Borrow(line.rel);
+  s.subject = Borrow(line.subject);
+  s.object = Borrow(line.object);
+  s.has_value = line.value.has_value();
+  s.value = line.value.value_or(0.0);
+  s.label = Borrow(line.label);
+  return s;
+}
+
+ChangeLine FromSample(const semap_RelationChange& s) {
+  ChangeLine l;
+  l.seq = s.seq;
+  l.op = s.op;
+  l.rel = Str(s.rel);
+  l.subject = Str(s.subject);
+  l.object = Str(s.object);
+  if (s.has_value) l.value = s.value;
+  l.label = Str(s.label);
+  return l;
+}
+
+semap_RelationFact ToFactSample(const ChangeLine& line) {
+  semap_RelationFact s{};
+  s.rel = Borrow(line.rel);
+  s.subject = Borrow(line.subject);
+  s.object = Borrow(line.object);
+  s.has_value = line.value.has_value();
+  s.value = line.value.value_or(0.0);
+  s.label = Borrow(line.label);
+  s.seq = line.seq;
+  return s;
+}
+
+ChangeLine FromFactSample(const semap_RelationFact& s) {
+  ChangeLine l;
+  l.seq = s.seq;
+  l.op = '+';
+  l.rel = Str(s.rel);
+  l.subject = Str(s.subject);
+  l.object = Str(s.object);
+  if (s.has_value) l.value = s.value;
+  l.label = Str(s.label);
+  return l;
+}
+
+}  // namespace semap::dds::internal

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: Apache-2.0
+// Internal to dds/: turns received samples (semap's IDL types and the ROS 2
+// messages) into UpdateBatch values at the edge, and ChangeLine values into
+// samples. Samples written from C++ borrow the strings of the C++ values
+// (dds_write copies), so they must not outlive them.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/common/error.h"
+#include "core/query/relation_spec.h"
+#include "core/world/world.h"
+#include "incremental/update_batch.h"
+#include "ros2.h"
+#include "semap.h"
+
+namespace semap::dds::internal {
+
+/** One sample as a batch, or the reason it cannot be one. `what` names the
+ * sample in messages, e.g. `PoseUpdate "mug3"`. */
+Expected<incremental::UpdateBatch> ToBatch(const semap_PoseUpdate& s);
+Expected<incremental::UpdateBatch> ToBatch(const semap_JointUpdate& s);
+Expected<incremental::UpdateBatch> ToBatch(const semap_ObjectCommand& s);
+
+/** Strips the leading '/' of a ROS frame id (tf2 does not allow it, old
+ * publishers send it). */
+std::string RosFrameName(const char* frame_id);
+
+/**
+ * The transforms of a TFMessage that drive semap frames: a transform whose
+ * child_frame_id names a semap frame whose current parent is named
+ * header.frame_id becomes a PoseUpdate of that frame (X_PF = the transform).
+ * Every other transform is skipped and counted in `ignored`.
+ */
+incremental::UpdateBatch TfToBatch(const tf2_msgs_msg_dds__TFMessage_& m,
+                                   const World& world, uint64_t* ignored);
+
+/**
+ * Maps ROS joint names to (instance, joint): "instance/joint" names that
+ * joint of that instance; a bare name maps to the one instance whose model
+ * has a movable joint of that name (ambiguous or unknown bare names are
+ * skipped). Rebuild after instances were added or removed.
+ */
+class JointIndex {
+ public:
+  void Rebuild(const World& world);
+  /** Joint updates of a JointState (grouped per instance, in first-seen
+   * order). kBadValue when name and position lengths differ or a position
+   * is missing; unmatched names are counted in `ignored`. */
+  Expected<incremental::UpdateBatch> ToBatch(
+      const sensor_msgs_msg_dds__JointState_& m, const World& world,
+      uint64_t* ignored) const;
+
+ private:
+  std::map<std::string, std::string> bare_;  // joint -> instance ("" = ambiguous)
+};
+
+/** A RelationChange sample borrowing `line`'s strings. */
+semap_RelationChange ToSample(const ChangeLine& line);
+ChangeLine FromSample(const semap_RelationChange& s);
+/** The RelationFact of a `+`/`~` line (or the key of a `-` line). */
+semap_RelationFact ToFactSample(const ChangeLine& line);
+ChangeLine FromFactSample(const semap_RelationFact& s);
+
+}  // namespace semap::dds::internal

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: Apache-2.0
+// Daemon: the core of semapd. It owns an Engine over a scene, subscribes to
+// the update topics (semap's PoseUpdate / JointUpdate / ObjectCommand and,
+// natively, ROS 2's rt/tf, rt/tf_static and rt/joint_states), applies each
+// sample (or the samples of one coalescing window) as a batch, and publishes
+// the change stream, the current fact set and its Status. A bad sample is
+// rejected, counted and reported (Status, log sink); it never stops the
+// daemon.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/scene/scene.h"
+#include "dds/topics.h"
+
+namespace semap::dds {
+
+struct DaemonOptions {
+  Endpoint endpoint;
+  /** Samples arriving within this many microseconds of the first one of a
+   * window are applied as one batch (0: every sample is its own batch). */
+  int64_t coalesce_us = 0;
+  /** Subscribe rt/tf, rt/tf_static and rt/joint_states. */
+  bool ros = true;
+  /** Before publishing the initial grounding (seq 0), wait up to this many
+   * ms for `wait_subscribers` change-stream readers to match. */
+  int wait_subscribers = 0;
+  int wait_ms = 5000;
+  /** Where diagnostics go (rejected samples, write failures); stderr if
+   * empty. */
+  std::function<void(const std::string&)> log;
+};
+
+/** Counters since start. Copyable value type. */
+struct DaemonCounters {
+  uint64_t samples = 0;    // samples taken (all topics)
+  uint64_t batches = 0;    // batches applied (each one seq)
+  uint64_t applied = 0;    // samples applied
+  uint64_t rejected = 0;   // samples rejected
+  uint64_t ignored = 0;    // tf transforms / joint names not in the map
+  uint64_t changes = 0;    // change lines published
+  uint64_t write_errors = 0;
+  uint64_t seq = 0;        // engine seq
+};
+
+/** Move-only: owns the DDS entities and the Engine. */
+class Daemon {
+ public:
+  /**
+   * Builds the Engine and all DDS entities, and publishes the initial fact
+   * set and the initial grounding (seq 0).
+   * @throws Error from the Engine (scene) or kInvalidState naming the DDS
+   *   call that failed.
+   */
+  Daemon(const SceneDescription& scene, DaemonOptions options);
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+  Daemon(Daemon&&) noexcept;
+  Daemon& operator=(Daemon&&) noexcept;
+  ~Daemon();
+
+  /** Serves until `stop` becomes true (checked at least every 50 ms). */
+  void Run(const std::atomic<bool>& stop);
+
+  DaemonCounters counters() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semap::dds

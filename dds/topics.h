@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: Apache-2.0
+// The DDS topic names semapd and its clients use (DESIGN section 5). All of
+// semap's own topics share a prefix so that tests can isolate themselves
+// (unique topic names, as Cyclone's create_unique_topic_name); the ROS 2
+// topics are fixed by rmw_cyclonedds ("rt/" + ROS name).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace semap::dds {
+
+/** Default prefix of semap's own topics. */
+inline constexpr const char* kDefaultTopicPrefix = "semap/";
+
+/** Where to meet: domain id and topic prefix. Copyable value type. */
+struct Endpoint {
+  uint32_t domain = 0;
+  std::string topic_prefix = kDefaultTopicPrefix;
+
+  std::string pose_topic() const { return topic_prefix + "pose"; }        // PoseUpdate
+  std::string joints_topic() const { return topic_prefix + "joints"; }    // JointUpdate
+  std::string command_topic() const { return topic_prefix + "command"; }  // ObjectCommand
+  std::string changes_topic() const { return topic_prefix + "changes"; }  // RelationChange
+  std::string facts_topic() const { return topic_prefix + "facts"; }      // RelationFact
+  std::string status_topic() const { return topic_prefix + "status"; }    // Status
+  /** Plain echo (PoseUpdate in, PoseUpdate out) for the latency baseline. */
+  std::string ping_topic() const { return topic_prefix + "ping"; }
+  std::string pong_topic() const { return topic_prefix + "pong"; }
+};
+
+/** ROS 2 topics (rmw_cyclonedds naming). */
+inline constexpr const char* kRosTfTopic = "rt/tf";
+inline constexpr const char* kRosTfStaticTopic = "rt/tf_static";
+inline constexpr const char* kRosJointStatesTopic = "rt/joint_states";
+
+}  // namespace semap::dds
