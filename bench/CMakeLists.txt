@@ -14,3 +14,50 @@ if(BUILD_TESTING)
     COMMAND semap_dynamic_bvh_bench --benchmark_min_time=0.01
             --benchmark_filter=n:1000/)
 endif()
+
+# One-shot queries on the office scene (paper Tables 4 and 5, DESIGN §6),
+# RunQuery beside GroundBruteForce. Needs only semap::core.
+add_executable(semap_query_bench query_bench.cpp)
+target_link_libraries(semap_query_bench PRIVATE semap::core
+  benchmark::benchmark)
+target_compile_definitions(semap_query_bench PRIVATE
+  SEMAP_OFFICE_YAML="${PROJECT_SOURCE_DIR}/examples/office/office.yaml")
+semap_warnings(semap_query_bench)
+if(BUILD_TESTING)
+  add_test(NAME query_bench_smoke
+    COMMAND semap_query_bench --benchmark_min_time=0.01
+            --benchmark_filter=room_aabb2d_all_aabb2d|all_aabb3d_all_aabb3d|chair_mug_dist_aabb3d|object_on_table|within_2m_of_robot_aabb3d)
+endif()
+
+# The office scene's geometry as SQL for PostGIS, with semap's answers, for
+# bench/postgis/run.sh.
+add_executable(semap_postgis_export postgis/postgis_export.cpp)
+target_link_libraries(semap_postgis_export PRIVATE semap::core)
+target_compile_definitions(semap_postgis_export PRIVATE
+  SEMAP_OFFICE_YAML="${PROJECT_SOURCE_DIR}/examples/office/office.yaml")
+semap_warnings(semap_postgis_export)
+if(BUILD_TESTING)
+  add_test(NAME postgis_export_smoke
+    COMMAND semap_postgis_export --reps 1
+            -o ${CMAKE_CURRENT_BINARY_DIR}/office_postgis_smoke.sql)
+endif()
+
+# The incremental engine (DESIGN §6: one object moves, insert and re-ground,
+# full grounding and memory, 300 … 100 k objects; 1 M with SEMAP_BENCH_1M=1),
+# Engine::Apply beside GroundBruteForce of every spec and a from-scratch
+# Engine. Scenes beyond the office scene are written by semap-office-gen into
+# this build directory on first use.
+add_executable(semap_engine_bench engine_bench.cpp)
+target_link_libraries(semap_engine_bench PRIVATE semap::incremental
+  semap::core benchmark::benchmark)
+add_dependencies(semap_engine_bench semap-office-gen)
+target_compile_definitions(semap_engine_bench PRIVATE
+  SEMAP_OFFICE_YAML="${PROJECT_SOURCE_DIR}/examples/office/office.yaml"
+  SEMAP_OFFICE_GEN="$<TARGET_FILE:semap-office-gen>"
+  SEMAP_BENCH_SCENE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+semap_warnings(semap_engine_bench)
+if(BUILD_TESTING)
+  add_test(NAME engine_bench_smoke
+    COMMAND semap_engine_bench --benchmark_min_time=0.01
+            --benchmark_filter=n:1000/)
+endif()
