@@ -520,6 +520,11 @@ const GeometrySet& World::LocalGeometry(const Instance& inst,
   const Model& model = *entry.model;
   if (model.num_movable_joints() == 0) return *model.rest_geometry();
   if (c.local && c.local_q == inst.q_) return *c.local;
+  if (auto it = entry.local_by_q.find(inst.q_); it != entry.local_by_q.end()) {
+    c.local = it->second;
+    c.local_q = inst.q_;
+    return *c.local;
+  }
   JointPositions q;
   for (size_t j = 0; j < inst.q_.size(); ++j) {
     q[static_cast<int>(j)] = inst.q_[j];
@@ -534,8 +539,13 @@ const GeometrySet& World::LocalGeometry(const Instance& inst,
   }
   std::vector<const GeometrySet*> parts;
   for (const GeometrySet& g : mapped) parts.push_back(&g);
-  c.local = MergeGeometrySets(parts, Vec3::Zero());
+  c.local = std::make_shared<const GeometrySet>(
+      MergeGeometrySets(parts, Vec3::Zero()));
   c.local_q = inst.q_;
+  if (entry.local_by_q.size() >= kMaxSharedConfigurations) {
+    entry.local_by_q.clear();
+  }
+  entry.local_by_q.emplace(inst.q_, c.local);
   return *c.local;
 }
 

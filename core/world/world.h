@@ -308,7 +308,13 @@ class World {
     std::vector<int> joint_of_child;  // link -> joint whose child it is, -1
     std::vector<int> link_order;      // root first, parents before children
     bool has_geometry = false;
+    // Merged instance-frame geometry by joint positions, shared by every
+    // instance in the same configuration (most articulated objects rest at
+    // the same joint values); at most kMaxSharedConfigurations entries.
+    mutable std::map<std::vector<double>, std::shared_ptr<const GeometrySet>>
+        local_by_q;
   };
+  static constexpr size_t kMaxSharedConfigurations = 64;
 
   // World-frame geometry of one instance, filled on demand.
   struct GeometryCache {
@@ -319,7 +325,7 @@ class World {
     // Multi-link with movable joints: the merged set in the instance frame
     // for the joint positions `local_q` (rigid models use the model's rest
     // geometry instead), so a pose change only maps it, never re-merges.
-    std::optional<GeometrySet> local;
+    std::shared_ptr<const GeometrySet> local;
     std::vector<double> local_q;
   };
 
