@@ -7,6 +7,8 @@
 #include <thread>
 #include <variant>
 
+#include <unistd.h>
+
 #include "core/common/pose.h"
 #include "dds/convert_internal.h"
 #include "dds/dds_internal.h"
@@ -348,6 +350,102 @@ int FactSubscriber::Update(int64_t timeout_us) {
 const std::map<FactSubscriber::Key, ChangeLine>& FactSubscriber::facts()
     const {
   return impl_->current;
+}
+
+// --- QueryClient -----------------------------------------------------------
+
+class QueryClient::Impl {
+ public:
+  Impl(const Endpoint& ep, std::string id) : node(ep.domain), client_id(std::move(id)) {
+    if (client_id.empty()) {
+      client_id = "client-" + std::to_string(::getpid()) + "-" +
+                  std::to_string(reinterpret_cast<uintptr_t>(this)) + "-" +
+                  std::to_string(internal::MonotonicNs());
+    }
+    Qos q;
+    internal::SetReliableKeepAll(q);
+    request = node.Writer(
+        node.Topic(&semap_QueryRequest_desc, ep.query_request_topic()), q);
+    Qos r;
+    internal::SetTransientLocal(r, 1);
+    reply = node.Reader(
+        node.Topic(&semap_QueryReply_desc, ep.query_reply_topic()), r);
+  }
+  Node node;
+  std::string client_id;
+  dds_entity_t request = 0, reply = 0;
+  uint64_t next_id = 1;
+};
+
+QueryClient::QueryClient(const Endpoint& endpoint, std::string client_id)
+    : impl_(std::make_unique<Impl>(endpoint, std::move(client_id))) {}
+QueryClient::QueryClient(QueryClient&&) noexcept = default;
+QueryClient& QueryClient::operator=(QueryClient&&) noexcept = default;
+QueryClient::~QueryClient() = default;
+
+const std::string& QueryClient::client_id() const { return impl_->client_id; }
+
+bool QueryClient::WaitForDaemon(int timeout_ms) {
+  return WaitPublicationMatched(impl_->request, 1, timeout_ms) &&
+         WaitSubscriptionMatched(impl_->reply, 1, timeout_ms);
+}
+
+std::optional<QueryAnswer> QueryClient::Ask(const QueryRequestValues& q,
+                                            int timeout_ms) {
+  const uint64_t id = impl_->next_id++;
+  semap_QueryRequest s{};
+  s.request_id = id;
+  s.client_id = Borrow(impl_->client_id);
+  s.test = Borrow(q.test);
+  s.subject = Borrow(q.subject);
+  s.object = Borrow(q.object);
+  s.subject_geometry = Borrow(q.subject_geometry);
+  s.object_geometry = Borrow(q.object_geometry);
+  s.has_range = q.range.has_value();
+  s.range = q.range.value_or(0.0);
+  s.has_gap = q.gap.has_value();
+  s.gap = q.gap.value_or(0.0);
+  s.has_min = q.min_value.has_value();
+  s.min_value = q.min_value.value_or(0.0);
+  s.has_max = q.max_value.has_value();
+  s.max_value = q.max_value.value_or(0.0);
+  s.mode = Borrow(q.mode);
+  s.per_link = q.per_link;
+  s.sort = Borrow(q.sort);
+  s.has_limit = q.limit.has_value();
+  s.limit = q.limit.value_or(0);
+  Write(impl_->request, &s, "dds_write(QueryRequest)");
+
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(timeout_ms);
+  std::optional<QueryAnswer> answer;
+  for (;;) {
+    TakeAll<semap_QueryReply>(
+        impl_->reply, [&](const semap_QueryReply& r, const dds_sample_info_t& i) {
+          if (!i.valid_data || r.request_id != id ||
+              internal::Str(r.client_id) != impl_->client_id) {
+            return;  // another client's, or an older reply of ours
+          }
+          QueryAnswer a;
+          a.ok = r.ok;
+          a.error = internal::Str(r.error);
+          for (uint32_t k = 0; k < r.rows._length; ++k) {
+            const semap_QueryRow& row = r.rows._buffer[k];
+            QueryRowValue v;
+            v.subject = internal::Str(row.subject);
+            v.object = internal::Str(row.object);
+            if (row.has_value) v.value = row.value;
+            v.label = internal::Str(row.label);
+            a.rows.push_back(std::move(v));
+          }
+          answer = std::move(a);
+        });
+    if (answer) return answer;
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::nanoseconds(0)) return std::nullopt;
+    impl_->node.Wait(std::min<int64_t>(
+        20000, std::chrono::duration_cast<std::chrono::microseconds>(left).count() + 1));
+  }
 }
 
 // --- RosPublisher ----------------------------------------------------------

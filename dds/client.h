@@ -166,6 +166,68 @@ class Pinger {
   std::unique_ptr<Impl> impl_;
 };
 
+/** A one-shot query for semapd, with the fields of `semap query`: strings
+ * as its --test, --subject, --object, --subject-geometry, --object-geometry
+ * (empty: the test's default kind), --mode ("" / strict / relaxed), --sort
+ * ("" / none / asc / desc). Copyable value type. */
+struct QueryRequestValues {
+  std::string test;
+  std::string subject;
+  std::string object;
+  std::string subject_geometry;
+  std::string object_geometry;
+  std::optional<double> range;
+  std::optional<double> gap;
+  std::optional<double> min_value;
+  std::optional<double> max_value;
+  std::string mode;
+  bool per_link = false;
+  std::string sort;
+  std::optional<uint64_t> limit;
+};
+
+/** One answered pair, with party names as `semap query` prints them. */
+struct QueryRowValue {
+  std::string subject;
+  std::string object;
+  std::optional<double> value;
+  std::string label;
+};
+
+/** semapd's answer: ok with rows, or !ok with the Engine's / parser's
+ * message (unknown class, bad kind, ...). */
+struct QueryAnswer {
+  bool ok = false;
+  std::string error;
+  std::vector<QueryRowValue> rows;
+};
+
+/** Asks semapd one-shot queries over DDS (request / reply with matching
+ * request id and client id). Move-only. */
+class QueryClient {
+ public:
+  /** client_id: empty picks a unique one (pid and address). */
+  explicit QueryClient(const Endpoint& endpoint, std::string client_id = "");
+  QueryClient(const QueryClient&) = delete;
+  QueryClient& operator=(const QueryClient&) = delete;
+  QueryClient(QueryClient&&) noexcept;
+  QueryClient& operator=(QueryClient&&) noexcept;
+  ~QueryClient();
+
+  /** Waits until the daemon's request reader and reply writer matched.
+   * @returns false on timeout. */
+  bool WaitForDaemon(int timeout_ms);
+  /** Sends one request and waits for its reply.
+   * @returns nothing on timeout. */
+  std::optional<QueryAnswer> Ask(const QueryRequestValues& request,
+                                 int timeout_ms);
+  const std::string& client_id() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /** CLOCK_MONOTONIC in nanoseconds (the clock of PoseUpdate.stamp). */
 int64_t MonotonicNanoseconds();
 

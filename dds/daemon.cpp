@@ -8,11 +8,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 #include <utility>
 #include <vector>
 
+#include "core/geometry/geometry_set.h"
+#include "core/query/query.h"
+#include "core/query/relation_spec.h"
+#include "core/spatial/relation_test.h"
 #include "dds/convert_internal.h"
 #include "dds/dds_internal.h"
 #include "incremental/engine.h"
@@ -52,6 +57,119 @@ bool TouchesInstances(const UpdateBatch& b) {
     }
   }
   return false;
+}
+
+[[noreturn]] void BadField(const std::string& field, const std::string& msg) {
+  throw Error(ErrorCode::kBadValue, field, msg);
+}
+
+GeometryKind KindOf(const std::string& field, const std::string& text,
+                    GeometryKind fallback) {
+  if (text.empty()) return fallback;
+  const std::optional<GeometryKind> k = ParseGeometryKind(text);
+  if (!k) {
+    BadField(field, "unknown geometry kind \"" + text +
+                        "\" (position2d, position3d, aabb2d, aabb3d, obb2d, "
+                        "obb3d, hull2d, hull3d, body, footprint2d)");
+  }
+  return *k;
+}
+
+double NonNegative(const std::string& field, double v) {
+  if (!std::isfinite(v)) BadField(field, "is not finite");
+  if (v < 0) BadField(field, "must be >= 0, got " + std::to_string(v));
+  return v;
+}
+
+// As `semap query`'s --subject / --object: `Mug` (class), `mug_3`
+// (instance, wins over a class), `mug_3,mug_4` (instances), `*` (all).
+Selector ResolveSide(const World& world, const std::string& field,
+                     const std::string& text) {
+  Selector s;
+  if (text.empty()) BadField(field, "is required");
+  if (text == "*") {
+    for (InstanceId id : world.instances()) {
+      s.names.push_back(world.instance(id).name());
+    }
+    return s;
+  }
+  if (text.find(',') == std::string::npos) {
+    if (world.FindInstance(text)) {
+      s.names = {text};
+    } else if (world.taxonomy().Find(text)) {
+      s.class_name = text;
+    } else {
+      throw Error(ErrorCode::kUnknownClass, field,
+                  "\"" + text + "\" is neither an instance nor a class");
+    }
+    return s;
+  }
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = text.find(',', start);
+    const std::string name = text.substr(start, comma - start);
+    if (name.empty()) BadField(field, "empty name in \"" + text + "\"");
+    if (!world.FindInstance(name)) {
+      throw Error(ErrorCode::kUnknownInstance, field,
+                  "no instance named \"" + name + "\"");
+    }
+    s.names.push_back(name);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return s;
+}
+
+// QueryRequest -> Query, exactly as `semap query` maps its options.
+Query ToQuery(const World& world, const semap_QueryRequest& r) {
+  Query q;
+  const std::string test = internal::Str(r.test);
+  if (test.empty()) BadField("test", "is required");
+  const std::optional<TestKind> t = ParseTestKind(test);
+  if (!t) BadField("test", "unknown test \"" + test + "\"");
+  q.test = *t;
+  q.subject = ResolveSide(world, "subject", internal::Str(r.subject));
+  q.subject.geometry = KindOf("subject_geometry",
+                              internal::Str(r.subject_geometry),
+                              DefaultGeometry(q.test));
+  q.subject.per_link = r.per_link;
+  q.object = ResolveSide(world, "object", internal::Str(r.object));
+  q.object.geometry = KindOf("object_geometry", internal::Str(r.object_geometry),
+                             DefaultGeometry(q.test));
+  q.object.per_link = r.per_link;
+  if (r.has_range) q.params.range = NonNegative("range", r.range);
+  if ((q.test == TestKind::kWithinRange ||
+       q.test == TestKind::kFullyWithinRange) &&
+      !q.params.range) {
+    BadField("range", "test " + test + " needs a range");
+  }
+  if (r.has_gap) q.params.gap = NonNegative("gap", r.gap);
+  const std::string mode = internal::Str(r.mode);
+  if (mode == "strict") {
+    q.params.mode = Mode::kStrict;
+  } else if (mode == "relaxed") {
+    q.params.mode = Mode::kRelaxed;
+  } else if (!mode.empty()) {
+    BadField("mode", "must be strict or relaxed, got \"" + mode + "\"");
+  }
+  const std::string sort = internal::Str(r.sort);
+  if (sort == "asc") {
+    q.sort = SortOrder::kAscending;
+  } else if (sort == "desc") {
+    q.sort = SortOrder::kDescending;
+  } else if (!sort.empty() && sort != "none") {
+    BadField("sort", "must be asc, desc or none, got \"" + sort + "\"");
+  }
+  if (r.has_min) {
+    if (!std::isfinite(r.min_value)) BadField("min_value", "is not finite");
+    q.min_value = r.min_value;
+  }
+  if (r.has_max) {
+    if (!std::isfinite(r.max_value)) BadField("max_value", "is not finite");
+    q.max_value = r.max_value;
+  }
+  if (r.has_limit) q.limit = static_cast<size_t>(r.limit);
+  return q;
 }
 
 }  // namespace
@@ -109,6 +227,16 @@ class Daemon::Impl {
       w_facts_ = writer(topic(&semap_RelationFact_desc, ep.facts_topic()), facts);
     }
     w_status_ = writer(topic(&semap_Status_desc, ep.status_topic()), latched);
+    r_query_ = reader(
+        topic(&semap_QueryRequest_desc, ep.query_request_topic()), stream);
+    {
+      // Keyed by client id, transient-local: a reply written before this
+      // writer discovered the client's reader still reaches it.
+      Qos replies;
+      internal::SetTransientLocal(replies, 1);
+      w_reply_ = writer(
+          topic(&semap_QueryReply_desc, ep.query_reply_topic()), replies);
+    }
 
     if (opt_.ros) {
       // rt/tf: tf2_ros DynamicListenerQoS (reliable, volatile, keep-last 100).
@@ -240,6 +368,11 @@ class Daemon::Impl {
     TakeAll<semap_PoseUpdate>(r_ping_, [&](const semap_PoseUpdate& s) {
       Write(w_pong_, &s, "dds_write(pong)");
     });
+    // Queries see the world as it was when they arrived (before this
+    // wake's updates).
+    TakeAll<semap_QueryRequest>(r_query_, [&](const semap_QueryRequest& s) {
+      Answer(s);
+    });
     TakeAll<semap_ObjectCommand>(r_cmd_, [&](const semap_ObjectCommand& s) {
       Add(out, internal::ToBatch(s),
           "ObjectCommand " + internal::Str(s.op) + " \"" +
@@ -264,6 +397,63 @@ class Daemon::Impl {
           Add(out, joint_index_.ToBatch(m, engine_.world(), &c_.ignored),
               "JointState");
         });
+  }
+
+  // Answers one query request; a bad request gets ok=false with the
+  // message, never an exception out of the loop.
+  void Answer(const semap_QueryRequest& req) {
+    --c_.samples;  // not an update sample
+    ++c_.queries;
+    std::vector<std::string> names;  // keeps row strings alive
+    std::vector<semap_QueryRow> rows;
+    std::string error;
+    bool ok = false;
+    try {
+      const World& world = engine_.world();
+      const Query q = ToQuery(world, req);
+      const std::vector<PairFact> facts = RunQuery(world, q);
+      names.reserve(facts.size() * 2);
+      rows.reserve(facts.size());
+      for (const PairFact& f : facts) {
+        names.push_back(PartyName(world, f.subject));
+        names.push_back(PartyName(world, f.object));
+      }
+      for (size_t i = 0; i < facts.size(); ++i) {
+        semap_QueryRow row{};
+        row.subject = const_cast<char*>(names[2 * i].c_str());
+        row.object = const_cast<char*>(names[2 * i + 1].c_str());
+        row.has_value = facts[i].value.has_value();
+        row.value = facts[i].value.value_or(0.0);
+        row.label = const_cast<char*>(facts[i].label.c_str());
+        rows.push_back(row);
+      }
+      ok = true;
+      // `facts` must outlive the write (labels); write inside the scope.
+      WriteReply(req, true, error, rows);
+      return;
+    } catch (const Error& e) {
+      error = e.info().ToString();
+    } catch (const std::exception& e) {
+      error = std::string("query failed: ") + e.what();
+    }
+    ++c_.query_errors;
+    opt_.log("QueryRequest " + std::to_string(req.request_id) + " from \"" +
+             internal::Str(req.client_id) + "\" failed: " + error);
+    rows.clear();
+    WriteReply(req, ok, error, rows);
+  }
+
+  void WriteReply(const semap_QueryRequest& req, bool ok,
+                  const std::string& error, std::vector<semap_QueryRow>& rows) {
+    semap_QueryReply r{};
+    r.request_id = req.request_id;
+    r.client_id = req.client_id;
+    r.ok = ok;
+    r.error = const_cast<char*>(error.c_str());
+    r.rows._length = r.rows._maximum = static_cast<uint32_t>(rows.size());
+    r.rows._buffer = rows.empty() ? nullptr : rows.data();
+    r.rows._release = false;
+    Write(w_reply_, &r, "dds_write(QueryReply)");
   }
 
   void Process(std::vector<Pending>& pending) {
@@ -369,6 +559,7 @@ class Daemon::Impl {
   dds_entity_t r_cmd_ = 0, r_pose_ = 0, r_joints_ = 0, r_ping_ = 0;
   dds_entity_t r_tf_ = 0, r_tfs_ = 0, r_js_ = 0;
   dds_entity_t w_pong_ = 0, w_changes_ = 0, w_facts_ = 0, w_status_ = 0;
+  dds_entity_t r_query_ = 0, w_reply_ = 0;
 };
 
 Daemon::Daemon(const SceneDescription& scene, DaemonOptions options)

@@ -44,6 +44,8 @@ struct DaemonCounters {
   uint64_t ignored = 0;    // tf transforms / joint names not in the map
   uint64_t changes = 0;    // change lines published
   uint64_t write_errors = 0;
+  uint64_t queries = 0;       // query requests answered
+  uint64_t query_errors = 0;  // ... of which with ok=false
   uint64_t seq = 0;        // engine seq
 };
 

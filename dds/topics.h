@@ -27,6 +27,9 @@ struct Endpoint {
   /** Plain echo (PoseUpdate in, PoseUpdate out) for the latency baseline. */
   std::string ping_topic() const { return topic_prefix + "ping"; }
   std::string pong_topic() const { return topic_prefix + "pong"; }
+  /** One-shot queries: QueryRequest in, QueryReply out. */
+  std::string query_request_topic() const { return topic_prefix + "query/request"; }
+  std::string query_reply_topic() const { return topic_prefix + "query/reply"; }
 };
 
 /** ROS 2 topics (rmw_cyclonedds naming). */

@@ -13,3 +13,10 @@ foreach(prog publisher subscriber)
   target_link_libraries(${exe} PRIVATE semap::dds CLI11::CLI11)
   semap_warnings(${exe})
 endforeach()
+
+# semap-dds-query: one-shot queries to semapd (QueryRequest / QueryReply).
+add_executable(semap-dds-query query.cpp)
+target_include_directories(semap-dds-query PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_features(semap-dds-query PRIVATE cxx_std_20)
+target_link_libraries(semap-dds-query PRIVATE semap::dds CLI11::CLI11)
+semap_warnings(semap-dds-query)

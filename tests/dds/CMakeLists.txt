@@ -13,3 +13,12 @@ foreach(mode stream late_facts bad_sample coalesce ros)
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT 120)
 endforeach()
+
+# One-shot queries over DDS, a publisher killed mid-stream, two publishers.
+foreach(mode query kill_pub two_pubs)
+  add_test(NAME dds_${mode}
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT 120)
+endforeach()

@@ -10,6 +10,10 @@
 #   bad_sample  bad samples are rejected, counted, and the daemon serves on
 #   coalesce    --coalesce-us windows, with a bad sample in one
 #   ros         rt/tf, rt/tf_static and rt/joint_states drive the map
+#   query       QueryRequest/QueryReply equal `semap query`; bad queries get
+#               ok=false with a message and the daemon serves on
+#   kill_pub    a publisher SIGKILLed mid-stream leaves the daemon consistent
+#   two_pubs    two publishers at once on different objects
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -18,6 +22,8 @@ semapd="$bin/apps/semapd"
 pub="$bin/examples/dds/semap-dds-pub"
 sub="$bin/examples/dds/semap-dds-sub"
 ref="$bin/tests/dds/semap-dds-reference"
+qry="$bin/examples/dds/semap-dds-query"
+cli="$bin/apps/semap"
 prefix="semap_test_${mode}_$$/"
 tmp=$(mktemp -d)
 daemon_pid=""
@@ -129,6 +135,128 @@ case "$mode" in
     grep -q '"seq":2,"op":"+","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" || fail "fallback batch 2"
     grep -q '"seq":3,"op":"-","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" || fail "fallback batch 3"
     echo "coalesce: 3 samples -> 1 batch; bad sample in a window rejected alone"
+    stop_daemon
+    ;;
+  query)
+    start_daemon
+    ask() { "$qry" "${common[@]}" --timeout-ms 20000 "$@"; }
+    # 1. on Mug -> Table: the same rows (names, values) as the CLI.
+    "$cli" query "$scene" --test on --subject Mug --object Table --json \
+      >"$tmp/cli_on.out" 2>"$tmp/cli_on.err" || fail "semap query (CLI)"
+    [[ $(wc -l <"$tmp/cli_on.out") -gt 5 ]] || fail "CLI answer too short"
+    ask --test on --subject Mug --object Table >"$tmp/dds_on.out" 2>"$tmp/q1.err" \
+      || fail "DDS query on"
+    diff "$tmp/cli_on.out" "$tmp/dds_on.out" >"$tmp/diff_on.err" || fail "on rows differ from the CLI"
+    # 2. A bad class: ok=false with the message, exit 3.
+    rc=0; ask --test on --subject Mugg --object Table >"$tmp/bad1.out" 2>"$tmp/bad1.msg" || rc=$?
+    [[ $rc -eq 3 ]] || fail "bad class: exit $rc, expected 3 (ok=false)"
+    grep -q '"Mugg" is neither an instance nor a class' "$tmp/bad1.msg" || fail "bad class message"
+    # 3. A bad geometry kind.
+    rc=0; ask --test on --subject Mug --object Table --subject-geometry cube >/dev/null 2>"$tmp/bad2.msg" || rc=$?
+    [[ $rc -eq 3 ]] || fail "bad kind: exit $rc, expected 3"
+    grep -q 'unknown geometry kind "cube"' "$tmp/bad2.msg" || fail "bad kind message"
+    # 4. A bad test and a range on a within_range without range.
+    rc=0; ask --test nearish --subject Mug --object Table >/dev/null 2>"$tmp/bad3.msg" || rc=$?
+    [[ $rc -eq 3 ]] && grep -q 'unknown test "nearish"' "$tmp/bad3.msg" || fail "bad test"
+    rc=0; ask --test within_range --subject Mug --object Table >/dev/null 2>"$tmp/bad4.msg" || rc=$?
+    [[ $rc -eq 3 ]] && grep -q 'needs a range' "$tmp/bad4.msg" || fail "within_range without range"
+    kill -0 "$daemon_pid" 2>/dev/null || fail "semapd died on a bad query"
+    # 5. The daemon still serves, with sort, limit, range, per-side kinds.
+    args=(--test min_distance --subject Mug --object Table --sort asc --limit 7 --range 2)
+    "$cli" query "$scene" "${args[@]}" --json >"$tmp/cli_md.out" 2>"$tmp/cli_md.err" || fail "CLI md"
+    ask "${args[@]}" >"$tmp/dds_md.out" 2>"$tmp/q2.err" || fail "DDS query after bad ones"
+    diff "$tmp/cli_md.out" "$tmp/dds_md.out" >"$tmp/diff_md.err" || fail "min_distance rows differ"
+    args=(--test in --subject Mug --object Office --subject-geometry aabb3d --object-geometry aabb3d)
+    "$cli" query "$scene" "${args[@]}" --json >"$tmp/cli_in.out" 2>"$tmp/cli_in.err" || fail "CLI in"
+    ask "${args[@]}" >"$tmp/dds_in.out" 2>"$tmp/q3.err" || fail "DDS query in"
+    diff "$tmp/cli_in.out" "$tmp/dds_in.out" >"$tmp/diff_in.err" || fail "in rows differ"
+    # 6. The query sees the current world: lift mug_fig11 off the desk.
+    "$pub" "${common[@]}" pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/pub.err" || fail "pub"
+    for _ in $(seq 50); do
+      ask --test on --subject mug_fig11 --object Table >"$tmp/dds_moved.out" 2>"$tmp/q4.err" || fail "query after move"
+      [[ -s "$tmp/dds_moved.out" ]] || break
+      sleep 0.1
+    done
+    [[ ! -s "$tmp/dds_moved.out" ]] || fail "query does not see the moved mug"
+    grep -q '"subject":"mug_fig11"' "$tmp/dds_on.out" || fail "mug_fig11 was not on a table before"
+    echo "query: $(wc -l <"$tmp/dds_on.out") on rows identical to the CLI; 4 bad queries ok=false; daemon serves on"
+    stop_daemon
+    ;;
+  kill_pub)
+    start_daemon
+    # Paced replay (10 samples/s, 27 samples), SIGKILLed as soon as the
+    # daemon's Status reached seq 4 (a subscriber blocks until then).
+    "$pub" "${common[@]}" --rate 10 replay "$stream" 2>"$tmp/pub.err" &
+    pub_pid=$!
+    "$sub" "${common[@]}" --until-seq 4 --wait-ms 20000 --idle-ms 15000 \
+      >/dev/null 2>"$tmp/until.err" || fail "until-seq subscriber"
+    kill -KILL "$pub_pid"; wait "$pub_pid" 2>/dev/null || true
+    sleep 1  # let semapd take what reached it
+    status() {  # prints "seq applied rejected" of the latest (latched) Status
+      "$sub" "${common[@]}" --until-seq 0 --wait-ms 20000 --idle-ms 5000 \
+        >/dev/null 2>"$tmp/status.err" || fail "status subscriber"
+      sed -n 's/.*"seq": \([0-9]*\), "applied": \([0-9]*\), "rejected": \([0-9]*\).*/\1 \2 \3/p' "$tmp/status.err"
+    }
+    read -r seq applied rejected < <(status)
+    [[ -n "$applied" ]] || fail "no Status"
+    [[ "$applied" -gt 0 && "$applied" -lt "$nlines" ]] || fail "kill not mid-stream (applied $applied of $nlines)"
+    [[ "$rejected" -eq 0 && "$seq" -eq "$applied" ]] || fail "seq $seq applied $applied rejected $rejected"
+    head -n "$applied" "$stream" >"$tmp/prefix.jsonl"
+    "$sub" "${common[@]}" --facts >"$tmp/facts1.out" 2>"$tmp/facts1.err" || fail "fact subscriber"
+    "$ref" "$scene" "$tmp/prefix.jsonl" --facts >"$tmp/ref1.out" 2>"$tmp/ref1.err" || fail "reference"
+    diff "$tmp/ref1.out" "$tmp/facts1.out" >"$tmp/diff1.err" || fail "fact set differs from the reference on the applied prefix"
+    # A new publisher sends the rest; the daemon ends where the full stream does.
+    tail -n +"$((applied + 1))" "$stream" >"$tmp/rest.jsonl"
+    "$pub" "${common[@]}" replay "$tmp/rest.jsonl" 2>"$tmp/pub2.err" || fail "second publisher"
+    for _ in $(seq 100); do
+      read -r seq applied2 rejected < <(status)
+      [[ "$applied2" -ge "$nlines" ]] && break
+      sleep 0.1
+    done
+    [[ "$applied2" -eq "$nlines" && "$rejected" -eq 0 ]] || fail "after the rest: applied $applied2 rejected $rejected"
+    "$sub" "${common[@]}" --facts >"$tmp/facts2.out" 2>"$tmp/facts2.err" || fail "fact subscriber 2"
+    "$ref" "$scene" "$stream" --facts >"$tmp/ref2.out" 2>"$tmp/ref2.err" || fail "reference 2"
+    diff "$tmp/ref2.out" "$tmp/facts2.out" >"$tmp/diff2.err" || fail "fact set differs after the new publisher"
+    echo "kill_pub: killed after $applied of $nlines samples; facts equal the reference on that prefix; new publisher served ($nlines applied)"
+    stop_daemon
+    ;;
+  two_pubs)
+    # Stream A moves mug_fig11 (office desk, x ~1-3 m), stream B mug_6
+    # (room_8's desk_3, x ~38 m): different frames and poses only, so every
+    # sample applies whatever the interleaving, and since poses are absolute
+    # the final world (hence the final fact set) is the same for every
+    # interleaving. The two mugs are 35 m apart, so no fact relates them
+    # either.
+    head -n 13 "$stream" >"$tmp/a.jsonl"
+    awk 'BEGIN { y = -1.3069 / 2; qz = sin(y); qw = cos(y);
+      for (i = 0; i < 14; i++) {
+        z = (i < 7) ? 0.75 + 0.05 * i : 1.10 - 0.05 * (i - 7);
+        x = 38.7792 + 0.02 * i;
+        printf "{\"pose\": {\"frame\": \"mug_6\", \"xyz\": [%.6f, 2.8829, %.6f], \"quat\": [0, 0, %.9f, %.9f]}}\n", x, z, qz, qw } }' \
+      >"$tmp/b.jsonl"
+    na=$(grep -c . "$tmp/a.jsonl"); nb=$(grep -c . "$tmp/b.jsonl"); total=$((na + nb))
+    start_daemon
+    "$pub" "${common[@]}" --rate 100 replay "$tmp/a.jsonl" 2>"$tmp/pubA.err" &
+    pa=$!
+    "$pub" "${common[@]}" --rate 100 replay "$tmp/b.jsonl" 2>"$tmp/pubB.err" &
+    pb=$!
+    wait "$pa" || fail "publisher A"
+    wait "$pb" || fail "publisher B"
+    for _ in $(seq 100); do
+      "$sub" "${common[@]}" --until-seq 0 --wait-ms 20000 --idle-ms 5000 >/dev/null 2>"$tmp/status.err" || fail "status"
+      grep -q "\"seq\": $total, \"applied\": $total, \"rejected\": 0" "$tmp/status.err" && break
+      sleep 0.1
+    done
+    grep -q "\"seq\": $total, \"applied\": $total, \"rejected\": 0" "$tmp/status.err" \
+      || fail "Status is not $total applied, 0 rejected: $(cat "$tmp/status.err")"
+    cat "$tmp/a.jsonl" "$tmp/b.jsonl" >"$tmp/union.jsonl"
+    "$sub" "${common[@]}" --facts >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
+    "$ref" "$scene" "$tmp/union.jsonl" --facts >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "reference"
+    diff "$tmp/ref.out" "$tmp/facts.out" >"$tmp/diff.err" || fail "fact set differs from the reference on the union"
+    # The streams must have changed something (not a vacuous check).
+    "$ref" "$scene" /dev/null --facts >"$tmp/ref0.out" 2>/dev/null || fail "reference 0"
+    ! diff -q "$tmp/ref0.out" "$tmp/ref.out" >/dev/null || fail "streams changed no fact"
+    echo "two_pubs: $na + $nb samples from two publishers applied, 0 rejected; facts equal the reference on the union"
     stop_daemon
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
