@@ -140,34 +140,6 @@ Selector ResolveSide(const World& world, const std::string& option,
   return s;
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-// Shortest text that reads back to the same double.
-std::string Number(double v) {
-  char buf[32];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
-}
-
 void PrintTable(const std::vector<std::vector<std::string>>& rows) {
   std::vector<size_t> width;
   for (const auto& row : rows) {
@@ -270,14 +242,14 @@ int RunNearest(const LoadedInput& input, const QueryArgs& a) {
   if (a.json) {
     std::string out;
     for (const Neighbor& n : found) {
-      out += "{\"name\":" + JsonString(PartyName(world, n.party)) +
-             ",\"distance\":" + Number(n.distance) + "}\n";
+      out += "{\"name\":" + JsonQuote(PartyName(world, n.party)) +
+             ",\"distance\":" + FormatNumber(n.distance) + "}\n";
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
   } else {
     std::vector<std::vector<std::string>> rows = {{"name", "distance"}};
     for (const Neighbor& n : found) {
-      rows.push_back({PartyName(world, n.party), Number(n.distance)});
+      rows.push_back({PartyName(world, n.party), FormatNumber(n.distance)});
     }
     PrintTable(rows);
   }
@@ -369,12 +341,9 @@ int RunPairs(const LoadedInput& input, const QueryArgs& a) {
   if (a.json) {
     std::string out;
     for (const PairFact& f : facts) {
-      out += "{\"test\":" + JsonString(a.test) +
-             ",\"subject\":" + JsonString(PartyName(world, f.subject)) +
-             ",\"object\":" + JsonString(PartyName(world, f.object));
-      if (f.value) out += ",\"value\":" + Number(*f.value);
-      if (!f.label.empty()) out += ",\"label\":" + JsonString(f.label);
-      out += "}\n";
+      out += FormatQueryLine(a.test, PartyName(world, f.subject),
+                             PartyName(world, f.object), f.value, f.label);
+      out += '\n';
       if (out.size() > (1u << 20)) {
         std::fwrite(out.data(), 1, out.size(), stdout);
         out.clear();
@@ -390,7 +359,7 @@ int RunPairs(const LoadedInput& input, const QueryArgs& a) {
     for (const PairFact& f : facts) {
       std::vector<std::string> row = {PartyName(world, f.subject),
                                       PartyName(world, f.object)};
-      if (has_value) row.push_back(f.value ? Number(*f.value) : "");
+      if (has_value) row.push_back(f.value ? FormatNumber(*f.value) : "");
       if (has_label) row.push_back(f.label);
       rows.push_back(std::move(row));
     }

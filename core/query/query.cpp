@@ -17,6 +17,8 @@
 #include "core/query/query.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -1250,6 +1252,46 @@ std::vector<Neighbor> WithinRangeOf(const World& world,
   out.reserve(found.size());
   for (auto& [n, i] : found) out.push_back(n);
   return out;
+}
+
+std::string JsonQuote(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string FormatNumber(double v) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
+}
+
+std::string FormatQueryLine(const std::string& test,
+                            const std::string& subject,
+                            const std::string& object,
+                            std::optional<double> value,
+                            const std::string& label) {
+  std::string out = "{\"test\":" + JsonQuote(test) +
+                    ",\"subject\":" + JsonQuote(subject) +
+                    ",\"object\":" + JsonQuote(object);
+  if (value) out += ",\"value\":" + FormatNumber(*value);
+  if (!label.empty()) out += ",\"label\":" + JsonQuote(label);
+  return out + "}";
 }
 
 }  // namespace semap

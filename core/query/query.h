@@ -137,4 +137,20 @@ std::vector<Neighbor> WithinRangeOf(
     const World& world, const Selector& candidates, const Anchor& anchor,
     double radius, std::optional<GeometryKind> kind = std::nullopt);
 
+/** `s` as a JSON string literal (quotes and escapes added). */
+std::string JsonQuote(const std::string& s);
+
+/** The shortest decimal text that reads back to the same double. */
+std::string FormatNumber(double v);
+
+/**
+ * One query result as the JSON line `semap query --json` prints (no
+ * newline): test, subject, object, and value and label when present.
+ */
+std::string FormatQueryLine(const std::string& test,
+                            const std::string& subject,
+                            const std::string& object,
+                            std::optional<double> value,
+                            const std::string& label);
+
 }  // namespace semap

@@ -4,46 +4,14 @@
 // the rows as `semap query --json` does. A reply with ok=false prints the
 // daemon's message on stderr and exits 3; no reply in --timeout-ms exits 4.
 // Run it inside scripts/netns.sh.
-#include <charconv>
 #include <cstdio>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "core/common/error.h"
+#include "core/query/query.h"
 #include "dds/client.h"
-
-namespace {
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-// Shortest text that reads back to the same double (as `semap query`).
-std::string Number(double v) {
-  char buf[32];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"semap-dds-query: one-shot query to semapd over DDS"};
@@ -103,12 +71,9 @@ int main(int argc, char** argv) {
     }
     std::string out;
     for (const auto& r : a->rows) {
-      out += "{\"test\":" + JsonString(q.test) +
-             ",\"subject\":" + JsonString(r.subject) +
-             ",\"object\":" + JsonString(r.object);
-      if (r.value) out += ",\"value\":" + Number(*r.value);
-      if (!r.label.empty()) out += ",\"label\":" + JsonString(r.label);
-      out += "}\n";
+      out += semap::FormatQueryLine(q.test, r.subject, r.object, r.value,
+                                    r.label);
+      out += '\n';
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
   } catch (const semap::Error& e) {
