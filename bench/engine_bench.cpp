@@ -176,7 +176,7 @@ SizeData& GetSize(int n) {
   robot.pose = Transform::Identity();
   robot.pose.translation() = Vec3(2.0, 8.5, 0.0);  // corridor, floor 0
   d->scene.instances.push_back(robot);
-  d->engine = std::make_unique<Engine>(d->scene);
+  d->engine = std::make_unique<Engine>(BuildWorld(d->scene), d->scene.relations);
   slot = std::move(d);
   return *slot;
 }
@@ -349,7 +349,7 @@ void Ratios(benchmark::State& state, SizeData& d, double ours_ns) {
   }
   if (d.reground_ns == 0.0 && d.n <= 10000) {
     const double t0 = CpuNs();
-    Engine e(d.scene);
+    Engine e(BuildWorld(d.scene), d.scene.relations);
     benchmark::DoNotOptimize(e.InitialGrounding().changes.data());
     d.reground_ns = CpuNs() - t0;
   }

@@ -41,7 +41,8 @@ semap_core_part(semap_core_spatial
   spatial/planar.cpp
   spatial/solid.cpp
   spatial/solid_mesh.cpp
-  spatial/relation_test.cpp)
+  spatial/relation_test.cpp
+  spatial/test_catalogue.cpp)
 target_link_libraries(semap_core_spatial PRIVATE Boost::boost CGAL::CGAL fcl)
 
 semap_core_part(semap_core_scene
@@ -51,6 +52,8 @@ target_link_libraries(semap_core_scene PRIVATE yaml-cpp nlohmann_json::nlohmann_
 
 semap_core_part(semap_core_query
   query/relation_spec.cpp
+  query/spec_params.cpp
+  query/query_options.cpp
   query/query.cpp)
 target_link_libraries(semap_core_query PRIVATE nlohmann_json::nlohmann_json)
 

@@ -390,30 +390,12 @@ bool QueryClient::WaitForDaemon(int timeout_ms) {
          WaitSubscriptionMatched(impl_->reply, 1, timeout_ms);
 }
 
-std::optional<QueryAnswer> QueryClient::Ask(const QueryRequestValues& q,
+std::optional<QueryAnswer> QueryClient::Ask(const QueryOptions& q,
                                             int timeout_ms) {
   const uint64_t id = impl_->next_id++;
-  semap_QueryRequest s{};
+  semap_QueryRequest s = internal::ToSample(q);
   s.request_id = id;
   s.client_id = Borrow(impl_->client_id);
-  s.test = Borrow(q.test);
-  s.subject = Borrow(q.subject);
-  s.object = Borrow(q.object);
-  s.subject_geometry = Borrow(q.subject_geometry);
-  s.object_geometry = Borrow(q.object_geometry);
-  s.has_range = q.range.has_value();
-  s.range = q.range.value_or(0.0);
-  s.has_gap = q.gap.has_value();
-  s.gap = q.gap.value_or(0.0);
-  s.has_min = q.min_value.has_value();
-  s.min_value = q.min_value.value_or(0.0);
-  s.has_max = q.max_value.has_value();
-  s.max_value = q.max_value.value_or(0.0);
-  s.mode = Borrow(q.mode);
-  s.per_link = q.per_link;
-  s.sort = Borrow(q.sort);
-  s.has_limit = q.limit.has_value();
-  s.limit = q.limit.value_or(0);
   Write(impl_->request, &s, "dds_write(QueryRequest)");
 
   const auto deadline = std::chrono::steady_clock::now() +

@@ -16,6 +16,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/query/query_options.h"
 #include "core/query/relation_spec.h"
 #include "dds/topics.h"
 #include "incremental/update_batch.h"
@@ -166,26 +167,6 @@ class Pinger {
   std::unique_ptr<Impl> impl_;
 };
 
-/** A one-shot query for semapd, with the fields of `semap query`: strings
- * as its --test, --subject, --object, --subject-geometry, --object-geometry
- * (empty: the test's default kind), --mode ("" / strict / relaxed), --sort
- * ("" / none / asc / desc). Copyable value type. */
-struct QueryRequestValues {
-  std::string test;
-  std::string subject;
-  std::string object;
-  std::string subject_geometry;
-  std::string object_geometry;
-  std::optional<double> range;
-  std::optional<double> gap;
-  std::optional<double> min_value;
-  std::optional<double> max_value;
-  std::string mode;
-  bool per_link = false;
-  std::string sort;
-  std::optional<uint64_t> limit;
-};
-
 /** One answered pair, with party names as `semap query` prints them. */
 struct QueryRowValue {
   std::string subject;
@@ -219,7 +200,7 @@ class QueryClient {
   bool WaitForDaemon(int timeout_ms);
   /** Sends one request and waits for its reply.
    * @returns nothing on timeout. */
-  std::optional<QueryAnswer> Ask(const QueryRequestValues& request,
+  std::optional<QueryAnswer> Ask(const QueryOptions& request,
                                  int timeout_ms);
   const std::string& client_id() const;
 

@@ -4,6 +4,7 @@
 #include "dds/convert_internal.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "dds/dds_internal.h"
@@ -207,6 +208,52 @@ ChangeLine FromFactSample(const semap_RelationFact& s) {
   if (s.has_value) l.value = s.value;
   l.label = Str(s.label);
   return l;
+}
+
+namespace {
+
+// The text options a QueryRequest carries, one line each.
+struct QueryField {
+  std::string QueryOptions::*option;
+  char* semap_QueryRequest::*sample;
+};
+constexpr std::array<QueryField, 18> kQueryFields = {{
+    {&QueryOptions::test, &semap_QueryRequest::test},
+    {&QueryOptions::subject, &semap_QueryRequest::subject},
+    {&QueryOptions::object, &semap_QueryRequest::object},
+    {&QueryOptions::subject_geometry, &semap_QueryRequest::subject_geometry},
+    {&QueryOptions::object_geometry, &semap_QueryRequest::object_geometry},
+    {&QueryOptions::geometry, &semap_QueryRequest::geometry},
+    {&QueryOptions::range, &semap_QueryRequest::range},
+    {&QueryOptions::gap, &semap_QueryRequest::gap},
+    {&QueryOptions::mode, &semap_QueryRequest::mode},
+    {&QueryOptions::model, &semap_QueryRequest::model},
+    {&QueryOptions::scale, &semap_QueryRequest::scale},
+    {&QueryOptions::frame, &semap_QueryRequest::frame},
+    {&QueryOptions::sort, &semap_QueryRequest::sort},
+    {&QueryOptions::min, &semap_QueryRequest::min},
+    {&QueryOptions::max, &semap_QueryRequest::max},
+    {&QueryOptions::limit, &semap_QueryRequest::limit},
+    {&QueryOptions::nearest_to, &semap_QueryRequest::nearest_to},
+    {&QueryOptions::k, &semap_QueryRequest::k},
+}};
+
+}  // namespace
+
+semap_QueryRequest ToSample(const QueryOptions& options) {
+  semap_QueryRequest s{};
+  for (const QueryField& f : kQueryFields) {
+    s.*f.sample = const_cast<char*>((options.*f.option).c_str());
+  }
+  s.per_link = options.per_link;
+  return s;
+}
+
+QueryOptions FromSample(const semap_QueryRequest& s) {
+  QueryOptions o;
+  for (const QueryField& f : kQueryFields) o.*f.option = Str(s.*f.sample);
+  o.per_link = s.per_link;
+  return o;
 }
 
 }  // namespace semap::dds::internal

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/query/query_options.h"
 #include "core/query/relation_spec.h"
 #include "core/world/world.h"
 #include "incremental/update_batch.h"
@@ -63,5 +64,9 @@ ChangeLine FromSample(const semap_RelationChange& s);
 /** The RelationFact of a `+`/`~` line (or the key of a `-` line). */
 semap_RelationFact ToFactSample(const ChangeLine& line);
 ChangeLine FromFactSample(const semap_RelationFact& s);
+
+/** A QueryRequest borrowing the options' strings (ids left zero). */
+semap_QueryRequest ToSample(const QueryOptions& options);
+QueryOptions FromSample(const semap_QueryRequest& s);
 
 }  // namespace semap::dds::internal

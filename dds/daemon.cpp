@@ -16,6 +16,8 @@
 
 #include "core/geometry/geometry_set.h"
 #include "core/query/query.h"
+#include "core/query/query_options.h"
+#include "core/scene/scene_world.h"
 #include "core/query/relation_spec.h"
 #include "core/spatial/relation_test.h"
 #include "dds/convert_internal.h"
@@ -59,125 +61,13 @@ bool TouchesInstances(const UpdateBatch& b) {
   return false;
 }
 
-[[noreturn]] void BadField(const std::string& field, const std::string& msg) {
-  throw Error(ErrorCode::kBadValue, field, msg);
-}
-
-GeometryKind KindOf(const std::string& field, const std::string& text,
-                    GeometryKind fallback) {
-  if (text.empty()) return fallback;
-  const std::optional<GeometryKind> k = ParseGeometryKind(text);
-  if (!k) {
-    BadField(field, "unknown geometry kind \"" + text +
-                        "\" (position2d, position3d, aabb2d, aabb3d, obb2d, "
-                        "obb3d, hull2d, hull3d, body, footprint2d)");
-  }
-  return *k;
-}
-
-double NonNegative(const std::string& field, double v) {
-  if (!std::isfinite(v)) BadField(field, "is not finite");
-  if (v < 0) BadField(field, "must be >= 0, got " + std::to_string(v));
-  return v;
-}
-
-// As `semap query`'s --subject / --object: `Mug` (class), `mug_3`
-// (instance, wins over a class), `mug_3,mug_4` (instances), `*` (all).
-Selector ResolveSide(const World& world, const std::string& field,
-                     const std::string& text) {
-  Selector s;
-  if (text.empty()) BadField(field, "is required");
-  if (text == "*") {
-    for (InstanceId id : world.instances()) {
-      s.names.push_back(world.instance(id).name());
-    }
-    return s;
-  }
-  if (text.find(',') == std::string::npos) {
-    if (world.FindInstance(text)) {
-      s.names = {text};
-    } else if (world.taxonomy().Find(text)) {
-      s.class_name = text;
-    } else {
-      throw Error(ErrorCode::kUnknownClass, field,
-                  "\"" + text + "\" is neither an instance nor a class");
-    }
-    return s;
-  }
-  size_t start = 0;
-  for (;;) {
-    const size_t comma = text.find(',', start);
-    const std::string name = text.substr(start, comma - start);
-    if (name.empty()) BadField(field, "empty name in \"" + text + "\"");
-    if (!world.FindInstance(name)) {
-      throw Error(ErrorCode::kUnknownInstance, field,
-                  "no instance named \"" + name + "\"");
-    }
-    s.names.push_back(name);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return s;
-}
-
-// QueryRequest -> Query, exactly as `semap query` maps its options.
-Query ToQuery(const World& world, const semap_QueryRequest& r) {
-  Query q;
-  const std::string test = internal::Str(r.test);
-  if (test.empty()) BadField("test", "is required");
-  const std::optional<TestKind> t = ParseTestKind(test);
-  if (!t) BadField("test", "unknown test \"" + test + "\"");
-  q.test = *t;
-  q.subject = ResolveSide(world, "subject", internal::Str(r.subject));
-  q.subject.geometry = KindOf("subject_geometry",
-                              internal::Str(r.subject_geometry),
-                              DefaultGeometry(q.test));
-  q.subject.per_link = r.per_link;
-  q.object = ResolveSide(world, "object", internal::Str(r.object));
-  q.object.geometry = KindOf("object_geometry", internal::Str(r.object_geometry),
-                             DefaultGeometry(q.test));
-  q.object.per_link = r.per_link;
-  if (r.has_range) q.params.range = NonNegative("range", r.range);
-  if ((q.test == TestKind::kWithinRange ||
-       q.test == TestKind::kFullyWithinRange) &&
-      !q.params.range) {
-    BadField("range", "test " + test + " needs a range");
-  }
-  if (r.has_gap) q.params.gap = NonNegative("gap", r.gap);
-  const std::string mode = internal::Str(r.mode);
-  if (mode == "strict") {
-    q.params.mode = Mode::kStrict;
-  } else if (mode == "relaxed") {
-    q.params.mode = Mode::kRelaxed;
-  } else if (!mode.empty()) {
-    BadField("mode", "must be strict or relaxed, got \"" + mode + "\"");
-  }
-  const std::string sort = internal::Str(r.sort);
-  if (sort == "asc") {
-    q.sort = SortOrder::kAscending;
-  } else if (sort == "desc") {
-    q.sort = SortOrder::kDescending;
-  } else if (!sort.empty() && sort != "none") {
-    BadField("sort", "must be asc, desc or none, got \"" + sort + "\"");
-  }
-  if (r.has_min) {
-    if (!std::isfinite(r.min_value)) BadField("min_value", "is not finite");
-    q.min_value = r.min_value;
-  }
-  if (r.has_max) {
-    if (!std::isfinite(r.max_value)) BadField("max_value", "is not finite");
-    q.max_value = r.max_value;
-  }
-  if (r.has_limit) q.limit = static_cast<size_t>(r.limit);
-  return q;
-}
-
 }  // namespace
 
 class Daemon::Impl {
  public:
   Impl(const SceneDescription& scene, DaemonOptions options)
-      : opt_(std::move(options)), engine_(scene) {
+      : opt_(std::move(options)),
+        engine_(BuildWorld(scene), scene.relations) {
     if (!opt_.log) {
       opt_.log = [](const std::string& s) {
         std::fprintf(stderr, "semapd: %s\n", s.c_str());
@@ -410,13 +300,24 @@ class Daemon::Impl {
     bool ok = false;
     try {
       const World& world = engine_.world();
-      const Query q = ToQuery(world, req);
-      const std::vector<PairFact> facts = RunQuery(world, q);
+      const ParsedQuery parsed = ParseQueryOptions(
+          world, internal::FromSample(req), OptionNames::kFields);
+      std::vector<PairFact> facts;
+      if (const auto* q = std::get_if<Query>(&parsed)) {
+        facts = RunQuery(world, *q);
+      } else {
+        // Nearest: one row per subject, object empty, value the distance.
+        for (const Neighbor& n : RunNearest(world, std::get<NearestQuery>(parsed))) {
+          facts.push_back(PairFact{n.party, Party{}, n.distance, {}});
+        }
+      }
       names.reserve(facts.size() * 2);
       rows.reserve(facts.size());
       for (const PairFact& f : facts) {
         names.push_back(PartyName(world, f.subject));
-        names.push_back(PartyName(world, f.object));
+        names.push_back(f.object.instance.is_valid()
+                            ? PartyName(world, f.object)
+                            : std::string());
       }
       for (size_t i = 0; i < facts.size(); ++i) {
         semap_QueryRow row{};

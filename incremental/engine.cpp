@@ -14,7 +14,7 @@
 #include <unordered_set>
 #include <utility>
 
-#include "core/scene/scene_world.h"
+#include "core/spatial/test_catalogue.h"
 #include "incremental/dynamic_bvh.h"
 #include "incremental/fact_store.h"
 
@@ -43,29 +43,6 @@ Aabb3 Pad(Aabb3 b) {
   return b;
 }
 
-// The world box of one geometry kind of a set (the operand a test reads).
-Aabb3 OperandBox(const GeometrySet& g, GeometryKind kind) {
-  Aabb3 b;
-  switch (kind) {
-    case GeometryKind::kPosition2d:
-    case GeometryKind::kPosition3d:
-      b.Extend(g.position);
-      break;
-    case GeometryKind::kObb3d:
-      for (const Vec3& c : g.obb3.Corners()) b.Extend(c);
-      break;
-    case GeometryKind::kObb2d:
-      for (const Vec2& c : g.obb2.Corners()) {
-        b.Extend(Vec3(c.x(), c.y(), 0.0));
-      }
-      break;
-    default:
-      b = g.aabb3;
-      break;
-  }
-  return b;
-}
-
 enum class Cull {
   kNone,         // every pair may hold
   kOverlap,      // topological tests: the operand boxes overlap
@@ -74,49 +51,22 @@ enum class Cull {
   kOn,           // object box is the slab above the top face
 };
 
+// The engine's broad phase from the catalogue's cull condition. The dynamic
+// BVH answers overlap queries, so containment conditions are culled by the
+// overlap they imply.
 Cull CullOf(const RelationSpec& spec) {
-  switch (spec.test) {
-    case TestKind::kWithinRange:
-    case TestKind::kFullyWithinRange:
-      return Cull::kRange;
-    case TestKind::kMinDistance:
-    case TestKind::kMaxDistance:
-    case TestKind::kShortestLine:
-      return spec.params.range ? Cull::kRange : Cull::kNone;
-    case TestKind::kInside:
-    case TestKind::kIn:
-    case TestKind::kContains:
-    case TestKind::kIntersects:
-    case TestKind::kTouches:
-    case TestKind::kEquals:
-      return Cull::kOverlap;
-    case TestKind::kInFrontOf:
-    case TestKind::kBehind:
-    case TestKind::kLeftOf:
-    case TestKind::kRightOf:
-    case TestKind::kAbove:
-    case TestKind::kBelow:
-      return Cull::kDirectional;
-    case TestKind::kOn:
-      return Cull::kOn;
-    default:
-      return Cull::kNone;
+  const std::optional<double> bound =
+      HasHysteresisBound(spec) ? std::optional<double>(WidestBound(spec))
+                               : std::nullopt;
+  const CullCondition c = GetCullCondition(spec.test, spec.params, bound);
+  if (c.relation == BoxRelation::kNone) return Cull::kNone;
+  switch (c.target) {
+    case TargetBox::kDirectional: return Cull::kDirectional;
+    case TargetBox::kOn: return Cull::kOn;
+    case TargetBox::kExtent: break;
   }
-}
-
-Direction DirectionOf(TestKind kind) {
-  switch (kind) {
-    case TestKind::kInFrontOf: return Direction::kFront;
-    case TestKind::kBehind: return Direction::kBehind;
-    case TestKind::kLeftOf: return Direction::kLeft;
-    case TestKind::kRightOf: return Direction::kRight;
-    case TestKind::kBelow: return Direction::kBelow;
-    default: return Direction::kAbove;
-  }
-}
-
-Obb3 ReferenceBox(const GeometrySet& g, FrameMode frame) {
-  return frame == FrameMode::kExtrinsic ? MakeObb3(g.aabb3) : g.frame_box;
+  return c.relation == BoxRelation::kOverlap && bound ? Cull::kRange
+                                                      : Cull::kOverlap;
 }
 
 // A unit box, for checking that a spec's test is defined on its kinds.
@@ -1002,7 +952,7 @@ class Engine::Impl {
     const Selector& sel = subject ? st.spec.subject : st.spec.object;
     const Operand op = MakeOperand(world_, rec.party, sel);
     const GeometrySet& g = *op.set;
-    Aabb3 b = OperandBox(g, sel.geometry);
+    Aabb3 b = ExtentBox(g, sel.geometry);
     rec.unbounded = false;
     switch (st.cull) {
       case Cull::kNone:
@@ -1017,33 +967,24 @@ class Engine::Impl {
         break;
       case Cull::kDirectional:
         if (!subject) {
-          const Obb3 ref = ReferenceBox(g, st.spec.params.frame);
-          const Direction d = DirectionOf(st.spec.test);
           const Obb3 region =
-              st.spec.params.model == DirectionModel::kProjection
-                  ? ProjectionBox(ref, d, st.spec.params.scale)
-                  : HalfSpaceBox(ref, d, st.spec.params.scale);
+              DirectionalRegion(g, st.spec.test, st.spec.params);
           for (const Vec3& c : region.Corners()) b.Extend(c);
         }
         break;
       case Cull::kOn:
         if (subject) {
-          b.Extend(g.aabb3);
+          b.Extend(g.aabb3);  // `on` reads the set's box, whatever the kind
         } else {
-          const Obb3 ref = ReferenceBox(g, st.spec.params.frame);
-          const Vec3 a = ref.axes.col(2);
-          if (a.x() != 0.0 || a.y() != 0.0 || !(a.z() > 0.0)) {
+          // The subject's lowest point lies in the prism above the top
+          // face, no higher than the top plus the widest gap: its box
+          // meets the region's box.
+          const Aabb3 region = OnRegion(
+              g, st.spec.params, g.aabb3.max.z() + WidestBound(st.spec));
+          if (!region.min.allFinite() || !region.max.allFinite()) {
             rec.unbounded = true;
-          } else {
-            const auto corners = ref.Corners();
-            Aabb3 top;
-            for (int i = 4; i < 8; ++i) top.Extend(corners[i]);
-            Aabb3 slab;
-            slab.min = Vec3(top.min.x(), top.min.y(), top.min.z());
-            slab.max = Vec3(top.max.x(), top.max.y(),
-                            std::max(top.min.z(),
-                                     g.aabb3.max.z() + WidestBound(st.spec)));
-            b = slab;
+          } else if (!region.is_empty()) {
+            b = region;
           }
         }
         break;
@@ -1388,9 +1329,6 @@ Engine::Engine(World world, const std::vector<RelationSpecDesc>& specs)
     : impl_(std::make_unique<Impl>(std::move(world))) {
   impl_->Init(specs);
 }
-
-Engine::Engine(const SceneDescription& scene)
-    : Engine(BuildWorld(scene), scene.relations) {}
 
 Engine::Engine(Engine&&) noexcept = default;
 Engine& Engine::operator=(Engine&&) noexcept = default;

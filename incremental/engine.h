@@ -16,7 +16,6 @@
 
 #include "core/common/error.h"
 #include "core/query/relation_spec.h"
-#include "core/scene/scene.h"
 #include "core/world/world.h"
 #include "incremental/update_batch.h"
 
@@ -72,9 +71,6 @@ class Engine {
    *   its geometry kinds.
    */
   Engine(World world, const std::vector<RelationSpecDesc>& specs);
-
-  /** BuildWorld(scene) and scene.relations. @throws Error as above. */
-  explicit Engine(const SceneDescription& scene);
 
   /**
    * The current facts as a change set: seq 0, every fact `+` (the first

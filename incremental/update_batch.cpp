@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/query/spec_params.h"
+
 namespace semap::incremental {
 namespace {
 
@@ -43,12 +45,17 @@ class LineDecoder {
 
   void CheckKeys(const json& v, const std::string& path,
                  std::initializer_list<const char*> allowed) {
+    CheckKeys(v, path, std::vector<std::string_view>(allowed.begin(), allowed.end()));
+  }
+
+  void CheckKeys(const json& v, const std::string& path,
+                 const std::vector<std::string_view>& allowed) {
     for (auto it = v.begin(); it != v.end(); ++it) {
       bool ok = false;
-      for (const char* a : allowed) ok = ok || it.key() == a;
+      for (std::string_view a : allowed) ok = ok || it.key() == a;
       if (!ok) {
         std::string list;
-        for (const char* a : allowed) {
+        for (std::string_view a : allowed) {
           list += (list.empty() ? "" : ", ") + std::string(a);
         }
         Fail(ErrorCode::kBadValue, Join(path, it.key()),
@@ -224,34 +231,91 @@ class LineDecoder {
       s.geometry = ParseGeometryKind(kind);
       if (!s.geometry && !kind.empty()) {
         Fail(ErrorCode::kBadValue, Join(path, "geometry"),
-             "unknown geometry kind " + Quote(kind) +
-                 " (expected position2d, position3d, aabb2d, aabb3d, obb2d, "
-                 "obb3d, hull2d, hull3d, footprint2d, body)");
+             UnknownKindMessage(kind));
       }
     }
     return s;
   }
 
+  // One spec mapping of a batch line as DecodeSpecParams reads it.
+  class JsonParams final : public ParamSource {
+   public:
+    JsonParams(LineDecoder& r, const json& e, std::string path)
+        : r_(r), e_(e), path_(std::move(path)) {}
+    bool Has(std::string_view key) const override { return At(key) != nullptr; }
+    bool IsMap(std::string_view key) const override {
+      const json* v = At(key);
+      return v != nullptr && v->is_object();
+    }
+    void CheckKeys(std::string_view key,
+                   std::initializer_list<std::string_view> allowed) override {
+      r_.CheckKeys(*At(key), Path(key), std::vector<std::string_view>(allowed));
+    }
+    double Number(std::string_view key) override {
+      const json& v = *At(key);
+      const double d = r_.Number(v, Path(key));
+      if (v.is_number() && !std::isfinite(d)) {
+        r_.Fail(ErrorCode::kNotANumber, Path(key),
+                "expected a finite number, got " + Describe(v));
+      }
+      return d;
+    }
+    bool Bool(std::string_view key) override {
+      return r_.Bool(*At(key), Path(key));
+    }
+    std::string Text(std::string_view key) override {
+      return r_.String(*At(key), Path(key));
+    }
+    void Fail(ErrorCode code, std::string_view key,
+              const std::string& message) override {
+      r_.Fail(code, key.empty() ? path_ : Path(key), message);
+    }
+
+   private:
+    // The value at a dotted key, or nullptr.
+    const json* At(std::string_view key) const {
+      const json* v = &e_;
+      size_t start = 0;
+      while (v != nullptr) {
+        const size_t dot = key.find('.', start);
+        const std::string part(key.substr(start, dot - start));
+        if (!v->is_object()) return nullptr;
+        auto it = v->find(part);
+        v = it == v->end() ? nullptr : &*it;
+        if (dot == std::string_view::npos) break;
+        start = dot + 1;
+      }
+      return v;
+    }
+    std::string Path(std::string_view key) const {
+      std::string out = path_;
+      size_t start = 0;
+      while (true) {
+        const size_t dot = key.find('.', start);
+        out = Join(out, std::string(key.substr(start, dot - start)));
+        if (dot == std::string_view::npos) return out;
+        start = dot + 1;
+      }
+    }
+    LineDecoder& r_;
+    const json& e_;
+    std::string path_;
+  };
+
   RelationSpecDesc Relation(const json& e, const std::string& rp) {
     RelationSpecDesc spec;
     if (!ExpectObject(e, rp)) return spec;
-    CheckKeys(e, rp,
-              {"name", "test", "subject", "object", "range", "gap", "mode",
-               "model", "scale", "hysteresis", "threshold", "per_link", "bind",
-               "frame"});
+    CheckKeys(e, rp, SpecKeys());
     if (const json* n = Require(e, rp, "name")) {
       spec.name = String(*n, Join(rp, "name"));
     }
+    bool known_test = false;
     if (const json* t = Require(e, rp, "test")) {
       spec.test = String(*t, Join(rp, "test"));
-      if (!spec.test.empty() && !IsSceneTestName(spec.test)) {
-        std::string list;
-        for (const auto& name : SceneTestNames()) {
-          list += (list.empty() ? "" : " ") + name;
-        }
+      known_test = FindTest(spec.test) != nullptr;
+      if (!spec.test.empty() && !known_test) {
         Fail(ErrorCode::kBadValue, Join(rp, "test"),
-             "unknown test " + Quote(spec.test) + " (expected one of: " +
-                 list + ")");
+             UnknownTestMessage(spec.test));
       }
     }
     if (const json* s = Require(e, rp, "subject")) {
@@ -260,75 +324,10 @@ class LineDecoder {
     if (const json* o = Require(e, rp, "object")) {
       spec.object = Selector(*o, Join(rp, "object"));
     }
-    const std::string& t = spec.test;
-    const bool metric = t == "min_distance" || t == "max_distance" ||
-                        t == "within_range" || t == "fully_within_range" ||
-                        t == "shortest_line";
-    const bool directional = t == "in_front_of" || t == "behind" ||
-                             t == "left_of" || t == "right_of" ||
-                             t == "above" || t == "below";
-    const bool on = t == "on";
-    const bool containment = t == "inside" || t == "contains" || t == "in";
-    auto refuse = [&](const char* key, bool allowed, const char* who) {
-      const json* v = Get(e, key);
-      if (v != nullptr && !allowed) {
-        Fail(ErrorCode::kBadValue, Join(rp, key),
-             "test " + Quote(t) + " takes no `" + key + "` (only " + who +
-                 " do)");
-        return static_cast<const json*>(nullptr);
-      }
-      return v;
-    };
-    if (const json* v = refuse("range", metric, "the metric tests")) {
-      spec.range = NonNegative(*v, Join(rp, "range"));
-    } else if ((t == "within_range" || t == "fully_within_range") &&
-               Get(e, "range") == nullptr) {
-      Fail(ErrorCode::kMissingField, rp,
-           "test " + Quote(t) + " requires `range`");
+    if (known_test) {
+      JsonParams params(*this, e, rp);
+      DecodeSpecParams(params, &spec);
     }
-    if (const json* v = refuse("gap", on, "`on`")) {
-      spec.gap = NonNegative(*v, Join(rp, "gap"));
-    }
-    if (const json* v = refuse("mode", directional || on || containment,
-                               "directional tests, on, inside, contains, in")) {
-      spec.mode =
-          static_cast<Mode>(Enum(*v, Join(rp, "mode"), {"strict", "relaxed"}));
-    }
-    if (const json* v =
-            refuse("model", directional || on, "directional tests and on")) {
-      spec.model = static_cast<DirectionModel>(
-          Enum(*v, Join(rp, "model"), {"projection", "halfspace"}));
-    }
-    if (const json* v =
-            refuse("scale", directional || on, "directional tests and on")) {
-      spec.scale = Positive(*v, Join(rp, "scale"));
-    }
-    if (const json* v =
-            refuse("frame", directional || on, "directional tests and on")) {
-      spec.frame = static_cast<FrameMode>(
-          Enum(*v, Join(rp, "frame"), {"intrinsic", "extrinsic"}));
-    }
-    if (const json* v = Get(e, "hysteresis")) {
-      const std::string hp = Join(rp, "hysteresis");
-      if (v->is_object()) {
-        CheckKeys(*v, hp, {"enter", "exit"});
-        const json* enter = Require(*v, hp, "enter");
-        const json* exit = Require(*v, hp, "exit");
-        if (enter) spec.hysteresis_enter = NonNegative(*enter, Join(hp, "enter"));
-        if (exit) spec.hysteresis_exit = NonNegative(*exit, Join(hp, "exit"));
-      } else {
-        const double h = NonNegative(*v, hp);
-        spec.hysteresis_enter = h;
-        spec.hysteresis_exit = h;
-      }
-    }
-    if (const json* v = Get(e, "threshold")) {
-      spec.threshold = NonNegative(*v, Join(rp, "threshold"));
-    }
-    if (const json* v = Get(e, "per_link")) {
-      spec.per_link = Bool(*v, Join(rp, "per_link"));
-    }
-    if (const json* v = Get(e, "bind")) spec.bind = Bool(*v, Join(rp, "bind"));
     return spec;
   }
 

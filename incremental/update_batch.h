@@ -18,7 +18,7 @@
 #include "core/common/error.h"
 #include "core/common/pose.h"
 #include "core/frames/frame_tree.h"
-#include "core/scene/scene.h"
+#include "core/query/relation_spec.h"
 #include "core/world/world.h"
 
 namespace semap::incremental {
@@ -50,7 +50,7 @@ struct JointsUpdate {
 struct AddUpdate {
   std::string name;
   std::string model;
-  std::string parent = kMapFrame;
+  std::string parent = FrameTree::kRootName;
   PoseValue pose;
   JointValues joints;
 };

@@ -1,7 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
 # Fails when a module includes one to its right in
-# core <- incremental <- rules <- dds <- apps, when core headers include a
-# heavy third-party header, or when anything outside dds/ includes Cyclone.
+# core <- incremental <- rules <- dds <- apps, when a folder of core includes
+# one to its right in the order of docs/architecture.md
+# (common <- geometry <- model <- frames <- world <- qsr <- spatial <- query
+# <- scene), when core headers include a heavy third-party header, or when
+# anything outside dds/ includes Cyclone.
+cmake_policy(SET CMP0057 NEW)
 set(order core incremental rules dds apps)
 set(failures "")
 foreach(i RANGE 0 4)
@@ -31,6 +35,42 @@ foreach(i RANGE 0 4)
       endif()
     endforeach()
   endforeach()
+endforeach()
+# Inside core: each folder includes only itself and folders to its left.
+set(core_order common geometry model frames world qsr spatial query scene)
+list(LENGTH core_order n_core)
+math(EXPR last_core "${n_core} - 1")
+foreach(i RANGE 0 ${last_core})
+  list(GET core_order ${i} part)
+  math(EXPR next "${i} + 1")
+  set(forbidden "")
+  if(next LESS n_core)
+    foreach(j RANGE ${next} ${last_core})
+      list(GET core_order ${j} m)
+      list(APPEND forbidden ${m})
+    endforeach()
+  endif()
+  file(GLOB files "${ROOT}/core/${part}/*.h" "${ROOT}/core/${part}/*.cpp")
+  foreach(f IN LISTS files)
+    file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include")
+    foreach(line IN LISTS lines)
+      foreach(m IN LISTS forbidden)
+        if(line MATCHES "\"core/${m}/")
+          string(APPEND failures "${f}: ${line} (core/${part} may not include core/${m})\n")
+        endif()
+      endforeach()
+    endforeach()
+  endforeach()
+endforeach()
+# Folders of core that no folder list names would escape the check.
+file(GLOB core_dirs LIST_DIRECTORIES true "${ROOT}/core/*")
+foreach(d IN LISTS core_dirs)
+  if(IS_DIRECTORY "${d}")
+    get_filename_component(name "${d}" NAME)
+    if(NOT name IN_LIST core_order)
+      string(APPEND failures "core/${name} is not in the core order of scripts/check_includes.cmake\n")
+    endif()
+  endif()
 endforeach()
 if(failures)
   message(FATAL_ERROR "include boundary violations:\n${failures}")

@@ -42,7 +42,7 @@ semap_test(NAME semap_world_tests PARTS common geometry model world
   SOURCES core/frame_tree_test.cpp core/taxonomy_test.cpp core/world_test.cpp
   LIBS CGAL::CGAL urdfdom::urdfdom_model)
 
-semap_test(NAME semap_scene_tests PARTS common geometry model world spatial qsr scene
+semap_test(NAME semap_scene_tests PARTS common geometry model world spatial qsr query scene
   SOURCES core/scene_test.cpp core/scene_world_test.cpp
   LIBS CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
     Boost::boost fcl)
@@ -53,6 +53,7 @@ semap_test(NAME semap_qsr_tests PARTS common qsr
 
 semap_test(NAME semap_spatial_tests PARTS common geometry spatial qsr
   SOURCES core/planar_test.cpp core/solid_test.cpp core/relation_test_test.cpp
+    core/test_catalogue_test.cpp
   LIBS CGAL::CGAL Boost::boost fcl)
 
 # One-shot queries against the brute-force oracle.

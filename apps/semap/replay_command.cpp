@@ -17,6 +17,7 @@
 #include "apps/semap/check_command.h"
 #include "core/common/error.h"
 #include "core/scene/scene.h"
+#include "core/scene/scene_world.h"
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
 
@@ -64,7 +65,7 @@ int RunReplay(const ReplayOptions& options) {
     }
     return kExitBadInput;
   }
-  incremental::Engine engine(scene);
+  incremental::Engine engine(BuildWorld(scene), scene.relations);
   std::string out;
   const incremental::ChangeSet initial = engine.InitialGrounding();
   PrintChanges(initial, out);

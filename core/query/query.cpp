@@ -34,6 +34,7 @@
 #include "core/common/error.h"
 #include "core/query/static_bvh_internal.h"
 #include "core/spatial/metric.h"
+#include "core/spatial/test_catalogue.h"
 
 namespace semap {
 namespace {
@@ -62,7 +63,7 @@ const Aabb3 kEverything{Vec3::Constant(-std::numeric_limits<double>::infinity())
 // ---------------------------------------------------------------------------
 // Validation.
 
-bool HasValue(TestKind test) { return IsMetric(test) || test == TestKind::kOn; }
+bool HasValue(TestKind test) { return GetTestInfo(test).has_value; }
 
 std::optional<Direction> DirectionOf(TestKind kind) {
   switch (kind) {
@@ -124,16 +125,8 @@ Query WithoutNames(const Query& in) {
 
 void CheckQuery(const Query& q) {
   const char* test = ToString(q.test);
-  if (Is2d(q.subject.geometry) != Is2d(q.object.geometry)) {
-    BadValue(std::string("subject geometry ") + ToString(q.subject.geometry) +
-             " and object geometry " + ToString(q.object.geometry) +
-             " must both be 2D or both 3D");
-  }
-  const bool vertical = q.test == TestKind::kAbove ||
-                        q.test == TestKind::kBelow || q.test == TestKind::kOn;
-  if (vertical && Is2d(q.subject.geometry)) {
-    BadValue(std::string("test ") + test + " needs 3D geometry, got " +
-             ToString(q.subject.geometry));
+  if (auto problem = CheckKinds(q.test, q.subject.geometry, q.object.geometry)) {
+    BadValue(*problem);
   }
   if (q.test == TestKind::kWithinRange ||
       q.test == TestKind::kFullyWithinRange) {
@@ -180,40 +173,6 @@ Aabb3 Flat(const Aabb3& b) {
   return out;
 }
 
-// A box that contains the operand of `kind` of the set (2D kinds: its xy
-// footprint, with z = 0). Hulls, bodies and footprints lie in the set's
-// AABB (the box of the hull vertices, up to kContainmentTolerance); an
-// oriented box may stick out of it, so its own corners are boxed.
-Aabb3 ExtentBox(const GeometrySet& s, GeometryKind kind) {
-  switch (kind) {
-    case GeometryKind::kPosition3d: return PointBox(s.position);
-    case GeometryKind::kPosition2d: return Flat(PointBox(s.position));
-    case GeometryKind::kAabb3d:
-    case GeometryKind::kHull3d:
-    case GeometryKind::kBody:
-      return s.aabb3;
-    case GeometryKind::kAabb2d:
-    case GeometryKind::kHull2d:
-    case GeometryKind::kFootprint2d: {
-      Aabb3 b;
-      b.min = Vec3(s.aabb2.min.x(), s.aabb2.min.y(), 0.0);
-      b.max = Vec3(s.aabb2.max.x(), s.aabb2.max.y(), 0.0);
-      return b;
-    }
-    case GeometryKind::kObb3d: {
-      Aabb3 b;
-      for (const Vec3& c : s.obb3.Corners()) b.Extend(c);
-      return b;
-    }
-    case GeometryKind::kObb2d: {
-      Aabb3 b;
-      for (const Vec2& c : s.obb2.Corners()) b.Extend(Vec3(c.x(), c.y(), 0.0));
-      return b;
-    }
-  }
-  return kEverything;
-}
-
 double MaxFiniteMagnitude(const Aabb3& b) {
   double m = 0.0;
   for (int a = 0; a < 3; ++a) {
@@ -246,44 +205,10 @@ Obb3 ReferenceBox(const GeometrySet& object, FrameMode frame) {
   return object.frame_box;
 }
 
-Obb3 DirectionalRegion(const GeometrySet& object, Direction d,
-                       const TestParams& p) {
-  const Obb3 box = ReferenceBox(object, p.frame);
-  return p.model == DirectionModel::kProjection
-             ? ProjectionBox(box, d, p.scale)
-             : HalfSpaceBox(box, d, p.scale);
-}
-
 Aabb3 CornerBox(const Obb3& box, bool flat) {
   Aabb3 b;
   for (const Vec3& c : box.Corners()) b.Extend(c);
   return flat ? Flat(b) : b;
-}
-
-// `on` tests the subject strictly inside the reference box's top face swept
-// up (axis z of the box) by a height that grows with the subject. Of that
-// prism, only the part below z_max (the highest subject extent) can hold a
-// subject: with F the top face and a its up axis, a point f + t a with
-// f.z + t a.z <= z_max has t <= (z_max - min F.z) / a.z when a.z > 0, so the
-// box of F and F + t_max a bounds it. An up axis not pointing up gives no
-// bound.
-Aabb3 OnRegionBox(const GeometrySet& object, const TestParams& p,
-                  double z_max) {
-  const Obb3 box = ReferenceBox(object, p.frame);
-  if (!(2.0 * box.half_extents.z() > 0)) return Aabb3{};  // On never holds
-  const Vec3 up = box.axes.col(2);
-  if (!(up.z() > 1e-9)) return kEverything;
-  const Obb3 face = ProjectionBox(box, Direction::kAbove, 0.0);
-  Aabb3 b;
-  double min_z = std::numeric_limits<double>::infinity();
-  for (const Vec3& c : face.Corners()) {
-    b.Extend(c);
-    min_z = std::min(min_z, c.z());
-  }
-  const double t_max = std::max(0.0, (z_max - min_z) / up.z());
-  if (!std::isfinite(t_max)) return kEverything;
-  for (const Vec3& c : face.Corners()) b.Extend(Vec3(c + t_max * up));
-  return b;
 }
 
 // ---------------------------------------------------------------------------
@@ -453,21 +378,7 @@ bool VerticesInside(const Convex& inner, const Convex& outer, double pad) {
 // ---------------------------------------------------------------------------
 // The plan of one query.
 
-enum class BoxRelation {
-  kNone,           // no culling: every pair
-  kOverlap,        // query box (grown by the range) meets the target box
-  kSubjectInside,  // subject box inside the object's target box
-  kObjectInside,   // object box inside the subject's box
-  kSameBox,        // both inside each other (equals)
-};
-
-enum class TargetBox { kExtent, kDirectional, kOn };
-
-struct Plan {
-  BoxRelation relation = BoxRelation::kNone;
-  TargetBox target = TargetBox::kExtent;
-  double grow = 0.0;  // kOverlap: the distance bound
-};
+using Plan = CullCondition;
 
 // The smallest distance bound among a range that must hold and a max value.
 std::optional<double> DistanceBound(const Query& q, bool range_binds) {
@@ -478,64 +389,14 @@ std::optional<double> DistanceBound(const Query& q, bool range_binds) {
   return bound;
 }
 
+// The catalogue's cull condition, with the query's value bound: metric
+// tests hold only when their distance <= range (when a range is set) and
+// are kept only when value <= max value; MaxDistance >= MinDistance, so
+// all imply MinDistance <= the smaller bound.
 Plan MakePlan(const Query& q) {
-  Plan plan;
-  const bool strict = q.params.mode == Mode::kStrict;
-  switch (q.test) {
-    case TestKind::kMinDistance:
-    case TestKind::kMaxDistance:
-    case TestKind::kWithinRange:
-    case TestKind::kFullyWithinRange:
-    case TestKind::kShortestLine: {
-      // Each holds only when its distance <= range (when a range is set)
-      // and is kept only when value <= max value; MaxDistance >=
-      // MinDistance, so all imply MinDistance <= bound, and the operands lie
-      // in their extent boxes: the boxes grown by the bound meet.
-      const std::optional<double> bound = DistanceBound(q, true);
-      if (bound) {
-        plan.relation = BoxRelation::kOverlap;
-        plan.grow = *bound;  // negative: nothing can hold
-      }
-      return plan;
-    }
-    case TestKind::kInside:
-    case TestKind::kIn:
-      // strict: subject within object, so its extent lies in the object's;
-      // relaxed: inside or intersecting, so the extents meet.
-      plan.relation = strict ? BoxRelation::kSubjectInside : BoxRelation::kOverlap;
-      return plan;
-    case TestKind::kContains:
-      plan.relation = strict ? BoxRelation::kObjectInside : BoxRelation::kOverlap;
-      return plan;
-    case TestKind::kIntersects:
-    case TestKind::kTouches:  // touching sets intersect
-      plan.relation = BoxRelation::kOverlap;
-      return plan;
-    case TestKind::kEquals:
-      plan.relation = BoxRelation::kSameBox;
-      return plan;
-    case TestKind::kInFrontOf:
-    case TestKind::kBehind:
-    case TestKind::kLeftOf:
-    case TestKind::kRightOf:
-    case TestKind::kAbove:
-    case TestKind::kBelow:
-      // The subject inside (strict) or meeting (relaxed) the region box.
-      plan.target = TargetBox::kDirectional;
-      plan.relation = strict ? BoxRelation::kSubjectInside : BoxRelation::kOverlap;
-      return plan;
-    case TestKind::kOn:
-      // Strictly inside the prism above the top face (see OnRegionBox).
-      plan.target = TargetBox::kOn;
-      plan.relation = BoxRelation::kSubjectInside;
-      return plan;
-    case TestKind::kRcc8:
-    case TestKind::kRcc5:
-    case TestKind::kCardinal:
-    case TestKind::kRectangle:
-      return plan;  // a label for every pair
-  }
-  return plan;
+  return GetCullCondition(q.test, q.params,
+                          IsMetric(q.test) ? DistanceBound(q, true)
+                                           : std::nullopt);
 }
 
 // Whether a pair's boxes (subject box s, object target box o) satisfy the
@@ -860,7 +721,7 @@ class Cascade {
       // the lid.
       c.planes.erase(c.planes.begin() + 4);
     } else {
-      const Obb3 region = DirectionalRegion(set, *DirectionOf(q_.test), q_.params);
+      const Obb3 region = DirectionalRegion(set, q_.test, q_.params);
       if (Is2d(q_.subject.geometry)) {
         std::vector<Vec2> xy;
         for (const Vec3& v : region.Corners()) xy.push_back(v.head<2>());
@@ -985,10 +846,10 @@ std::vector<PairFact> RunQuery(const World& world, const Query& query_in,
           break;
         case TargetBox::kDirectional:
           objects.boxes.push_back(CornerBox(
-              DirectionalRegion(*s, *DirectionOf(q.test), q.params), flat));
+              DirectionalRegion(*s, q.test, q.params), flat));
           break;
         case TargetBox::kOn:
-          objects.boxes.push_back(OnRegionBox(*s, q.params, z_max));
+          objects.boxes.push_back(OnRegion(*s, q.params, z_max));
           break;
       }
       magnitude = std::max(magnitude, MaxFiniteMagnitude(objects.boxes.back()));

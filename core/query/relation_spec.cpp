@@ -2,6 +2,8 @@
 // Spec compilation, selectors, brute-force grounding and change lines.
 #include "core/query/relation_spec.h"
 
+#include "core/query/spec_params.h"
+
 #include <algorithm>
 #include <charconv>
 #include <tuple>
@@ -10,11 +12,6 @@
 
 namespace semap {
 namespace {
-
-bool IsThreeDOnly(TestKind test) {
-  return test == TestKind::kAbove || test == TestKind::kBelow ||
-         test == TestKind::kOn;
-}
 
 Selector CompileSelector(const SelectorDesc& desc, TestKind test,
                          bool per_link, const World& world,
@@ -36,15 +33,7 @@ Selector CompileSelector(const SelectorDesc& desc, TestKind test,
 }  // namespace
 
 GeometryKind DefaultGeometry(TestKind test) {
-  switch (test) {
-    case TestKind::kRcc8:
-    case TestKind::kRcc5:
-    case TestKind::kCardinal:
-    case TestKind::kRectangle:
-      return GeometryKind::kAabb2d;
-    default:
-      return GeometryKind::kAabb3d;
-  }
+  return GetTestInfo(test).default_kind;
 }
 
 bool Selector::Matches(const World& world, InstanceId id) const {
@@ -58,10 +47,9 @@ bool Selector::Matches(const World& world, InstanceId id) const {
 
 RelationSpec CompileSpec(const RelationSpecDesc& desc, const World& world) {
   const std::string where = "relation \"" + desc.name + "\"";
-  const auto test = ParseTestKind(desc.test);
+  const std::optional<TestKind> test = ParseTestKind(desc.test);
   if (!test) {
-    throw Error(ErrorCode::kBadValue, where,
-                "unknown test \"" + desc.test + "\"");
+    throw Error(ErrorCode::kBadValue, where, UnknownTestMessage(desc.test));
   }
   RelationSpec spec;
   spec.name = desc.name;
@@ -69,24 +57,9 @@ RelationSpec CompileSpec(const RelationSpecDesc& desc, const World& world) {
   const bool per_link = desc.per_link.value_or(false);
   spec.subject = CompileSelector(desc.subject, *test, per_link, world, where);
   spec.object = CompileSelector(desc.object, *test, per_link, world, where);
-  if (Is2d(spec.subject.geometry) != Is2d(spec.object.geometry)) {
-    throw Error(ErrorCode::kBadValue, where,
-                std::string("subject geometry ") +
-                    ToString(spec.subject.geometry) + " and object geometry " +
-                    ToString(spec.object.geometry) +
-                    " must both be 2D or both 3D");
-  }
-  if (IsThreeDOnly(*test) && Is2d(spec.subject.geometry)) {
-    throw Error(ErrorCode::kBadValue, where,
-                "test " + desc.test + " needs 3D geometry, got " +
-                    ToString(spec.subject.geometry));
-  }
-  spec.params.range = desc.range;
-  spec.params.gap = desc.gap.value_or(kDefaultOnGap);
-  spec.params.mode = desc.mode.value_or(Mode::kStrict);
-  spec.params.model = desc.model.value_or(DirectionModel::kProjection);
-  spec.params.scale = desc.scale.value_or(1.0);
-  spec.params.frame = desc.frame.value_or(FrameMode::kIntrinsic);
+  const std::vector<ErrorInfo> errors = CheckSpecDesc(desc, where);
+  if (!errors.empty()) throw Error(errors.front());
+  spec.params = ToTestParams(desc);
   spec.hysteresis_enter = desc.hysteresis_enter.value_or(0.0);
   spec.hysteresis_exit = desc.hysteresis_exit.value_or(0.0);
   spec.threshold = desc.threshold;

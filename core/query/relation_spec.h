@@ -11,11 +11,57 @@
 #include <vector>
 
 #include "core/common/id.h"
-#include "core/scene/scene.h"
+#include "core/geometry/geometry_set.h"
 #include "core/spatial/relation_test.h"
 #include "core/world/world.h"
 
 namespace semap {
+
+/**
+ * The `subject` or `object` of a relation: exactly one of `class_name`
+ * (matches subclasses through the taxonomy) or `names` (instances) is set.
+ */
+struct SelectorDesc {
+  std::string class_name;
+  std::vector<std::string> names;
+  /** Geometry kind the test runs on; the spec builder picks when absent. */
+  std::optional<GeometryKind> geometry;
+
+  bool by_class() const { return !class_name.empty(); }
+  friend bool operator==(const SelectorDesc&, const SelectorDesc&) = default;
+};
+
+/**
+ * One maintained relation spec as a scene file or an update batch gives it.
+ * `test` names a row of the test catalogue (core/spatial/test_catalogue.h).
+ * Every parameter is optional; which ones a test takes and requires is the
+ * catalogue's (DecodeSpecParams, CheckSpecDesc; e.g. `range` is required by
+ * within_range and refused by `on`).
+ */
+struct RelationSpecDesc {
+  std::string name;
+  std::string test;
+  SelectorDesc subject;
+  SelectorDesc object;
+  std::optional<double> range;      // metres, >= 0
+  std::optional<double> gap;        // metres, >= 0 (`on`; kDefaultOnGap)
+  std::optional<Mode> mode;
+  std::optional<DirectionModel> model;
+  std::optional<double> scale;      // > 0
+  std::optional<double> hysteresis_enter;  // metres, >= 0
+  std::optional<double> hysteresis_exit;   // metres, >= 0
+  std::optional<double> threshold;  // >= 0, for `~` value changes
+  std::optional<bool> per_link;
+  /** Reparent the subject to the object's frame while the relation holds. */
+  std::optional<bool> bind;
+  std::optional<FrameMode> frame;
+
+  /** `gap`, or kDefaultOnGap when absent. */
+  double gap_or_default() const { return gap.value_or(kDefaultOnGap); }
+  friend bool operator==(const RelationSpecDesc&,
+                         const RelationSpecDesc&) = default;
+};
+
 
 /**
  * One side of a spec: instances of a class (and its subclasses) or named

@@ -28,21 +28,9 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include "core/query/spec_params.h"
+
 namespace semap {
-
-const std::vector<std::string>& SceneTestNames() {
-  static const std::vector<std::string> kNames = {
-      "min_distance", "max_distance", "within_range", "fully_within_range",
-      "shortest_line", "inside", "contains", "intersects", "touches",
-      "equals", "in_front_of", "behind", "left_of", "right_of", "above",
-      "below", "on", "in", "rcc8", "rcc5", "cardinal", "rectangle"};
-  return kNames;
-}
-
-bool IsSceneTestName(const std::string& test) {
-  const auto& names = SceneTestNames();
-  return std::find(names.begin(), names.end(), test) != names.end();
-}
 
 std::optional<size_t> SceneDescription::FindModel(
     const std::string& name) const {
@@ -617,6 +605,11 @@ class Reader {
   // Rejects keys outside `allowed`.
   void CheckKeys(const Node& n, const Path& p,
                  std::initializer_list<std::string_view> allowed) const {
+    CheckKeys(n, p, std::vector<std::string_view>(allowed));
+  }
+
+  void CheckKeys(const Node& n, const Path& p,
+                 const std::vector<std::string_view>& allowed) const {
     ExpectMap(n, p);
     for (const Member& m : n.members) {
       if (std::find(allowed.begin(), allowed.end(), m.key) == allowed.end()) {
@@ -1310,10 +1303,7 @@ class SceneDecoder {
       const std::string kind = r_.String(*g, gp);
       s.geometry = ParseGeometryKind(kind);
       if (!s.geometry) {
-        r_.Fail(ErrorCode::kBadValue, *g, gp,
-                "unknown geometry kind " + Quote(kind) +
-                    " (expected position2d, position3d, aabb2d, aabb3d, "
-                    "obb2d, obb3d, hull2d, hull3d, body)");
+        r_.Fail(ErrorCode::kBadValue, *g, gp, UnknownKindMessage(kind));
       }
     }
     return s;
@@ -1325,10 +1315,7 @@ class SceneDecoder {
     for (size_t i = 0; i < n.items.size(); ++i) {
       const Node& e = n.items[i];
       const Path rp = p.Index(i);
-      r_.CheckKeys(e, rp,
-                   {"name", "test", "subject", "object", "range", "gap", "mode",
-                    "model", "scale", "hysteresis", "threshold", "per_link",
-                    "bind", "frame"});
+      r_.CheckKeys(e, rp, SpecKeys());
       RelationSpecDesc spec;
       spec.name = r_.Name(r_.Require(e, rp, "name"), rp.Key("name"));
       if (auto [it, ok] = seen.emplace(spec.name, i); !ok) {
@@ -1338,12 +1325,9 @@ class SceneDecoder {
       }
       const Node& test = r_.Require(e, rp, "test");
       spec.test = r_.Name(test, rp.Key("test"));
-      if (!IsSceneTestName(spec.test)) {
-        std::string list;
-        for (const auto& t : SceneTestNames()) list += (list.empty() ? "" : " ") + t;
+      if (FindTest(spec.test) == nullptr) {
         r_.Fail(ErrorCode::kBadValue, test, rp.Key("test"),
-                "unknown test " + Quote(spec.test) + " (expected one of: " +
-                    list + ")");
+                UnknownTestMessage(spec.test));
       }
       spec.subject = DecodeSelector(r_.Require(e, rp, "subject"),
                                     rp.Key("subject"));
@@ -1355,76 +1339,81 @@ class SceneDecoder {
     }
   }
 
-  void DecodeParams(const Node& e, const Path& rp, RelationSpecDesc* spec) {
-    const std::string& t = spec->test;
-    const bool metric = t == "min_distance" || t == "max_distance" ||
-                        t == "within_range" || t == "fully_within_range" ||
-                        t == "shortest_line";
-    const bool directional = t == "in_front_of" || t == "behind" ||
-                             t == "left_of" || t == "right_of" ||
-                             t == "above" || t == "below";
-    const bool on = t == "on";
-    const bool containment = t == "inside" || t == "contains" || t == "in";
-    auto refuse = [&](std::string_view key, bool allowed, const char* who) {
-      const Node* v = Reader::Get(e, key);
-      if (v != nullptr && !allowed) {
-        r_.Fail(ErrorCode::kBadValue, *v, rp.Key(key),
-                "test " + Quote(t) + " takes no `" + std::string(key) +
-                    "` (only " + who + " do)");
+  // One relation mapping as DecodeSpecParams reads it. Errors throw.
+  class NodeParams final : public ParamSource {
+   public:
+    NodeParams(const Reader& r, const Node& e, const Path& path)
+        : r_(r), e_(e), path_(path) {}
+    bool Has(std::string_view key) const override { return At(key) != nullptr; }
+    bool IsMap(std::string_view key) const override {
+      const Node* v = At(key);
+      return v != nullptr && v->is_map();
+    }
+    void CheckKeys(std::string_view key,
+                   std::initializer_list<std::string_view> allowed) override {
+      WithPath(key, [&](const Path& p) { r_.CheckKeys(*At(key), p, allowed); });
+    }
+    double Number(std::string_view key) override {
+      double v = 0.0;
+      WithPath(key, [&](const Path& p) { v = r_.Number(*At(key), p); });
+      return v;
+    }
+    bool Bool(std::string_view key) override {
+      bool v = false;
+      WithPath(key, [&](const Path& p) { v = r_.Bool(*At(key), p); });
+      return v;
+    }
+    std::string Text(std::string_view key) override {
+      std::string v;
+      WithPath(key, [&](const Path& p) { v = r_.String(*At(key), p); });
+      return v;
+    }
+    void Fail(ErrorCode code, std::string_view key,
+              const std::string& message) override {
+      if (key.empty()) r_.Fail(code, e_, path_, message);
+      WithPath(key, [&](const Path& p) { r_.Fail(code, *At(key), p, message); });
+    }
+
+   private:
+    // The value at a dotted key (`hysteresis.enter`), or nullptr.
+    const Node* At(std::string_view key) const {
+      const Node* v = &e_;
+      for (std::string_view part : Parts(key)) {
+        if (!v->is_map()) return nullptr;
+        v = Reader::Get(*v, part);
+        if (v == nullptr) return nullptr;
       }
       return v;
-    };
-    if (const Node* v = refuse("range", metric, "the metric tests")) {
-      spec->range = r_.NonNegative(*v, rp.Key("range"));
-    } else if (t == "within_range" || t == "fully_within_range") {
-      r_.Fail(ErrorCode::kMissingField, e, rp,
-              "test " + Quote(t) + " requires `range`");
     }
-    if (const Node* v = refuse("gap", on, "`on`")) {
-      spec->gap = r_.NonNegative(*v, rp.Key("gap"));
-    }
-    if (const Node* v = refuse("mode", directional || on || containment,
-                               "directional tests, on, inside, contains, in")) {
-      spec->mode = static_cast<Mode>(
-          r_.Enum(*v, rp.Key("mode"), {"strict", "relaxed"}));
-    }
-    if (const Node* v = refuse("model", directional || on,
-                               "directional tests and on")) {
-      spec->model = static_cast<DirectionModel>(
-          r_.Enum(*v, rp.Key("model"), {"projection", "halfspace"}));
-    }
-    if (const Node* v = refuse("scale", directional || on,
-                               "directional tests and on")) {
-      spec->scale = r_.Positive(*v, rp.Key("scale"));
-    }
-    if (const Node* v = refuse("frame", directional || on,
-                               "directional tests and on")) {
-      spec->frame = static_cast<FrameMode>(
-          r_.Enum(*v, rp.Key("frame"), {"intrinsic", "extrinsic"}));
-    }
-    if (const Node* v = Reader::Get(e, "hysteresis")) {
-      const Path hp = rp.Key("hysteresis");
-      if (v->is_map()) {
-        r_.CheckKeys(*v, hp, {"enter", "exit"});
-        spec->hysteresis_enter =
-            r_.NonNegative(r_.Require(*v, hp, "enter"), hp.Key("enter"));
-        spec->hysteresis_exit =
-            r_.NonNegative(r_.Require(*v, hp, "exit"), hp.Key("exit"));
-      } else {
-        const double h = r_.NonNegative(*v, hp);
-        spec->hysteresis_enter = h;
-        spec->hysteresis_exit = h;
+    static std::vector<std::string_view> Parts(std::string_view key) {
+      std::vector<std::string_view> parts;
+      size_t start = 0;
+      while (true) {
+        const size_t dot = key.find('.', start);
+        parts.push_back(key.substr(start, dot - start));
+        if (dot == std::string_view::npos) return parts;
+        start = dot + 1;
       }
     }
-    if (const Node* v = Reader::Get(e, "threshold")) {
-      spec->threshold = r_.NonNegative(*v, rp.Key("threshold"));
+    // Calls f with the Path of a key of at most two parts.
+    template <class F>
+    void WithPath(std::string_view key, F&& f) const {
+      const std::vector<std::string_view> parts = Parts(key);
+      const Path first = path_.Key(parts[0]);
+      if (parts.size() == 1) {
+        f(first);
+      } else {
+        f(first.Key(parts[1]));
+      }
     }
-    if (const Node* v = Reader::Get(e, "per_link")) {
-      spec->per_link = r_.Bool(*v, rp.Key("per_link"));
-    }
-    if (const Node* v = Reader::Get(e, "bind")) {
-      spec->bind = r_.Bool(*v, rp.Key("bind"));
-    }
+    const Reader& r_;
+    const Node& e_;
+    const Path& path_;
+  };
+
+  void DecodeParams(const Node& e, const Path& rp, RelationSpecDesc* spec) {
+    NodeParams params(r_, e, rp);
+    DecodeSpecParams(params, spec);
   }
 
   // A YAML/JSON node as nlohmann JSON (for rules).

@@ -18,7 +18,7 @@
 #include "core/geometry/mesh_io.h"
 #include "core/model/model.h"
 #include "core/model/urdf_import.h"
-#include "core/spatial/relation_test.h"
+#include "core/query/relation_spec.h"
 
 namespace semap {
 
@@ -26,7 +26,7 @@ namespace semap {
 inline constexpr int kSceneFormatVersion = 1;
 
 /** Name of the root frame every instance hangs from by default. */
-inline constexpr const char* kMapFrame = "map";
+inline constexpr const char* kMapFrame = FrameTree::kRootName;
 
 /** Limits and import settings for LoadScene. */
 struct SceneOptions {
@@ -76,54 +76,6 @@ struct InstanceDesc {
   PoseForm pose_form = PoseForm::kRpy;
 };
 
-
-/**
- * The `subject` or `object` of a relation: exactly one of `class_name`
- * (matches subclasses through the taxonomy) or `names` (instances) is set.
- */
-struct SelectorDesc {
-  std::string class_name;
-  std::vector<std::string> names;
-  /** Geometry kind the test runs on; the spec builder picks when absent. */
-  std::optional<GeometryKind> geometry;
-
-  bool by_class() const { return !class_name.empty(); }
-  friend bool operator==(const SelectorDesc&, const SelectorDesc&) = default;
-};
-
-/**
- * One maintained relation spec. `test` is one of SceneTestNames(). Every
- * parameter is optional; which ones a test accepts and requires is listed in
- * docs/scene-format.md and enforced by the loader (e.g. `range` is required by
- * within_range and fully_within_range and refused by `on`).
- */
-struct RelationSpecDesc {
-  std::string name;
-  std::string test;
-  SelectorDesc subject;
-  SelectorDesc object;
-  std::optional<double> range;      // metres, >= 0
-  std::optional<double> gap;        // metres, >= 0 (`on`; kDefaultOnGap)
-  std::optional<Mode> mode;
-  std::optional<DirectionModel> model;
-  std::optional<double> scale;      // > 0
-  std::optional<double> hysteresis_enter;  // metres, >= 0
-  std::optional<double> hysteresis_exit;   // metres, >= 0
-  std::optional<double> threshold;  // >= 0, for `~` value changes
-  std::optional<bool> per_link;
-  /** Reparent the subject to the object's frame while the relation holds. */
-  std::optional<bool> bind;
-  std::optional<FrameMode> frame;
-
-  /** `gap`, or kDefaultOnGap when absent. */
-  double gap_or_default() const { return gap.value_or(kDefaultOnGap); }
-  friend bool operator==(const RelationSpecDesc&,
-                         const RelationSpecDesc&) = default;
-};
-
-/** The test names a relation may use, in the order DESIGN section 3 lists. */
-const std::vector<std::string>& SceneTestNames();
-bool IsSceneTestName(const std::string& test);
 
 /**
  * A whole scene file. Models are Finalize()d. Instances, relations and rules

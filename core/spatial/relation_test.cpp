@@ -14,39 +14,10 @@
 
 #include "core/qsr/qsr.h"
 #include "core/spatial/metric.h"
+#include "core/spatial/test_catalogue.h"
 
 namespace semap {
 namespace {
-
-struct TestName {
-  TestKind kind;
-  const char* name;
-};
-
-constexpr std::array<TestName, 22> kTestNames = {{
-    {TestKind::kMinDistance, "min_distance"},
-    {TestKind::kMaxDistance, "max_distance"},
-    {TestKind::kWithinRange, "within_range"},
-    {TestKind::kFullyWithinRange, "fully_within_range"},
-    {TestKind::kShortestLine, "shortest_line"},
-    {TestKind::kInside, "inside"},
-    {TestKind::kContains, "contains"},
-    {TestKind::kIntersects, "intersects"},
-    {TestKind::kTouches, "touches"},
-    {TestKind::kEquals, "equals"},
-    {TestKind::kInFrontOf, "in_front_of"},
-    {TestKind::kBehind, "behind"},
-    {TestKind::kLeftOf, "left_of"},
-    {TestKind::kRightOf, "right_of"},
-    {TestKind::kAbove, "above"},
-    {TestKind::kBelow, "below"},
-    {TestKind::kOn, "on"},
-    {TestKind::kIn, "in"},
-    {TestKind::kRcc8, "rcc8"},
-    {TestKind::kRcc5, "rcc5"},
-    {TestKind::kCardinal, "cardinal"},
-    {TestKind::kRectangle, "rectangle"},
-}};
 
 // Points within this distance (relative to the object's size) of a face
 // plane count as lying on it when telling tpp from ntpp on convex solids.
@@ -310,18 +281,12 @@ const char* ToString(FrameMode frame) {
   return frame == FrameMode::kIntrinsic ? "intrinsic" : "extrinsic";
 }
 
-const char* ToString(TestKind kind) {
-  for (const auto& t : kTestNames) {
-    if (t.kind == kind) return t.name;
-  }
-  return "unknown";
-}
+const char* ToString(TestKind kind) { return GetTestInfo(kind).name; }
 
 std::optional<TestKind> ParseTestKind(const std::string& name) {
-  for (const auto& t : kTestNames) {
-    if (name == t.name) return t.kind;
-  }
-  return std::nullopt;
+  const TestInfo* t = FindTest(name);
+  if (t == nullptr) return std::nullopt;
+  return t->kind;
 }
 
 bool IsMetric(TestKind kind) {
@@ -340,6 +305,9 @@ TestOutcome Evaluate(TestKind kind, const TestParams& params,
                      const Operand& subject, const Operand& object) {
   if (subject.set == nullptr || object.set == nullptr) {
     Fail("an operand has no geometry", subject, object);
+  }
+  if (auto problem = CheckKinds(kind, subject.kind, object.kind)) {
+    Fail(*problem, subject, object);
   }
   switch (kind) {
     case TestKind::kMinDistance: {

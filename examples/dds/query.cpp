@@ -1,55 +1,44 @@
 // SPDX-License-Identifier: Apache-2.0
 // semap-dds-query: asks semapd one one-shot query over DDS (QueryRequest /
-// QueryReply) with the options of `semap query` (pair queries), and prints
-// the rows as `semap query --json` does. A reply with ok=false prints the
+// QueryReply) with the options of `semap query`, and prints the rows as
+// `semap query --json` does. A reply with ok=false prints the
 // daemon's message on stderr and exits 3; no reply in --timeout-ms exits 4.
 // Run it inside scripts/netns.sh.
 #include <cstdio>
+#include <initializer_list>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
 #include "core/common/error.h"
 #include "core/query/query.h"
+#include "core/query/query_options.h"
 #include "dds/client.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"semap-dds-query: one-shot query to semapd over DDS"};
   semap::dds::Endpoint ep;
-  semap::dds::QueryRequestValues q;
-  std::string geometry;
-  double range = 0, gap = 0, min = 0, max = 0;
-  uint64_t limit = 0;
+  semap::QueryOptions q;
   int timeout_ms = 10000;
   int repeat = 1;
   app.add_option("--domain", ep.domain, "DDS domain id");
   app.add_option("--topic-prefix", ep.topic_prefix, "prefix of semap's topics");
-  app.add_option("--test", q.test, "test (as semap query --test)");
-  app.add_option("--subject", q.subject, "class, instance, a,b,... or *");
-  app.add_option("--object", q.object, "as --subject");
-  app.add_option("--subject-geometry", q.subject_geometry, "geometry kind");
-  app.add_option("--object-geometry", q.object_geometry, "geometry kind");
-  app.add_option("--geometry", geometry, "geometry kind of both sides");
-  auto* o_range = app.add_option("--range", range, "range in metres");
-  auto* o_gap = app.add_option("--gap", gap, "largest vertical gap of `on`");
-  auto* o_min = app.add_option("--min", min, "keep facts with value >= V");
-  auto* o_max = app.add_option("--max", max, "keep facts with value <= V");
-  app.add_option("--mode", q.mode, "strict or relaxed");
+  // The options of `semap query`, as text: semapd parses them.
+  for (auto [flag, field] : std::initializer_list<std::pair<const char*, std::string*>>{
+           {"--test", &q.test}, {"--subject", &q.subject}, {"--object", &q.object},
+           {"--subject-geometry", &q.subject_geometry},
+           {"--object-geometry", &q.object_geometry}, {"--geometry", &q.geometry},
+           {"--range", &q.range}, {"--gap", &q.gap}, {"--mode", &q.mode},
+           {"--model", &q.model}, {"--scale", &q.scale}, {"--frame", &q.frame},
+           {"--sort", &q.sort}, {"--min", &q.min}, {"--max", &q.max},
+           {"--limit", &q.limit}, {"--nearest-to", &q.nearest_to}, {"--k", &q.k}}) {
+    app.add_option(flag, *field, std::string("as semap query ") + flag);
+  }
   app.add_flag("--per-link", q.per_link, "test link by link");
-  app.add_option("--sort", q.sort, "asc, desc or none");
-  auto* o_limit = app.add_option("--limit", limit, "at most N facts");
   app.add_option("--timeout-ms", timeout_ms, "wait for semapd and the reply");
   app.add_option("--repeat", repeat, "ask the same query N times (prints the last)");
   CLI11_PARSE(app, argc, argv);
-  if (!geometry.empty()) {
-    if (q.subject_geometry.empty()) q.subject_geometry = geometry;
-    if (q.object_geometry.empty()) q.object_geometry = geometry;
-  }
-  if (*o_range) q.range = range;
-  if (*o_gap) q.gap = gap;
-  if (*o_min) q.min_value = min;
-  if (*o_max) q.max_value = max;
-  if (*o_limit) q.limit = limit;
 
   try {
     semap::dds::QueryClient client(ep);
@@ -71,8 +60,10 @@ int main(int argc, char** argv) {
     }
     std::string out;
     for (const auto& r : a->rows) {
-      out += semap::FormatQueryLine(q.test, r.subject, r.object, r.value,
-                                    r.label);
+      out += q.nearest_to.empty()
+                 ? semap::FormatQueryLine(q.test, r.subject, r.object, r.value,
+                                          r.label)
+                 : semap::FormatNeighborLine(r.subject, r.value.value_or(0.0));
       out += '\n';
     }
     std::fwrite(out.data(), 1, out.size(), stdout);

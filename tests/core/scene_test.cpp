@@ -810,11 +810,18 @@ TEST(SceneScale, StreamsManyJsonInstances) {
   EXPECT_EQ(e.info().location, "many.json:12346 instances[12345].pose.quat");
 }
 
-TEST(SceneTests, NamesMatchTheDesignList) {
-  EXPECT_EQ(SceneTestNames().size(), 22u);
-  EXPECT_TRUE(IsSceneTestName("fully_within_range"));
-  EXPECT_TRUE(IsSceneTestName("rectangle"));
-  EXPECT_FALSE(IsSceneTestName("near"));
+TEST(SceneTests, UnknownTestNamesTheCatalogue) {
+  const Error e = LoadError(R"(semap: 1
+relations:
+  - name: r
+    test: near
+    subject: {class: Thing}
+    object: {class: Thing}
+)",
+                            "near.yaml");
+  EXPECT_EQ(e.code(), ErrorCode::kBadValue);
+  EXPECT_THAT(e.info().message, HasSubstr("fully_within_range"));
+  EXPECT_THAT(e.info().message, HasSubstr("rectangle"));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "core/common/error.h"
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
+#include "core/scene/scene_world.h"
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
 
@@ -24,7 +25,8 @@ int main(int argc, char** argv) {
   }
   const bool facts = argc > 3 && std::string(argv[3]) == "--facts";
   try {
-    semap::incremental::Engine engine(semap::LoadScene(argv[1]));
+    const semap::SceneDescription scene = semap::LoadScene(argv[1]);
+    semap::incremental::Engine engine(semap::BuildWorld(scene), scene.relations);
     std::ifstream in(argv[2]);
     std::stringstream ss;
     ss << in.rdbuf();

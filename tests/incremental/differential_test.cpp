@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/query/relation_spec.h"
+#include "core/spatial/test_catalogue.h"
 #include "incremental/engine.h"
 #include "incremental/fact_store.h"
 
@@ -263,15 +264,17 @@ bool Defined(const std::string& test, GeometryKind s, GeometryKind o) {
 const std::vector<Combo>& AllCombos() {
   static const std::vector<Combo> combos = [] {
     std::vector<Combo> out;
-    for (const std::string& test : SceneTestNames()) {
-      const bool only3d = test == "above" || test == "below" || test == "on";
+    for (const TestInfo& info : TestCatalogue()) {
+      const std::string test = info.name;
       for (const auto* kinds : {&k2d, &k3d}) {
-        if (only3d && kinds == &k2d) continue;
         for (size_t i = 0; i < kinds->size(); ++i) {
           for (size_t shift : {size_t{0}, size_t{2}}) {
             const GeometryKind s = (*kinds)[i];
             const GeometryKind o = (*kinds)[(i + shift) % kinds->size()];
-            if (Defined(test, s, o)) out.push_back({test, s, o});
+            if (!CheckKinds(info.kind, s, o)) {
+              EXPECT_TRUE(Defined(test, s, o)) << test << " on " << ToString(s);
+              out.push_back({test, s, o});
+            }
           }
         }
       }
@@ -314,40 +317,37 @@ RelationSpecDesc RandomSpec(Rng& r, const World& w, const Combo& c,
   d.test = c.test;
   d.subject = RandomSelector(r, w, c.subject);
   d.object = RandomSelector(r, w, c.object);
-  const std::string& t = c.test;
-  const bool metric = t == "min_distance" || t == "max_distance" ||
-                      t == "within_range" || t == "fully_within_range" ||
-                      t == "shortest_line";
-  const bool directional = t == "in_front_of" || t == "behind" ||
-                           t == "left_of" || t == "right_of" ||
-                           t == "above" || t == "below";
-  const bool on = t == "on";
-  const bool containment = t == "inside" || t == "contains" || t == "in";
-  if (metric && (t == "within_range" || t == "fully_within_range" ||
-                 P(r, 0.5))) {
-    d.range = U(r, 0.05, t == "fully_within_range" ? 3.0 : 1.5);
+  const TestInfo& info = *FindTest(c.test);
+  auto takes = [&](Param p) { return (info.takes & ParamBit(p)) != 0; };
+  auto required = [&](Param p) { return (info.required & ParamBit(p)) != 0; };
+  if (takes(Param::kRange) && (required(Param::kRange) || P(r, 0.5))) {
+    d.range = U(r, 0.05, info.kind == TestKind::kFullyWithinRange ? 3.0 : 1.5);
   }
-  if (on && P(r, 0.7)) d.gap = U(r, 0.0, 0.12);
-  if ((directional || on || containment) && P(r, 0.7)) {
+  if (takes(Param::kGap) && P(r, 0.7)) d.gap = U(r, 0.0, 0.12);
+  if (takes(Param::kMode) && P(r, 0.7)) {
     d.mode = P(r, 0.5) ? Mode::kStrict : Mode::kRelaxed;
   }
-  if (directional || on) {
-    if (P(r, 0.6)) {
-      d.model = P(r, 0.5) ? DirectionModel::kProjection
-                          : DirectionModel::kHalfSpace;
-    }
-    if (P(r, 0.5)) d.scale = Pick(r, std::vector<double>{0.5, 1.0, 2.0});
-    if (P(r, 0.4)) {
-      d.frame = P(r, 0.5) ? FrameMode::kIntrinsic : FrameMode::kExtrinsic;
-    }
+  if (takes(Param::kModel) && P(r, 0.6)) {
+    d.model = P(r, 0.5) ? DirectionModel::kProjection : DirectionModel::kHalfSpace;
   }
-  if (P(r, 0.35)) {
+  if (takes(Param::kScale) && P(r, 0.5)) {
+    d.scale = Pick(r, std::vector<double>{0.5, 1.0, 2.0});
+  }
+  if (takes(Param::kFrame) && P(r, 0.4)) {
+    d.frame = P(r, 0.5) ? FrameMode::kIntrinsic : FrameMode::kExtrinsic;
+  }
+  if (takes(Param::kHysteresis) && P(r, 0.35)) {
     d.hysteresis_enter = P(r, 0.3) ? 0.0 : U(r, 0.0, 0.15);
     d.hysteresis_exit = P(r, 0.3) ? 0.0 : U(r, 0.0, 0.15);
   }
-  if (P(r, 0.35)) d.threshold = P(r, 0.2) ? 0.0 : U(r, 0.0, 0.2);
+  if (takes(Param::kThreshold) && P(r, 0.35)) {
+    d.threshold = P(r, 0.2) ? 0.0 : U(r, 0.0, 0.2);
+  }
   if (P(r, 0.3)) d.per_link = true;
-  if ((on || containment || t == "within_range") && P(r, 0.15)) d.bind = true;
+  const bool bindable = info.kind == TestKind::kOn || info.kind == TestKind::kInside ||
+                        info.kind == TestKind::kContains || info.kind == TestKind::kIn ||
+                        info.kind == TestKind::kWithinRange;
+  if (bindable && P(r, 0.15)) d.bind = true;
   return d;
 }
 
@@ -1015,7 +1015,7 @@ TEST(EngineDifferential, CombosCoverEveryTest) {
     tests.insert(c.test);
     subjects.insert(c.subject);
   }
-  EXPECT_EQ(tests.size(), SceneTestNames().size());
+  EXPECT_EQ(tests.size(), TestCatalogue().size());
   EXPECT_EQ(subjects.size(), true ? 10u : 9u);
 }
 

@@ -4,6 +4,7 @@
 // links below the joint, thresholds, hysteresis, specs added and removed at
 // run time, netting of remove + re-add, determinism. The office latency run
 // prints numbers only (SEMAP_OFFICE_LATENCY=1); timings are never asserted.
+#include "core/scene/scene_world.h"
 #include "incremental/engine.h"
 
 #include <gmock/gmock.h>
@@ -111,6 +112,10 @@ SceneDescription Scene(const std::string& extra_relations = "") {
                          "engine_test.yaml");
 }
 
+Engine FromScene(const SceneDescription& scene) {
+  return Engine(BuildWorld(scene), scene.relations);
+}
+
 std::vector<std::string> Lines(const ChangeSet& cs) {
   std::vector<std::string> out;
   for (const ChangeLine& l : cs.changes) out.push_back(FormatChangeLine(l));
@@ -134,7 +139,7 @@ Transform At(double x, double y, double z) {
 }
 
 TEST(Engine, InitialGroundingMatchesBruteForce) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   ExpectMatchesOracle(engine);
   const ChangeSet cs = engine.InitialGrounding();
   EXPECT_EQ(cs.seq, 0u);
@@ -148,7 +153,7 @@ TEST(Engine, InitialGroundingMatchesBruteForce) {
 }
 
 TEST(Engine, MovingTheMugOffTheTableEmitsMinus) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   auto cs = engine.Apply(UpdateBatch().Pose("mug1", At(1.5, 1.5, 0)));
   ASSERT_TRUE(cs.has_value()) << cs.errors().front().ToString();
   EXPECT_EQ(cs->seq, 1u);
@@ -164,7 +169,7 @@ TEST(Engine, MovingTheMugOffTheTableEmitsMinus) {
 }
 
 TEST(Engine, RejectedBatchLeavesWorldFactsAndSeqUnchanged) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   const auto before = engine.Facts("mug_on_table");
   const Transform X_before =
       engine.world().world_pose(*engine.world().FindInstance("mug1"));
@@ -199,7 +204,7 @@ TEST(Engine, RejectedBatchLeavesWorldFactsAndSeqUnchanged) {
 }
 
 TEST(Engine, ValidationFollowsEarlierUpdatesOfTheBatch) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   UpdateBatch batch;
   batch.Add("mug9", "mug", "table2", At(0, 0, 0.75));
   batch.Pose("mug9", At(0.1, 0, 0.75));
@@ -220,7 +225,7 @@ TEST(Engine, ValidationFollowsEarlierUpdatesOfTheBatch) {
 }
 
 TEST(Engine, BindCarriesTheMugWithTheTable) {
-  Engine engine(Scene(R"(
+  Engine engine = FromScene(Scene(R"(
   - name: mug_bound
     test: "on"
     subject: {class: Mug}
@@ -248,7 +253,7 @@ TEST(Engine, BindCarriesTheMugWithTheTable) {
 }
 
 TEST(Engine, JointUpdateRefreshesOnlyTheLinksBelowTheJoint) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   // mug2 close to the carcass only.
   auto cs = engine.Apply(UpdateBatch().Pose("mug2", At(0.7, 2.0, 0.0)));
   ASSERT_TRUE(cs.has_value());
@@ -264,7 +269,7 @@ TEST(Engine, JointUpdateRefreshesOnlyTheLinksBelowTheJoint) {
 }
 
 TEST(Engine, ThresholdEmitsValueChangesOnlyPastIt) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   auto near_lines = [](const ChangeSet& cs) {
     int n = 0;
     for (const ChangeLine& l : cs.changes) {
@@ -284,7 +289,7 @@ TEST(Engine, ThresholdEmitsValueChangesOnlyPastIt) {
 }
 
 TEST(Engine, HysteresisHoldsUntilTheExitMargin) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   auto holds = [&] {
     for (const PairFact& f : engine.Facts("mug_near_table")) {
       if (engine.world().instance(f.subject.instance).name() == "mug1" &&
@@ -308,7 +313,7 @@ TEST(Engine, HysteresisHoldsUntilTheExitMargin) {
 }
 
 TEST(Engine, SpecsAreAddedAndRemovedAtRunTime) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   auto batches = ParseUpdateStream(
       R"({"add_relation": {"name": "tables_apart", "test": "min_distance", "subject": {"class": "Table"}, "object": {"class": "Table"}}}
 {"remove_relation": "tables_apart"}
@@ -335,7 +340,7 @@ TEST(Engine, SpecsAreAddedAndRemovedAtRunTime) {
 }
 
 TEST(Engine, RemoveAndReAddUnderOneNameNetsOut) {
-  Engine engine(Scene());
+  Engine engine = FromScene(Scene());
   UpdateBatch batch;
   batch.Remove("mug1");
   batch.Add("mug1", "mug", "map", At(0.1, 0.1, 0.75));
@@ -366,7 +371,7 @@ TEST(Engine, SameInputsGiveIdenticalChangeSets) {
   ASSERT_EQ(batches->size(), 3u);
   std::vector<std::string> runs[2];
   for (auto& out : runs) {
-    Engine engine(Scene());
+    Engine engine = FromScene(Scene());
     for (const std::string& l : Lines(engine.InitialGrounding())) {
       out.push_back(l);
     }
@@ -383,7 +388,7 @@ TEST(Engine, SameInputsGiveIdenticalChangeSets) {
 
 TEST(Engine, ConstructorRejectsSpecsItCannotEvaluate) {
   try {
-    Engine engine(Scene(R"(
+    Engine engine = FromScene(Scene(R"(
   - name: rcc_on_bodies
     test: rcc8
     subject: {class: Mug, geometry: body}
@@ -404,7 +409,7 @@ TEST(EngineLatency, OfficeOneObjectMoves) {
   }
   const SceneDescription scene =
       LoadScene(std::string(SEMAP_SOURCE_DIR) + "/examples/office/office.yaml");
-  Engine engine(scene);
+  Engine engine = FromScene(scene);
   // Pick a mug (or any object) to move back and forth.
   std::string mover;
   for (const InstanceDesc& d : scene.instances) {
