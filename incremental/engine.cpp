@@ -186,6 +186,7 @@ class Overlay {
     bool is_root = false;
     bool is_instance = false;   // an instance frame
     bool is_link = false;       // a non-root link frame
+    std::string owner;          // link frames: the instance's name
     ModelId model;              // instance frames
     std::vector<int> own;       // instance frames: own frames (self first)
   };
@@ -216,6 +217,7 @@ class Overlay {
       const Instance& inst = world_.instance(*owner);
       n.is_instance = inst.frame() == f;
       n.is_link = !n.is_instance;
+      if (n.is_link) n.owner = inst.name();
       n.model = inst.model();
     }
     const int i = static_cast<int>(nodes_.size());
@@ -251,12 +253,13 @@ class Overlay {
   }
 
   int Add(const std::string& name, int parent, ModelId model,
-          bool is_instance) {
+          bool is_instance, const std::string& owner = "") {
     Node n;
     n.name = name;
     n.parent = parent;
     n.is_instance = is_instance;
     n.is_link = !is_instance;
+    n.owner = owner;
     n.model = model;
     const int i = static_cast<int>(nodes_.size());
     nodes_.push_back(std::move(n));
@@ -505,215 +508,260 @@ class Engine::Impl {
   void Validate(const UpdateBatch& batch, std::vector<ErrorInfo>* errors) {
     prepared_.poses.clear();
     prepared_.specs.clear();
-    Overlay overlay(world_);
-    bool structural = false;  // the overlay differs from the world
-    // Spec names: live specs, minus removed, plus added in the batch.
-    std::vector<std::string> removed_specs;
-    std::vector<std::string> added_specs;
-    auto spec_exists = [&](const std::string& name) {
-      if (std::find(added_specs.begin(), added_specs.end(), name) !=
-          added_specs.end()) {
-        return true;
-      }
-      return Find(name) != nullptr &&
-             std::find(removed_specs.begin(), removed_specs.end(), name) ==
-                 removed_specs.end();
-    };
-
+    Validator v(*this, errors);
     for (size_t i = 0; i < batch.updates.size(); ++i) {
       const Update& u = batch.updates[i];
-      const std::string at = Where(u, i);
-      const size_t before = errors->size();
-      if (const auto* p = std::get_if<PoseUpdate>(&u.op)) {
-        const std::string loc = at + ", frame " + Quote(p->frame);
-        auto X = MakePose(p->pose, loc);
-        if (!X) {
-          errors->insert(errors->end(), X.errors().begin(), X.errors().end());
+      std::visit([&](const auto& op) { v.Check(op, Where(u, i)); }, u.op);
+    }
+  }
+
+  // Checks the updates of one batch in order against a shadow overlay of
+  // the world (the world itself while no update changed the frame tree),
+  // one function per update kind, and fills prepared_ with the parsed
+  // poses and compiled specs that Apply will use.
+  class Validator {
+   public:
+    Validator(Impl& engine, std::vector<ErrorInfo>* errors)
+        : e_(engine), overlay_(engine.world_), errors_(errors) {}
+
+    void Check(const PoseUpdate& p, const std::string& at) {
+      const std::string loc = at + ", frame " + Quote(p.frame);
+      PreparePose(p.pose, loc);
+      const FrameFacts f = Lookup(p.frame);
+      if (!f.exists) {
+        Fail(ErrorCode::kUnknownFrame, loc, "no frame named " + Quote(p.frame));
+      } else if (f.is_root) {
+        Fail(ErrorCode::kInvalidState, loc,
+             "the root frame \"map\" cannot be moved");
+      } else if (f.is_link) {
+        Fail(ErrorCode::kInvalidState, loc,
+             "frame " + Quote(p.frame) + " is a link frame of " +
+                 Quote(f.owner) +
+                 "; it follows its joint (send joint positions, or move the "
+                 "instance frame)");
+      }
+    }
+
+    void Check(const JointsUpdate& j, const std::string& at) {
+      const std::string loc = at + ", instance " + Quote(j.instance);
+      std::optional<ModelId> model;
+      if (!structural_) {
+        if (auto id = world().FindInstance(j.instance)) {
+          model = world().instance(*id).model();
         }
-        prepared_.poses.push_back(X ? *X : Transform::Identity());
-        if (!structural) {
-          const auto f = world_.frame_tree().Find(p->frame);
-          if (!f) {
-            errors->push_back({ErrorCode::kUnknownFrame, loc,
-                               "no frame named " + Quote(p->frame)});
-          } else if (world_.frame_tree().is_root(*f)) {
-            errors->push_back({ErrorCode::kInvalidState, loc,
-                               "the root frame \"map\" cannot be moved"});
-          } else if (auto owner = world_.instance_of(*f);
-                     owner && world_.instance(*owner).frame() != *f) {
-            errors->push_back(
-                {ErrorCode::kInvalidState, loc,
-                 "frame " + Quote(p->frame) + " is a link frame of " +
-                     Quote(world_.instance(*owner).name()) +
-                     "; it follows its joint (send joint positions, or move "
-                     "the instance frame)"});
-          }
-        } else {
-          const auto n = overlay.Lookup(p->frame);
-          if (!n) {
-            errors->push_back({ErrorCode::kUnknownFrame, loc,
-                               "no frame named " + Quote(p->frame)});
-          } else if (overlay.node(*n).is_root) {
-            errors->push_back({ErrorCode::kInvalidState, loc,
-                               "the root frame \"map\" cannot be moved"});
-          } else if (overlay.node(*n).is_link) {
-            errors->push_back({ErrorCode::kInvalidState, loc,
-                               "frame " + Quote(p->frame) +
-                                   " is a link frame; it follows its joint"});
-          }
+      } else if (auto n = overlay_.Lookup(j.instance);
+                 n && overlay_.node(*n).is_instance) {
+        model = overlay_.node(*n).model;
+      }
+      if (!model) {
+        Fail(ErrorCode::kUnknownInstance, loc,
+             "no instance named " + Quote(j.instance));
+        return;
+      }
+      ValidateJoints(world().model(*model), j.positions, loc, errors_);
+    }
+
+    void Check(const AddUpdate& a, const std::string& at) {
+      structural_ = true;
+      const size_t before = errors_->size();
+      const std::string loc = at + ", instance " + Quote(a.name);
+      PreparePose(a.pose, loc + ", pose");
+      const auto model = world().FindModel(a.model);
+      if (!model) {
+        Fail(ErrorCode::kUnknownModel, loc, "no model named " + Quote(a.model));
+      }
+      const auto parent = overlay_.Lookup(a.parent);
+      if (!parent) {
+        Fail(ErrorCode::kUnknownFrame, loc + ", parent",
+             "no frame named " + Quote(a.parent));
+      }
+      CheckNewNames(a, model, loc);
+      if (model) ValidateJoints(world().model(*model), a.joints, loc, errors_);
+      if (errors_->size() == before) AddToOverlay(a, *model, *parent);
+    }
+
+    void Check(const RemoveUpdate& r, const std::string& at) {
+      structural_ = true;
+      const std::string loc = at + ", instance " + Quote(r.name);
+      const auto n = overlay_.Lookup(r.name);
+      if (!n || !overlay_.node(*n).is_instance) {
+        Fail(ErrorCode::kUnknownInstance, loc, "no instance named " + Quote(r.name));
+        return;
+      }
+      overlay_.Remove(*n);
+    }
+
+    void Check(const ReparentUpdate& rp, const std::string& at) {
+      structural_ = true;
+      const size_t before = errors_->size();
+      const std::string loc = at + ", frame " + Quote(rp.frame);
+      const auto f = overlay_.Lookup(rp.frame);
+      const auto p = overlay_.Lookup(rp.parent);
+      if (!f) {
+        Fail(ErrorCode::kUnknownFrame, loc, "no frame named " + Quote(rp.frame));
+      } else if (overlay_.node(*f).is_root) {
+        Fail(ErrorCode::kInvalidState, loc,
+             "the root frame \"map\" cannot be reparented");
+      } else if (overlay_.node(*f).is_link) {
+        Fail(ErrorCode::kInvalidState, loc,
+             "frame " + Quote(rp.frame) + " is a link frame; it stays on its joint");
+      }
+      if (!p) {
+        Fail(ErrorCode::kUnknownFrame, loc + ", parent",
+             "no frame named " + Quote(rp.parent));
+      }
+      if (errors_->size() != before) return;
+      if (overlay_.IsSelfOrAncestor(*f, *p)) {
+        Fail(ErrorCode::kCycle, loc + ", parent",
+             "new parent " + Quote(rp.parent) +
+                 (*f == *p ? " is the frame itself"
+                           : " is below " + Quote(rp.frame)) +
+                 "; the frame tree would contain a cycle");
+        return;
+      }
+      overlay_.node(*f).parent = *p;
+    }
+
+    void Check(const AddRelationUpdate& ar, const std::string& at) {
+      const size_t before = errors_->size();
+      const std::string loc = at + ", relation " + Quote(ar.spec.name);
+      if (ar.spec.name.empty()) {
+        Fail(ErrorCode::kBadValue, loc, "a relation name must not be empty");
+      } else if (SpecExists(ar.spec.name)) {
+        Fail(ErrorCode::kDuplicateName, loc,
+             "a relation named " + Quote(ar.spec.name) + " already exists");
+      }
+      std::optional<RelationSpec> spec;
+      try {
+        spec = CompileSpec(ar.spec, world());
+      } catch (const Error& e) {
+        Fail(e.code(), loc, e.info().message);
+      }
+      if (spec) {
+        if (auto e = CheckEvaluable(*spec, loc)) errors_->push_back(*e);
+      }
+      e_.prepared_.specs.push_back(spec ? *spec : RelationSpec());
+      if (errors_->size() == before) added_specs_.push_back(ar.spec.name);
+    }
+
+    void Check(const RemoveRelationUpdate& rr, const std::string& at) {
+      const std::string loc = at + ", relation " + Quote(rr.name);
+      if (!SpecExists(rr.name)) {
+        Fail(ErrorCode::kBadValue, loc, "no relation named " + Quote(rr.name));
+        return;
+      }
+      auto it = std::find(added_specs_.begin(), added_specs_.end(), rr.name);
+      if (it != added_specs_.end()) {
+        added_specs_.erase(it);
+      } else {
+        removed_specs_.push_back(rr.name);
+      }
+    }
+
+   private:
+    // What a pose update needs to know of a frame.
+    struct FrameFacts {
+      bool exists = false;
+      bool is_root = false;
+      bool is_link = false;
+      std::string owner;  // link frames: the instance
+    };
+
+    const World& world() const { return e_.world_; }
+
+    void Fail(ErrorCode code, const std::string& loc, std::string message) {
+      errors_->push_back({code, loc, std::move(message)});
+    }
+
+    // The world's frame while the tree is unchanged (no overlay nodes for
+    // plain pose batches), else the overlay's.
+    FrameFacts Lookup(const std::string& name) {
+      FrameFacts f;
+      if (!structural_) {
+        const auto id = world().frame_tree().Find(name);
+        if (!id) return f;
+        f.exists = true;
+        f.is_root = world().frame_tree().is_root(*id);
+        if (auto owner = world().instance_of(*id);
+            owner && world().instance(*owner).frame() != *id) {
+          f.is_link = true;
+          f.owner = world().instance(*owner).name();
         }
-      } else if (const auto* j = std::get_if<JointsUpdate>(&u.op)) {
-        const std::string loc = at + ", instance " + Quote(j->instance);
-        std::optional<ModelId> model;
-        if (!structural) {
-          if (auto id = world_.FindInstance(j->instance)) {
-            model = world_.instance(*id).model();
-          }
-        } else if (auto n = overlay.Lookup(j->instance);
-                   n && overlay.node(*n).is_instance) {
-          model = overlay.node(*n).model;
-        }
-        if (!model) {
-          errors->push_back({ErrorCode::kUnknownInstance, loc,
-                             "no instance named " + Quote(j->instance)});
-        } else {
-          ValidateJoints(world_.model(*model), j->positions, loc, errors);
-        }
-      } else if (const auto* a = std::get_if<AddUpdate>(&u.op)) {
-        structural = true;
-        const std::string loc = at + ", instance " + Quote(a->name);
-        auto X = MakePose(a->pose, loc + ", pose");
-        if (!X) {
-          errors->insert(errors->end(), X.errors().begin(), X.errors().end());
-        }
-        prepared_.poses.push_back(X ? *X : Transform::Identity());
-        const auto model = world_.FindModel(a->model);
-        if (!model) {
-          errors->push_back({ErrorCode::kUnknownModel, loc,
-                             "no model named " + Quote(a->model)});
-        }
-        const auto parent = overlay.Lookup(a->parent);
-        if (!parent) {
-          errors->push_back({ErrorCode::kUnknownFrame, loc + ", parent",
-                             "no frame named " + Quote(a->parent)});
-        }
-        if (a->name.empty()) {
-          errors->push_back({ErrorCode::kBadValue, loc,
-                             "an instance name must not be empty"});
-        } else if (overlay.Lookup(a->name)) {
-          errors->push_back({ErrorCode::kDuplicateName, loc,
-                             "a frame named " + Quote(a->name) +
-                                 " already exists (instance names are frame "
-                                 "names)"});
-        }
-        if (model) {
-          const Model& m = world_.model(*model);
-          for (size_t l = 0; l < m.links.size() && !a->name.empty(); ++l) {
-            if (static_cast<int>(l) == m.root_link) continue;
-            const std::string ln = a->name + "/" + m.links[l].name;
-            if (overlay.Lookup(ln)) {
-              errors->push_back({ErrorCode::kDuplicateName, loc,
-                                 "link frame " + Quote(ln) +
-                                     " would clash with an existing frame"});
-            }
-          }
-          ValidateJoints(m, a->joints, loc, errors);
-        }
-        if (errors->size() == before) {
-          const Model& m = world_.model(*model);
-          const int self = overlay.Add(a->name, *parent, *model, true);
-          overlay.node(self).own.push_back(self);
-          if (m.links.size() > 1) {
-            // Link frames hang below their parent links; for cycle checks
-            // the instance frame as parent is enough (same subtree).
-            for (size_t l = 0; l < m.links.size(); ++l) {
-              if (static_cast<int>(l) == m.root_link) continue;
-              const int ln = overlay.Add(a->name + "/" + m.links[l].name, self,
-                                         *model, false);
-              overlay.node(self).own.push_back(ln);
-            }
-          }
-        }
-      } else if (const auto* r = std::get_if<RemoveUpdate>(&u.op)) {
-        structural = true;
-        const std::string loc = at + ", instance " + Quote(r->name);
-        const auto n = overlay.Lookup(r->name);
-        if (!n || !overlay.node(*n).is_instance) {
-          errors->push_back({ErrorCode::kUnknownInstance, loc,
-                             "no instance named " + Quote(r->name)});
-        } else {
-          overlay.Remove(*n);
-        }
-      } else if (const auto* rp = std::get_if<ReparentUpdate>(&u.op)) {
-        structural = true;
-        const std::string loc = at + ", frame " + Quote(rp->frame);
-        const auto f = overlay.Lookup(rp->frame);
-        const auto p = overlay.Lookup(rp->parent);
-        if (!f) {
-          errors->push_back({ErrorCode::kUnknownFrame, loc,
-                             "no frame named " + Quote(rp->frame)});
-        } else if (overlay.node(*f).is_root) {
-          errors->push_back({ErrorCode::kInvalidState, loc,
-                             "the root frame \"map\" cannot be reparented"});
-        } else if (overlay.node(*f).is_link) {
-          errors->push_back({ErrorCode::kInvalidState, loc,
-                             "frame " + Quote(rp->frame) +
-                                 " is a link frame; it stays on its joint"});
-        }
-        if (!p) {
-          errors->push_back({ErrorCode::kUnknownFrame, loc + ", parent",
-                             "no frame named " + Quote(rp->parent)});
-        }
-        if (errors->size() == before) {
-          if (overlay.IsSelfOrAncestor(*f, *p)) {
-            errors->push_back(
-                {ErrorCode::kCycle, loc + ", parent",
-                 "new parent " + Quote(rp->parent) +
-                     (*f == *p ? " is the frame itself"
-                               : " is below " + Quote(rp->frame)) +
-                     "; the frame tree would contain a cycle"});
-          } else {
-            overlay.node(*f).parent = *p;
-          }
-        }
-      } else if (const auto* ar = std::get_if<AddRelationUpdate>(&u.op)) {
-        const std::string loc = at + ", relation " + Quote(ar->spec.name);
-        if (ar->spec.name.empty()) {
-          errors->push_back({ErrorCode::kBadValue, loc,
-                             "a relation name must not be empty"});
-        } else if (spec_exists(ar->spec.name)) {
-          errors->push_back({ErrorCode::kDuplicateName, loc,
-                             "a relation named " + Quote(ar->spec.name) +
-                                 " already exists"});
-        }
-        std::optional<RelationSpec> spec;
-        try {
-          spec = CompileSpec(ar->spec, world_);
-        } catch (const Error& e) {
-          errors->push_back({e.code(), loc, e.info().message});
-        }
-        if (spec) {
-          if (auto e = CheckEvaluable(*spec, loc)) errors->push_back(*e);
-        }
-        prepared_.specs.push_back(spec ? *spec : RelationSpec());
-        if (errors->size() == before) added_specs.push_back(ar->spec.name);
-      } else if (const auto* rr = std::get_if<RemoveRelationUpdate>(&u.op)) {
-        const std::string loc = at + ", relation " + Quote(rr->name);
-        if (!spec_exists(rr->name)) {
-          errors->push_back({ErrorCode::kBadValue, loc,
-                             "no relation named " + Quote(rr->name)});
-        } else {
-          auto it = std::find(added_specs.begin(), added_specs.end(),
-                              rr->name);
-          if (it != added_specs.end()) {
-            added_specs.erase(it);
-          } else {
-            removed_specs.push_back(rr->name);
-          }
+        return f;
+      }
+      const auto n = overlay_.Lookup(name);
+      if (!n) return f;
+      const Overlay::Node& node = overlay_.node(*n);
+      f.exists = true;
+      f.is_root = node.is_root;
+      f.is_link = node.is_link;
+      f.owner = node.owner;
+      return f;
+    }
+
+    void PreparePose(const PoseValue& pose, const std::string& loc) {
+      auto X = MakePose(pose, loc);
+      if (!X) errors_->insert(errors_->end(), X.errors().begin(), X.errors().end());
+      e_.prepared_.poses.push_back(X ? *X : Transform::Identity());
+    }
+
+    // The instance name and its link frame names are new frame names.
+    void CheckNewNames(const AddUpdate& a, std::optional<ModelId> model,
+                       const std::string& loc) {
+      if (a.name.empty()) {
+        Fail(ErrorCode::kBadValue, loc, "an instance name must not be empty");
+        return;
+      }
+      if (overlay_.Lookup(a.name)) {
+        Fail(ErrorCode::kDuplicateName, loc,
+             "a frame named " + Quote(a.name) +
+                 " already exists (instance names are frame names)");
+      }
+      if (!model) return;
+      const Model& m = world().model(*model);
+      for (size_t l = 0; l < m.links.size(); ++l) {
+        if (static_cast<int>(l) == m.root_link) continue;
+        const std::string ln = a.name + "/" + m.links[l].name;
+        if (overlay_.Lookup(ln)) {
+          Fail(ErrorCode::kDuplicateName, loc,
+               "link frame " + Quote(ln) + " would clash with an existing frame");
         }
       }
     }
-  }
+
+    void AddToOverlay(const AddUpdate& a, ModelId model, int parent) {
+      const Model& m = world().model(model);
+      const int self = overlay_.Add(a.name, parent, model, true);
+      overlay_.node(self).own.push_back(self);
+      if (m.links.size() <= 1) return;
+      // Link frames hang below their parent links; for cycle checks the
+      // instance frame as parent is enough (same subtree).
+      for (size_t l = 0; l < m.links.size(); ++l) {
+        if (static_cast<int>(l) == m.root_link) continue;
+        const int ln = overlay_.Add(a.name + "/" + m.links[l].name, self, model,
+                                    false, a.name);
+        overlay_.node(self).own.push_back(ln);
+      }
+    }
+
+    // Live specs, minus those removed, plus those added in the batch.
+    bool SpecExists(const std::string& name) const {
+      if (std::find(added_specs_.begin(), added_specs_.end(), name) !=
+          added_specs_.end()) {
+        return true;
+      }
+      return e_.Find(name) != nullptr &&
+             std::find(removed_specs_.begin(), removed_specs_.end(), name) ==
+                 removed_specs_.end();
+    }
+
+    Impl& e_;
+    Overlay overlay_;
+    std::vector<ErrorInfo>* errors_;
+    bool structural_ = false;  // the overlay differs from the world
+    std::vector<std::string> removed_specs_;
+    std::vector<std::string> added_specs_;
+  };
 
   // ---- Applying ---------------------------------------------------------
 

@@ -1478,12 +1478,12 @@ class SceneDecoder {
 // ---------------------------------------------------------------------------
 // Link pass: names and cross references.
 
-void LinkScene(const Context& ctx, Decoded& d) {
-  SceneDescription& s = d.scene;
+// Pass 1, taxonomy: known parents, no cycles. Fills `classes` (class ->
+// entry index).
+void LinkTaxonomy(const Context& ctx, const Decoded& d,
+                  std::unordered_map<std::string, size_t>& classes) {
+  const SceneDescription& s = d.scene;
   const Path root;
-
-  // Taxonomy: unique classes, known parents, no cycles.
-  std::unordered_map<std::string, size_t> classes;
   const Path tax = root.Key("taxonomy");
   for (size_t i = 0; i < s.taxonomy.size(); ++i) {
     classes.emplace(s.taxonomy[i].class_name, i);  // duplicates: builder
@@ -1513,12 +1513,17 @@ void LinkScene(const Context& ctx, Decoded& d) {
       c = parent;
     }
   }
+}
 
-  // Instances: unique names, known models and joints, parents, no cycles.
+// Pass 2, instances: unique names, known models and joints, positions
+// within limits. Fills `instances` (name -> index).
+void LinkInstances(const Context& ctx, const Decoded& d,
+                   std::unordered_map<std::string_view, uint32_t>& instances) {
+  const SceneDescription& s = d.scene;
+  const Path root;
+  instances.reserve(s.instances.size());
   std::unordered_map<std::string, size_t> models;
   for (size_t i = 0; i < s.models.size(); ++i) models.emplace(s.models[i].name, i);
-  std::unordered_map<std::string_view, uint32_t> instances;
-  instances.reserve(s.instances.size());
   const Path ip = root.Key("instances");
   for (size_t i = 0; i < s.instances.size(); ++i) {
     const InstanceDesc& inst = s.instances[i];
@@ -1564,7 +1569,14 @@ void LinkScene(const Context& ctx, Decoded& d) {
       }
     }
   }
-  // Parents: the map or another instance, and no loops.
+}
+
+// Pass 3, parents: the map or another instance, and no loops.
+void LinkParents(const Context& ctx, const Decoded& d,
+                 const std::unordered_map<std::string_view, uint32_t>& instances) {
+  const SceneDescription& s = d.scene;
+  const Path root;
+  const Path ip = root.Key("instances");
   constexpr uint32_t kMap = std::numeric_limits<uint32_t>::max();
   std::vector<uint32_t> parent(s.instances.size(), kMap);
   for (size_t i = 0; i < s.instances.size(); ++i) {
@@ -1607,8 +1619,14 @@ void LinkScene(const Context& ctx, Decoded& d) {
     }
     for (uint32_t w : walk) state[w] = 2;
   }
+}
 
-  // Relations: classes and instance names exist.
+// Pass 4, relations: the classes and instance names they select exist.
+void LinkRelations(const Context& ctx, const Decoded& d,
+                   const std::unordered_map<std::string, size_t>& classes,
+                   const std::unordered_map<std::string_view, uint32_t>& instances) {
+  const SceneDescription& s = d.scene;
+  const Path root;
   std::unordered_set<std::string> model_classes;
   for (const Model& m : s.models) model_classes.insert(m.class_name);
   const Path rp = root.Key("relations");
@@ -1637,6 +1655,16 @@ void LinkScene(const Context& ctx, Decoded& d) {
       }
     }
   }
+}
+
+// Checks every cross reference of a decoded scene, in four passes.
+void LinkScene(const Context& ctx, Decoded& d) {
+  std::unordered_map<std::string, size_t> classes;
+  std::unordered_map<std::string_view, uint32_t> instances;
+  LinkTaxonomy(ctx, d, classes);
+  LinkInstances(ctx, d, instances);
+  LinkParents(ctx, d, instances);
+  LinkRelations(ctx, d, classes, instances);
 }
 
 // ---------------------------------------------------------------------------

@@ -159,7 +159,17 @@ case "$mode" in
     rc=0; ask --test nearish --subject Mug --object Table >/dev/null 2>"$tmp/bad3.msg" || rc=$?
     [[ $rc -eq 3 ]] && grep -q 'unknown test "nearish"' "$tmp/bad3.msg" || fail "bad test"
     rc=0; ask --test within_range --subject Mug --object Table >/dev/null 2>"$tmp/bad4.msg" || rc=$?
-    [[ $rc -eq 3 ]] && grep -q 'needs a range' "$tmp/bad4.msg" || fail "within_range without range"
+    [[ $rc -eq 3 ]] && grep -q 'requires `range`' "$tmp/bad4.msg" || fail "within_range without range"
+    # The same words as the CLI's for the same bad options (the location
+    # names the field, `scale`, where the CLI names the option, `--scale`).
+    rc=0; "$cli" query "$scene" --test left_of --subject Mug --object Table --scale -1 \
+      >/dev/null 2>"$tmp/cli_bad5.err" || rc=$?
+    [[ $rc -eq 2 ]] || fail "CLI bad scale: exit $rc"
+    rc=0; ask --test left_of --subject Mug --object Table --scale -1 >/dev/null 2>"$tmp/bad5.msg" || rc=$?
+    [[ $rc -eq 3 ]] || fail "DDS bad scale: exit $rc"
+    want=$(sed -n 's/.*--scale: //p' "$tmp/cli_bad5.err" | sed 's/ \[[a-z_]*\]$//')
+    [[ -n "$want" ]] && grep -qF "scale: $want" "$tmp/bad5.msg" \
+      || fail "bad scale: DDS says '$(cat "$tmp/bad5.msg")', CLI says '$(cat "$tmp/cli_bad5.err")'"
     kill -0 "$daemon_pid" 2>/dev/null || fail "semapd died on a bad query"
     # 5. The daemon still serves, with sort, limit, range, per-side kinds.
     args=(--test min_distance --subject Mug --object Table --sort asc --limit 7 --range 2)
@@ -170,6 +180,17 @@ case "$mode" in
     "$cli" query "$scene" "${args[@]}" --json >"$tmp/cli_in.out" 2>"$tmp/cli_in.err" || fail "CLI in"
     ask "${args[@]}" >"$tmp/dds_in.out" 2>"$tmp/q3.err" || fail "DDS query in"
     diff "$tmp/cli_in.out" "$tmp/dds_in.out" >"$tmp/diff_in.err" || fail "in rows differ"
+    # Every option of the CLI: directional model, scale and frame; nearest
+    # to a frame with k; within range of a point.
+    for args in "--test left_of --subject Chair --object DeskTable --model halfspace --scale 2 --frame extrinsic" \
+                "--nearest-to desk_1 --subject Chair --k 3" \
+                "--nearest-to 2,3,0.5 --subject * --range 1.5 --k 4"; do
+      read -r -a argv <<<"$args"
+      "$cli" query "$scene" "${argv[@]}" --json >"$tmp/cli_x.out" 2>"$tmp/cli_x.err" || fail "CLI $args"
+      [[ -s "$tmp/cli_x.out" ]] || fail "CLI $args: no rows"
+      ask "${argv[@]}" >"$tmp/dds_x.out" 2>"$tmp/qx.err" || fail "DDS $args: $(cat "$tmp/qx.err")"
+      diff "$tmp/cli_x.out" "$tmp/dds_x.out" >"$tmp/diff_x.err" || fail "rows differ for $args"
+    done
     # 6. The query sees the current world: lift mug_fig11 off the desk.
     "$pub" "${common[@]}" pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/pub.err" || fail "pub"
     for _ in $(seq 50); do
@@ -179,7 +200,7 @@ case "$mode" in
     done
     [[ ! -s "$tmp/dds_moved.out" ]] || fail "query does not see the moved mug"
     grep -q '"subject":"mug_fig11"' "$tmp/dds_on.out" || fail "mug_fig11 was not on a table before"
-    echo "query: $(wc -l <"$tmp/dds_on.out") on rows identical to the CLI; 4 bad queries ok=false; daemon serves on"
+    echo "query: $(wc -l <"$tmp/dds_on.out") on rows identical to the CLI; 5 bad queries ok=false with the CLI's words; model/scale/frame, nearest-to and within-range over DDS as the CLI; daemon serves on"
     stop_daemon
     ;;
   kill_pub)
