@@ -142,6 +142,9 @@ struct SpecState {
   FactStore facts;
   std::vector<uint32_t> dirty_subjects;
   std::vector<uint32_t> dirty_objects;
+  // Values watched (WatchValues): pairs re-tested and holding this batch.
+  bool watch_values = false;
+  std::vector<std::pair<uint32_t, uint32_t>> retested;
 };
 
 struct InstRec {
@@ -479,8 +482,47 @@ class Engine::Impl {
       cs.changes.push_back(std::move(p.line));
     }
     pending_.clear();
+    cs.values = TakeWatchedValues();
     cs.counters = counters_;
     return cs;
+  }
+
+  // The current values of watched facts whose value moved this batch (and
+  // that still hold), sorted like a change set.
+  std::vector<ChangeLine> TakeWatchedValues() {
+    std::vector<ChangeLine> out;
+    for (auto& st : specs_) {
+      if (!st->watch_values) continue;
+      std::sort(st->retested.begin(), st->retested.end());
+      st->retested.erase(std::unique(st->retested.begin(), st->retested.end()),
+                         st->retested.end());
+      for (const auto& [s, o] : st->retested) {
+        const FactData* f = st->facts.Find(s, o);
+        if (f == nullptr) continue;
+        ChangeLine l;
+        l.seq = seq_;
+        l.op = '~';
+        l.rel = st->spec.name;
+        l.subject = st->subject.parties[s].name;
+        l.object = st->object.parties[o].name;
+        l.value = f->value;
+        l.label = f->label;
+        out.push_back(std::move(l));
+      }
+      st->retested.clear();
+    }
+    std::sort(out.begin(), out.end(), ChangeLineLess);
+    return out;
+  }
+
+  bool WatchValues(const std::string& name) {
+    for (auto& st : specs_) {
+      if (st->spec.name == name) {
+        st->watch_values = true;
+        return true;
+      }
+    }
+    return false;
   }
 
   const World& world() const { return world_; }
@@ -1085,11 +1127,15 @@ class Engine::Impl {
       return;
     }
     if (f == nullptr) {
+      // A fact removed and re-added in one batch nets to `~` or nothing:
+      // watchers get its value either way.
+      if (st.watch_values) st.retested.emplace_back(s, o);
       FactData d{out.value, out.value, std::move(out.label)};
       Emit(st, '+', s, o, d);
       st.facts.Insert(s, o, std::move(d));
       return;
     }
+    if (st.watch_values && f->value != out.value) st.retested.emplace_back(s, o);
     f->value = out.value;
     bool changed = false;
     if (f->label != out.label) {
@@ -1395,6 +1441,10 @@ std::vector<PairFact> Engine::Facts(const std::string& spec) const {
 const RelationSpec* Engine::FindSpec(const std::string& name) const {
   const SpecState* st = impl_->Find(name);
   return st == nullptr ? nullptr : &st->spec;
+}
+
+bool Engine::WatchValues(const std::string& spec) {
+  return impl_->WatchValues(spec);
 }
 
 std::vector<std::string> Engine::spec_names() const {

@@ -47,6 +47,11 @@ struct BatchCounters {
 struct ChangeSet {
   uint64_t seq = 0;
   std::vector<ChangeLine> changes;
+  /** For specs under WatchValues: the exact current value of every fact
+   * that held before and after the batch and whose value moved, whether or
+   * not the move passed the spec's threshold (`~` lines, sorted). Readers
+   * that compute with values (rules) keep them current from these. */
+  std::vector<ChangeLine> values;
   BatchCounters counters;
 };
 
@@ -95,6 +100,11 @@ class Engine {
   /** The facts of a spec, sorted (subject name, object name); empty for an
    * unknown spec. */
   std::vector<PairFact> Facts(const std::string& spec) const;
+  /**
+   * Reports every value change of the spec's facts in ChangeSet::values
+   * from the next Apply on. @returns false for an unknown spec.
+   */
+  bool WatchValues(const std::string& spec);
   /** The compiled spec, or nullptr. */
   const RelationSpec* FindSpec(const std::string& name) const;
   /** Names of the live specs, in the order they were added. */
