@@ -37,6 +37,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(incremental)
+add_subdirectory(rules)
 if(SEMAP_BUILD_DDS)
   add_subdirectory(dds)
 endif()

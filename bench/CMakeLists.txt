@@ -61,3 +61,16 @@ if(BUILD_TESTING)
     COMMAND semap_engine_bench --benchmark_min_time=0.01
             --benchmark_filter=n:1000/)
 endif()
+
+# The rule evaluator (docs/rules.md): one base fact changes in an office-like
+# fact set (batches with and without a derived change), Commit beside the
+# same evaluator re-run from scratch; initial evaluation at 100 k objects.
+add_executable(semap_rules_bench rules_bench.cpp)
+target_link_libraries(semap_rules_bench PRIVATE semap::rules
+  benchmark::benchmark)
+semap_warnings(semap_rules_bench)
+if(BUILD_TESTING)
+  add_test(NAME rules_bench_smoke
+    COMMAND semap_rules_bench --benchmark_min_time=0.01
+            --benchmark_filter=n:1000/)
+endif()

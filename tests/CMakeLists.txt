@@ -73,6 +73,13 @@ semap_test(NAME semap_incremental_tests
     incremental/differential_test.cpp
   LIBS semap_incremental nlohmann_json::nlohmann_json)
 
+# The rule language and its incremental evaluator, with the differential
+# test against a naive from-scratch evaluator.
+semap_test(NAME semap_rules_tests PARTS common
+  SOURCES rules/program_test.cpp rules/evaluator_test.cpp
+    rules/differential_test.cpp
+  LIBS semap_rules)
+
 # The semap program (tests/apps/, label `cli`).
 if(TARGET semap)
   add_subdirectory(apps)
