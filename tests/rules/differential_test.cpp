@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <random>
@@ -158,7 +160,7 @@ struct World {
 
 struct Features {
   int recursion = 0, negation = 0, count = 0, count_bind = 0, min = 0, max = 0;
-  int value_cmp = 0, constant = 0, anon_neg = 0, class_atom = 0;
+  int value_cmp = 0, constant = 0, anon_neg = 0, class_atom = 0, two_groups = 0;
 };
 
 class Generator {
@@ -344,6 +346,13 @@ class Generator {
       bool with_value = IsRel(p) && (kind != 0 || Coin(0.4));
       if (with_value) at.args.push_back(Var(w));
       a.atoms.push_back(at);
+      if (ent.size() >= 2 && Coin(0.25)) {
+        // A second group variable: the members joined to another bound variable.
+        std::string g2 = OneOf(ent);
+        while (g2 == g) g2 = OneOf(ent);
+        a.atoms.push_back({BinaryPred(layer, true), {Var(z), Var(g2)}});
+        f->two_groups++;
+      }
       if (Coin(0.3)) a.atoms.push_back({ClassPred(layer, true), {Var(z)}});
       if (with_value && Coin(0.3)) a.cmps.push_back({Var(w), Coin(0.5) ? "<" : ">=", Num((1 + Pick(9)) / 10.0)});
       a.members = {z};
@@ -716,7 +725,7 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
         return std::string("none");
       };
       if (batch > 0) {
-        int ops = pick(5);
+        int ops = coin(0.05) ? 10 + pick(20) : pick(5);
         for (int op = 0; op < ops; ++op) {
           int kind = pick(100);
           std::string rel = w.rels[pick(3)];
@@ -795,7 +804,10 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
 TEST(RulesDifferential, EvaluatorEqualsNaiveAfterEveryBatch) {
   Totals totals;
   Features f;
-  for (uint32_t seed : {1u, 2u, 3u, 4u, 5u}) {
+  // SEMAP_RULES_SEEDS=n runs seeds 1..n instead of the fixed five (the long run).
+  uint32_t seeds = 5;
+  if (const char* env = std::getenv("SEMAP_RULES_SEEDS")) seeds = static_cast<uint32_t>(std::atoi(env));
+  for (uint32_t seed = 1; seed <= seeds; ++seed) {
     RunSeed(seed, 25, 45, &totals, &f);
     if (HasFatalFailure()) return;
   }
@@ -804,9 +816,9 @@ TEST(RulesDifferential, EvaluatorEqualsNaiveAfterEveryBatch) {
               totals.batches, totals.added, totals.removed, totals.value_changes,
               totals.instance_ops, totals.recursive_programs);
   std::printf("features: recursion %d negation %d count %d (bind %d) min %d max %d "
-              "value cmp %d constants %d anon-neg %d class atoms %d\n",
+              "value cmp %d constants %d anon-neg %d class atoms %d two-group aggregates %d\n",
               f.recursion, f.negation, f.count, f.count_bind, f.min, f.max, f.value_cmp,
-              f.constant, f.anon_neg, f.class_atom);
+              f.constant, f.anon_neg, f.class_atom, f.two_groups);
   EXPECT_GE(totals.batches, 5000);
   EXPECT_GT(totals.added, 1000);
   EXPECT_GT(totals.removed, 1000);
@@ -823,6 +835,7 @@ TEST(RulesDifferential, EvaluatorEqualsNaiveAfterEveryBatch) {
   EXPECT_GT(f.constant, 10);
   EXPECT_GT(f.anon_neg, 5);
   EXPECT_GT(f.class_atom, 10);
+  EXPECT_GT(f.two_groups, 5);
 }
 
 }  // namespace
