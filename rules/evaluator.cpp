@@ -47,9 +47,15 @@ namespace {
 
 enum class Mode { kUnion, kNew };
 
+// While `fresh` (the relation was empty when the batch began) every tuple of
+// `cur` was added in this batch and none was removed, so `added` is `cur`
+// itself and is not stored twice (the initial evaluation).
 struct Rel {
   TupleStore cur, added, removed;
   bool dirty = false;
+  bool fresh = true;
+  const TupleStore& Added() const { return fresh ? cur : added; }
+  bool Changed() const { return fresh ? !cur.empty() : !added.empty() || !removed.empty(); }
 };
 
 struct AggGroup {
@@ -156,13 +162,13 @@ class Evaluator::Impl {
   // ------------------------------------------------------------- deltas --
   static void NetInsert(Rel& r, const Tuple& t) {
     if (r.cur.Insert(t)) {
-      if (!r.removed.Erase(t)) r.added.Insert(t);
+      if (!r.fresh && !r.removed.Erase(t)) r.added.Insert(t);
       r.dirty = true;
     }
   }
   static void NetErase(Rel& r, const Tuple& t) {
     if (r.cur.Erase(t)) {
-      if (!r.added.Erase(t)) r.removed.Insert(t);
+      if (!r.fresh && !r.added.Erase(t)) r.removed.Insert(t);
       r.dirty = true;
     }
   }
@@ -475,6 +481,12 @@ class Evaluator::Impl {
     std::vector<std::pair<int, Tuple>> found;
     std::vector<std::pair<int, Tuple>> work;
 
+    // First evaluation: the component is empty and all of its input is new,
+    // so each rule runs once from scratch instead of once per input literal.
+    if (AllFresh(c)) {
+      EvaluateFresh(c);
+      return;
+    }
     // 1. Over-delete: facts with a derivation (in old ∪ new) that uses a
     // removed tuple, a tuple added under a negation, or a changed group.
     auto flush_delete = [&]() {
@@ -492,7 +504,7 @@ class Evaluator::Impl {
       for (const Trigger& tr : triggers) {
         const Rel& in = rels_[tr.rel_or_agg];
         if (!in.dirty) continue;
-        const TupleStore& src = from_removed ? in.removed : in.added;
+        const TupleStore& src = from_removed ? in.removed : in.Added();
         if (src.empty()) continue;
         const IRule& r = p_.rules[tr.rule];
         auto emit = [&](const Val* vars) {
@@ -551,7 +563,7 @@ class Evaluator::Impl {
       for (auto& [rel, h] : pending) {
         Rel& R = rels_[rel];
         if (R.cur.Insert(h)) {
-          if (!R.removed.Erase(h)) R.added.Insert(h);
+          if (!R.fresh && !R.removed.Erase(h)) R.added.Insert(h);
           fresh.push_back({rel, h});
         }
       }
@@ -581,7 +593,64 @@ class Evaluator::Impl {
     }
     for (int rel : c.rels) {
       Rel& R = rels_[rel];
-      R.dirty = !R.added.empty() || !R.removed.empty();
+      R.dirty = R.Changed();
+      if (R.dirty) touched_.push_back(rel);
+      const auto& info = p_.rels[rel];
+      if (info.kind == RelKind::kSol && R.dirty) UpdateAggregate(info.agg, R);
+    }
+  }
+
+  bool AllFresh(const Component& c) const {
+    for (int rel : c.rels) {
+      if (!rels_[rel].fresh || !rels_[rel].cur.empty()) return false;
+    }
+    for (int rel : c.input_rels) {
+      if (!rels_[rel].fresh) return false;
+    }
+    for (int a : c.input_aggs) {
+      if (!rels_[p_.aggs[a].sol_rel].fresh) return false;
+    }
+    return true;
+  }
+
+  void EvaluateFresh(const Component& c) {
+    std::vector<std::pair<int, Tuple>> pending, work;
+    auto flush = [&]() {
+      for (auto& [rel, h] : pending) {
+        if (rels_[rel].cur.Insert(h)) work.push_back({rel, h});
+      }
+      pending.clear();
+    };
+    for (int ri : c.rules) {
+      const IRule& r = p_.rules[ri];
+      Val vars[kMaxVars];
+      auto emit = [&](const Val* vs) {
+        Tuple h = HeadTuple(r, vs);
+        if (!rels_[r.head_rel].cur.Contains(h)) pending.push_back({r.head_rel, h});
+        return false;
+      };
+      Run(r, r.full_plan, 0, vars, Mode::kNew, emit);
+      flush();
+    }
+    if (c.recursive) {
+      for (size_t w = 0; w < work.size(); ++w) {
+        int rel = work[w].first;
+        Tuple t = work[w].second;
+        for (const Trigger& tr : pos_self_[rel]) {
+          const IRule& r = p_.rules[tr.rule];
+          auto emit = [&](const Val* vs) {
+            Tuple h = HeadTuple(r, vs);
+            if (!rels_[r.head_rel].cur.Contains(h)) pending.push_back({r.head_rel, h});
+            return false;
+          };
+          RunTrigger(r, r.trigger_plans[tr.lit], t, Mode::kNew, emit);
+        }
+        flush();
+      }
+    }
+    for (int rel : c.rels) {
+      Rel& R = rels_[rel];
+      R.dirty = R.Changed();
       if (R.dirty) touched_.push_back(rel);
       const auto& info = p_.rels[rel];
       if (info.kind == RelKind::kSol && R.dirty) UpdateAggregate(info.agg, R);
@@ -612,7 +681,7 @@ class Evaluator::Impl {
       if (it->second.count == 0) st.groups.erase(it);
       return false;
     });
-    sol.added.ForAll([&](const Tuple& t) {
+    sol.Added().ForAll([&](const Tuple& t) {
       Tuple g = group_of(t);
       touch(g);
       AggGroup& grp = st.groups[g];
@@ -655,12 +724,13 @@ class Evaluator::Impl {
           out.push_back(std::move(d));
           return false;
         };
-        R.added.ForAll([&](const Tuple& t) { return add('+', t); });
+        R.Added().ForAll([&](const Tuple& t) { return add('+', t); });
         R.removed.ForAll([&](const Tuple& t) { return add('-', t); });
       }
       R.added.Clear();
       R.removed.Clear();
       R.dirty = false;
+      R.fresh = R.cur.empty();
     }
     touched_.clear();
     for (int a : touched_aggs_) {

@@ -1248,6 +1248,7 @@ class Compiler {
       r.trigger_plans[li] = std::move(plan);
     }
     std::vector<bool> bound(r.num_vars, false), done(n, false);
+    Complete(r, &r.full_plan, bound, done);
     for (const Operand& h : r.head) {
       if (h.is_var) bound[h.var] = true;
     }

@@ -166,6 +166,7 @@ struct IRule {
   std::vector<std::string> var_names;
   int user_rule = -1;  // -1 for internal rules
   Plan head_plan;                  // head bound
+  Plan full_plan;                  // nothing bound (first evaluation)
   std::vector<Plan> trigger_plans;  // per body literal; empty if none
 };
 
