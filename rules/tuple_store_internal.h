@@ -39,69 +39,59 @@ struct TupleHash {
   }
 };
 
-// Tuple -> uint32 with linear probing and backward-shift deletion.
-class FlatMap {
+// A set of tuple ids keyed by a hash of something the caller derives from
+// the id (the tuple, or its projection on an index's positions): 8-byte
+// slots (id, low 32 bits of the hash), linear probing, backward-shift
+// deletion. The caller's `eq(id)` decides whether a slot is the one sought.
+class IdTable {
  public:
   static constexpr uint32_t kEmpty = 0xFFFFFFFFu;
 
   size_t size() const { return size_; }
 
-  const uint32_t* Find(const Tuple& k) const {
+  template <class Eq>
+  uint32_t* FindSlot(uint64_t h, Eq&& eq) {
     if (size_ == 0) return nullptr;
-    size_t i = TupleHash{}(k) & mask_;
+    uint32_t tag = static_cast<uint32_t>(h);
+    size_t i = tag & mask_;
     while (true) {
-      const Slot& s = slots_[i];
-      if (s.value == kEmpty) return nullptr;
-      if (s.key == k) return &s.value;
+      Slot& s = slots_[i];
+      if (s.id == kEmpty) return nullptr;
+      if (s.tag == tag && eq(s.id)) return &s.id;
       i = (i + 1) & mask_;
     }
   }
-  uint32_t* Find(const Tuple& k) {
-    return const_cast<uint32_t*>(static_cast<const FlatMap*>(this)->Find(k));
+  template <class Eq>
+  uint32_t Find(uint64_t h, Eq&& eq) const {
+    uint32_t* s = const_cast<IdTable*>(this)->FindSlot(h, eq);
+    return s ? *s : kEmpty;
   }
 
-  // Returns the value slot and whether it was inserted (then holds `v`).
-  std::pair<uint32_t*, bool> Insert(const Tuple& k, uint32_t v) {
+  // @pre no entry for this key.
+  void InsertNew(uint64_t h, uint32_t id) {
     if ((size_ + 1) * 2 > slots_.size()) Grow();
-    size_t i = TupleHash{}(k) & mask_;
-    while (true) {
-      Slot& s = slots_[i];
-      if (s.value == kEmpty) {
-        s.key = k;
-        s.value = v;
-        ++size_;
-        return {&s.value, true};
-      }
-      if (s.key == k) return {&s.value, false};
-      i = (i + 1) & mask_;
-    }
+    Place(static_cast<uint32_t>(h), id);
+    ++size_;
   }
 
-  bool Erase(const Tuple& k) {
-    if (size_ == 0) return false;
-    size_t i = TupleHash{}(k) & mask_;
-    while (true) {
-      Slot& s = slots_[i];
-      if (s.value == kEmpty) return false;
-      if (s.key == k) break;
-      i = (i + 1) & mask_;
-    }
-    // Backward shift: move later entries of the run into the hole.
-    size_t hole = i;
-    size_t j = i;
+  template <class Eq>
+  bool Erase(uint64_t h, Eq&& eq) {
+    uint32_t* found = FindSlot(h, eq);
+    if (!found) return false;
+    size_t hole = static_cast<size_t>(reinterpret_cast<Slot*>(found) - slots_.data());
+    size_t j = hole;
     while (true) {
       j = (j + 1) & mask_;
       Slot& s = slots_[j];
-      if (s.value == kEmpty) break;
-      size_t home = TupleHash{}(s.key) & mask_;
-      // s may move to the hole if its home is not in (hole, j].
+      if (s.id == kEmpty) break;
+      size_t home = s.tag & mask_;
       bool in_range = hole <= j ? (hole < home && home <= j) : (hole < home || home <= j);
       if (!in_range) {
         slots_[hole] = s;
         hole = j;
       }
     }
-    slots_[hole].value = kEmpty;
+    slots_[hole].id = kEmpty;
     --size_;
     return true;
   }
@@ -111,25 +101,32 @@ class FlatMap {
       slots_ = std::vector<Slot>();
       mask_ = 0;
     } else {
-      for (Slot& s : slots_) s.value = kEmpty;
+      for (Slot& s : slots_) s.id = kEmpty;
     }
     size_ = 0;
   }
 
  private:
   struct Slot {
-    Tuple key;
-    uint32_t value = kEmpty;
+    uint32_t id = kEmpty;
+    uint32_t tag = 0;
   };
+  static_assert(sizeof(Slot) == 8);
+
+  void Place(uint32_t tag, uint32_t id) {
+    size_t i = tag & mask_;
+    while (slots_[i].id != kEmpty) i = (i + 1) & mask_;
+    slots_[i].id = id;
+    slots_[i].tag = tag;
+  }
 
   void Grow() {
     size_t cap = slots_.empty() ? 16 : slots_.size() * 2;
     std::vector<Slot> old = std::move(slots_);
     slots_.assign(cap, Slot{});
     mask_ = cap - 1;
-    size_ = 0;
     for (const Slot& s : old) {
-      if (s.value != kEmpty) Insert(s.key, s.value);
+      if (s.id != kEmpty) Place(s.tag, s.id);
     }
   }
 
@@ -162,27 +159,33 @@ class TupleStore {
   int arity() const { return arity_; }
   size_t size() const { return ids_.size(); }
   bool empty() const { return ids_.size() == 0; }
-  bool Contains(const Tuple& t) const { return ids_.Find(t) != nullptr; }
+  bool Contains(const Tuple& t) const { return FindId(t) != kNil; }
 
   bool Insert(const Tuple& t) {
-    uint32_t id = free_.empty() ? static_cast<uint32_t>(tuples_.size()) : free_.back();
-    auto [slot, fresh] = ids_.Insert(t, id);
-    if (!fresh) return false;
+    uint64_t h = TupleHash{}(t);
+    if (ids_.Find(h, [&](uint32_t id) { return tuples_[id] == t; }) != kNil) return false;
+    uint32_t id;
     if (!free_.empty()) {
+      id = free_.back();
       free_.pop_back();
       tuples_[id] = t;
       alive_[id] = 1;
     } else {
+      id = static_cast<uint32_t>(tuples_.size());
       tuples_.push_back(t);
       alive_.push_back(1);
       for (Index& ix : indexes_) ix.links.push_back({kNil, kNil});
     }
+    ids_.InsertNew(h, id);
     for (Index& ix : indexes_) {
-      auto [head, added] = ix.heads.Insert(Project(t, ix.mask), id);
+      Tuple key = Project(t, ix.mask);
+      uint64_t kh = TupleHash{}(key);
+      uint32_t* head = ix.heads.FindSlot(kh, [&](uint32_t o) { return Project(tuples_[o], ix.mask) == key; });
       Link& l = ix.links[id];
       l.prev = kNil;
-      if (added) {
+      if (!head) {
         l.next = kNil;
+        ix.heads.InsertNew(kh, id);
       } else {
         l.next = *head;
         ix.links[*head].prev = id;
@@ -193,10 +196,10 @@ class TupleStore {
   }
 
   bool Erase(const Tuple& t) {
-    uint32_t* slot = ids_.Find(t);
-    if (!slot) return false;
-    uint32_t id = *slot;
-    ids_.Erase(t);
+    uint64_t h = TupleHash{}(t);
+    auto same = [&](uint32_t id) { return tuples_[id] == t; };
+    uint32_t id = ids_.Find(h, same);
+    if (id == kNil) return false;
     for (Index& ix : indexes_) {
       Link& l = ix.links[id];
       if (l.next != kNil) ix.links[l.next].prev = l.prev;
@@ -204,13 +207,16 @@ class TupleStore {
         ix.links[l.prev].next = l.next;
       } else {
         Tuple key = Project(t, ix.mask);
+        uint64_t kh = TupleHash{}(key);
+        auto is_key = [&](uint32_t o) { return Project(tuples_[o], ix.mask) == key; };
         if (l.next == kNil) {
-          ix.heads.Erase(key);
+          ix.heads.Erase(kh, is_key);
         } else {
-          *ix.heads.Find(key) = l.next;
+          *ix.heads.FindSlot(kh, is_key) = l.next;
         }
       }
     }
+    ids_.Erase(h, same);
     alive_[id] = 0;
     free_.push_back(id);
     return true;
@@ -248,9 +254,9 @@ class TupleStore {
     if (mask == full_) return Contains(key) && f(key);
     for (const Index& ix : indexes_) {
       if (ix.mask != mask) continue;
-      const uint32_t* head = ix.heads.Find(Project(key, mask));
-      if (!head) return false;
-      for (uint32_t id = *head; id != kNil; id = ix.links[id].next) {
+      Tuple k = Project(key, mask);
+      uint32_t head = ix.heads.Find(TupleHash{}(k), [&](uint32_t o) { return Project(tuples_[o], mask) == k; });
+      for (uint32_t id = head; id != kNil; id = ix.links[id].next) {
         if (f(tuples_[id])) return true;
       }
       return false;
@@ -276,9 +282,13 @@ class TupleStore {
   struct Link {
     uint32_t next, prev;
   };
+  uint32_t FindId(const Tuple& t) const {
+    return ids_.Find(TupleHash{}(t), [&](uint32_t id) { return tuples_[id] == t; });
+  }
+
   struct Index {
     uint8_t mask = 0;
-    FlatMap heads;
+    IdTable heads;
     std::vector<Link> links;  // per tuple id
   };
 
@@ -292,7 +302,7 @@ class TupleStore {
 
   int arity_ = 0;
   uint8_t full_ = 0;
-  FlatMap ids_;
+  IdTable ids_;
   std::vector<Tuple> tuples_;
   std::vector<uint8_t> alive_;
   std::vector<uint32_t> free_;
