@@ -72,5 +72,5 @@ semap_warnings(semap_rules_bench)
 if(BUILD_TESTING)
   add_test(NAME rules_bench_smoke
     COMMAND semap_rules_bench --benchmark_min_time=0.01
-            --benchmark_filter=n:1000/)
+            --benchmark_filter=n:1000$)
 endif()

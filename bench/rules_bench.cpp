@@ -19,7 +19,8 @@
 // Each batch benchmark times every iteration (steady clock around
 // Apply + Commit) and reports p50_us and p99_us, plus the baseline measured
 // in the same run: the same evaluator re-run from scratch on the same facts
-// (scratch_us), and the ratio x_vs_scratch = scratch_us / p50_us.
+// (scratch_us, the better of two runs, destruction not included), and the
+// ratio x_vs_scratch = scratch_us / p50_us.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -156,7 +157,7 @@ Evaluator Load(const Program& p, const Office& o) {
 
 double ScratchMicros(const Program& p, const Office& o) {
   auto t0 = Clock::now();
-  Evaluator ev = Load(p, o);
+  auto ev = std::make_unique<Evaluator>(Load(p, o));
   auto t1 = Clock::now();
   benchmark::DoNotOptimize(ev);
   return std::chrono::duration<double, std::micro>(t1 - t0).count();
@@ -176,7 +177,9 @@ Fixture& Get(int n) {
     Program p = Compile(OfficeRules(), OfficeSchema());
     f = std::make_unique<Fixture>(Fixture{p, MakeOffice(n), nullptr, 0});
     f->ev = std::make_unique<Evaluator>(Load(f->program, f->office));
-    f->scratch_us = ScratchMicros(f->program, f->office);
+    // The baseline: the best of two from-scratch evaluations.
+    f->scratch_us = std::min(ScratchMicros(f->program, f->office),
+                             ScratchMicros(f->program, f->office));
   }
   return *f;
 }

@@ -82,6 +82,12 @@ uint64_t PairKey(uint32_t s, uint32_t o) { return (static_cast<uint64_t>(s) << 3
 
 class Evaluator::Impl {
  public:
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  Impl(Impl&&) = delete;
+  Impl& operator=(Impl&&) = delete;
+  ~Impl() = default;
+
   explicit Impl(Program program)
       : program_(std::move(program)), p_(program_.compiled()) {
     for (const std::string& s : p_.symbols) Intern(s);
@@ -1091,6 +1097,12 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
   }
   int rel = d->second;
   const auto& info = p_.rels[rel];
+  if (info.arity == 1 && sv && IsA(s, pred)) {
+    Tuple x;
+    x[0] = *sv;
+    // A derived class that holds by the model class (or a subclass) only.
+    if (!rels_[rel].cur.Contains(x)) return ExplainClass(pred, *sv, &path, 0);
+  }
   Tuple t;
   if (sv) t[0] = *sv;
   if (info.arity == 2 && ov) t[1] = *ov;

@@ -45,6 +45,27 @@ namespace {
 
 // ---------------------------------------------------------------- parser --
 
+// The rule as quoted in messages: without a trailing comment and the
+// surrounding blanks.
+std::string RuleDisplay(const std::string& text) {
+  std::string t;
+  bool in_str = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (c == '"') in_str = !in_str;
+    if (c == '%' && !in_str) {
+      while (i < text.size() && text[i] != '\n') ++i;
+      c = ' ';
+    }
+    if (c == '\n' || c == '\t' || c == '\r') c = ' ';
+    t += c;
+  }
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  size_t b = 0;
+  while (b < t.size() && std::isspace(static_cast<unsigned char>(t[b]))) ++b;
+  return t.substr(b);
+}
+
 struct Token {
   enum Kind {
     kIdent, kString, kNumber, kLParen, kRParen, kComma, kColon, kImplies,
@@ -58,7 +79,12 @@ struct Token {
 
 class Parser {
  public:
-  Parser(const RuleText& rule) : rule_(rule) { Tokenize(); }
+  Parser(const Parser&) = delete;
+  Parser& operator=(const Parser&) = delete;
+  Parser(Parser&&) = delete;
+  Parser& operator=(Parser&&) = delete;
+
+  explicit Parser(const RuleText& rule) : rule_(rule) { Tokenize(); }
 
   AstRule Parse() {
     AstRule r;
@@ -87,22 +113,7 @@ class Parser {
   }
 
  private:
-  std::string Trimmed() const {
-    std::string t = rule_.text;
-    auto pct = t.find('%');
-    // keep quoted '%' intact: only strip when not inside a string
-    bool in_str = false;
-    for (size_t i = 0; i < t.size(); ++i) {
-      if (t[i] == '"') in_str = !in_str;
-      if (t[i] == '%' && !in_str) { pct = i; break; }
-      pct = std::string::npos;
-    }
-    if (pct != std::string::npos) t = t.substr(0, pct);
-    while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
-    size_t b = 0;
-    while (b < t.size() && std::isspace(static_cast<unsigned char>(t[b]))) ++b;
-    return t.substr(b);
-  }
+  std::string Trimmed() const { return RuleDisplay(rule_.text); }
 
   static std::string Describe(const Token& t) {
     switch (t.kind) {
@@ -380,6 +391,11 @@ class Parser {
 
 class Compiler {
  public:
+  Compiler(const Compiler&) = delete;
+  Compiler& operator=(const Compiler&) = delete;
+  Compiler(Compiler&&) = delete;
+  Compiler& operator=(Compiler&&) = delete;
+
   Compiler(const std::vector<RuleText>& rules, const Schema& schema)
       : p_(std::make_shared<CompiledProgram>()) {
     p_->schema = schema;
@@ -408,18 +424,7 @@ class Compiler {
     throw Error(code, rt.location, msg);
   }
 
-  std::string Text(int rule) const {
-    std::string t = p_->texts[rule].text;
-    bool in_str = false;
-    for (size_t i = 0; i < t.size(); ++i) {
-      if (t[i] == '"') in_str = !in_str;
-      if (t[i] == '%' && !in_str) { t = t.substr(0, i); break; }
-    }
-    while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
-    size_t b = 0;
-    while (b < t.size() && std::isspace(static_cast<unsigned char>(t[b]))) ++b;
-    return t.substr(b);
-  }
+  std::string Text(int rule) const { return RuleDisplay(p_->texts[rule].text); }
 
   bool IsClass(const std::string& s) const { return p_->schema.taxonomy.count(s) > 0; }
   bool IsRelation(const std::string& s) const {

@@ -47,6 +47,12 @@ class IdTable {
  public:
   static constexpr uint32_t kEmpty = 0xFFFFFFFFu;
 
+  IdTable() = default;
+  IdTable(const IdTable&) = default;
+  IdTable& operator=(const IdTable&) = default;
+  IdTable(IdTable&&) = default;
+  IdTable& operator=(IdTable&&) = default;
+
   size_t size() const { return size_; }
 
   template <class Eq>

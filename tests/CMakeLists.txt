@@ -8,9 +8,10 @@ include(GoogleTest)
 set(SEMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Third-party test data (URDFs, meshes, QSRlib outputs)")
 
-# semap_test(NAME <exe> PARTS <core parts...> SOURCES <files...> [LIBS ...])
+# semap_test(NAME <exe> PARTS <core parts...> SOURCES <files...> [LIBS ...]
+#            [PREFIX <prefix of the ctest names>])
 function(semap_test)
-  cmake_parse_arguments(T "" "NAME" "PARTS;SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;PREFIX" "PARTS;SOURCES;LIBS" ${ARGN})
   set(objects)
   foreach(part IN LISTS T_PARTS)
     list(APPEND objects $<TARGET_OBJECTS:semap_core_${part}>)
@@ -24,7 +25,11 @@ function(semap_test)
     SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SEMAP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   semap_warnings(${T_NAME})
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
+  if(T_PREFIX)
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 TEST_PREFIX ${T_PREFIX})
+  else()
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 semap_test(NAME semap_common_tests PARTS common
@@ -75,7 +80,7 @@ semap_test(NAME semap_incremental_tests
 
 # The rule language and its incremental evaluator, with the differential
 # test against a naive from-scratch evaluator.
-semap_test(NAME semap_rules_tests PARTS common
+semap_test(NAME semap_rules_tests PARTS common PREFIX rules.
   SOURCES rules/program_test.cpp rules/evaluator_test.cpp
     rules/differential_test.cpp
   LIBS semap_rules)

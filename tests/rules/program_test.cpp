@@ -56,12 +56,14 @@ TEST(Compile, SyntaxErrorNamesColumnAndRule) {
 TEST(Compile, SyntaxErrorMissingImplies) {
   ErrorInfo e = CompileError({"Office(r) Room(r)"});
   EXPECT_EQ(e.code, ErrorCode::kParse);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("column 11: expected ':-' after the head, found 'Room'"));
 }
 
 TEST(Compile, SyntaxErrorCapitalVariable) {
   ErrorInfo e = CompileError({"Office(R) :- Room(R)."});
   EXPECT_EQ(e.code, ErrorCode::kParse);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("variable 'R' must start with a lower-case letter"));
 }
 
@@ -75,18 +77,21 @@ TEST(Compile, UnsafeHeadVariable) {
 TEST(Compile, UnsafeNegatedVariable) {
   ErrorInfo e = CompileError({"Lonely(a) :- PC(a), not on(a, b)."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("unsafe variable `b` in `not on(a, b)`"));
 }
 
 TEST(Compile, UnsafeComparisonVariable) {
   ErrorInfo e = CompileError({"Close(a) :- PC(a), v < 0.5."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("unsafe variable `v` in `v < 0.5`"));
 }
 
 TEST(Compile, HeadBoundOnlyToAValue) {
   ErrorInfo e = CompileError({"far(a, v) :- object_near(a, b, v)."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("head variable `v` is bound only to a value"));
 }
 
@@ -100,6 +105,7 @@ TEST(Compile, HeadThatIsASpecName) {
 TEST(Compile, HeadArity) {
   ErrorInfo e = CompileError({"tri(a, b, c) :- on(a, b), on(b, c)."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("head `tri` has 3 arguments"));
 }
 
@@ -110,21 +116,26 @@ TEST(Compile, ArityMismatches) {
   EXPECT_THAT(e.message, HasSubstr("head `x` has 1 arguments but scene.yaml:10 rules[0] gives it 2"));
   e = CompileError({"x(a) :- Room(a, b)."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("`Room` is a class and takes one argument, not 2"));
   e = CompileError({"x(a, b) :- on(a, b).", "y(a) :- x(a, b, v)."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:11 rules[1]");
   EXPECT_THAT(e.message, HasSubstr("derived relation `x` has no value"));
   e = CompileError({"y(a) :- on(a)."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("relation `on` takes two arguments"));
 }
 
 TEST(Compile, UnknownPredicate) {
   ErrorInfo e = CompileError({"Office(r) :- Room(r), Kitchenette(r)."});
   EXPECT_EQ(e.code, ErrorCode::kUnknownClass);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("column 23: unknown class `Kitchenette`"));
   e = CompileError({"Office(r) :- Room(r), contains(r, x)."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("unknown relation `contains`"));
 }
 
@@ -145,21 +156,25 @@ TEST(Compile, CycleThroughNegationNamesEveryRule) {
 TEST(Compile, CycleThroughAggregate) {
   ErrorInfo e = CompileError({"Busy(r) :- Room(r), count(x : object_in_room(x, r), Busy(x)) >= 1."});
   EXPECT_EQ(e.code, ErrorCode::kCycle);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("cycle through an aggregate"));
 }
 
 TEST(Compile, UnsupportedNegationInAggregate) {
   ErrorInfo e = CompileError({"Busy(r) :- Room(r), count(x : object_in_room(x, r), not PC(x)) >= 1."});
   EXPECT_EQ(e.code, ErrorCode::kUnsupported);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("negation inside an aggregate body"));
 }
 
 TEST(Compile, AggregateGroupVariableMustBeBoundOutside) {
   ErrorInfo e = CompileError({"Busy(y) :- PC(y), count(x : object_in_room(x, r)) >= 1, r != y."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, ::testing::AnyOf(HasSubstr("group variable `r`"), HasSubstr("unsafe")));
   e = CompileError({"Busy(r) :- Room(r), count(x : object_in_room(x, r), w > 1) >= 1."});
   EXPECT_EQ(e.code, ErrorCode::kBadValue);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
   EXPECT_THAT(e.message, HasSubstr("unsafe variable `w` in `w > 1`"));
 }
 
@@ -168,11 +183,13 @@ TEST(Compile, TaxonomyErrors) {
   s.taxonomy["Lab"] = "Nowhere";
   ErrorInfo e = CompileError({"x(a) :- PC(a)."}, s);
   EXPECT_EQ(e.code, ErrorCode::kUnknownClass);
+  EXPECT_EQ(e.location, "taxonomy");
   s = TestSchema();
   s.taxonomy["A"] = "B";
   s.taxonomy["B"] = "A";
   e = CompileError({"x(a) :- PC(a)."}, s);
   EXPECT_EQ(e.code, ErrorCode::kCycle);
+  EXPECT_EQ(e.location, "taxonomy");
 }
 
 TEST(Compile, DesignExamplesStratifyWithTheOfficeTaxonomy) {
@@ -217,6 +234,13 @@ TEST(Compile, DesignExamplesStratifyWithTheOfficeTaxonomy) {
   EXPECT_FALSE(p.DependsOn("near_pair", "on", &neg));
   EXPECT_TRUE(p.DependsOn("in_room", "on", &neg));
   EXPECT_FALSE(neg);
+}
+
+TEST(Compile, MessagesQuoteTheRuleWithoutComments) {
+  ErrorInfo e = CompileError({"% offices\nOffice(r) :- Room(r), Kitchenette(r).  % no such class"});
+  EXPECT_EQ(e.code, ErrorCode::kUnknownClass);
+  EXPECT_EQ(e.location, "scene.yaml:10 rules[0]");
+  EXPECT_THAT(e.message, HasSubstr("in rule `Office(r) :- Room(r), Kitchenette(r).`"));
 }
 
 TEST(Compile, AcceptsCommentsConstantsAndOptionalDot) {
