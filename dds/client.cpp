@@ -392,10 +392,22 @@ bool QueryClient::WaitForDaemon(int timeout_ms) {
 
 std::optional<QueryAnswer> QueryClient::Ask(const QueryOptions& q,
                                             int timeout_ms) {
+  return Send(q, "", timeout_ms);
+}
+
+std::optional<QueryAnswer> QueryClient::Why(const std::string& fact,
+                                            int timeout_ms) {
+  return Send(QueryOptions{}, fact, timeout_ms);
+}
+
+std::optional<QueryAnswer> QueryClient::Send(const QueryOptions& q,
+                                             const std::string& why,
+                                             int timeout_ms) {
   const uint64_t id = impl_->next_id++;
   semap_QueryRequest s = internal::ToSample(q);
   s.request_id = id;
   s.client_id = Borrow(impl_->client_id);
+  s.why = Borrow(why);
   Write(impl_->request, &s, "dds_write(QueryRequest)");
 
   const auto deadline = std::chrono::steady_clock::now() +
@@ -411,6 +423,8 @@ std::optional<QueryAnswer> QueryClient::Ask(const QueryOptions& q,
           QueryAnswer a;
           a.ok = r.ok;
           a.error = internal::Str(r.error);
+          a.holds = r.holds;
+          a.explanation = internal::Str(r.explanation);
           for (uint32_t k = 0; k < r.rows._length; ++k) {
             const semap_QueryRow& row = r.rows._buffer[k];
             QueryRowValue v;

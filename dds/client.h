@@ -181,6 +181,8 @@ struct QueryAnswer {
   bool ok = false;
   std::string error;
   std::vector<QueryRowValue> rows;
+  bool holds = false;       // why requests
+  std::string explanation;  // why requests: `semap why --json`'s object
 };
 
 /** Asks semapd one-shot queries over DDS (request / reply with matching
@@ -202,9 +204,14 @@ class QueryClient {
    * @returns nothing on timeout. */
   std::optional<QueryAnswer> Ask(const QueryOptions& request,
                                  int timeout_ms);
+  /** Asks why a fact holds (`Office(room_4)`), as `semap why`.
+   * @returns nothing on timeout. */
+  std::optional<QueryAnswer> Why(const std::string& fact, int timeout_ms);
   const std::string& client_id() const;
 
  private:
+  std::optional<QueryAnswer> Send(const QueryOptions& q, const std::string& why,
+                                  int timeout_ms);
   class Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The daemon loop behind semapd (see daemon.h): one waitset over every
 // update reader; each wake takes all samples, converts them at the edge,
-// applies them (one batch per sample, or one per coalescing window with a
+// applies them to the semantic map (rules/semantic_map.h: the spatial
+// engine and the rules; one batch per sample, or one per coalescing window with a
 // per-sample fallback so a bad sample rejects only itself) and publishes the
 // changes, the fact instances and the Status.
 #include "dds/daemon.h"
@@ -17,12 +18,12 @@
 #include "core/geometry/geometry_set.h"
 #include "core/query/query.h"
 #include "core/query/query_options.h"
-#include "core/scene/scene_world.h"
 #include "core/query/relation_spec.h"
 #include "core/spatial/relation_test.h"
 #include "dds/convert_internal.h"
 #include "dds/dds_internal.h"
 #include "incremental/engine.h"
+#include "rules/semantic_map.h"
 
 namespace semap::dds {
 namespace {
@@ -67,7 +68,7 @@ class Daemon::Impl {
  public:
   Impl(const SceneDescription& scene, DaemonOptions options)
       : opt_(std::move(options)),
-        engine_(BuildWorld(scene), scene.relations) {
+        map_(scene) {
     if (!opt_.log) {
       opt_.log = [](const std::string& s) {
         std::fprintf(stderr, "semapd: %s\n", s.c_str());
@@ -147,10 +148,10 @@ class Daemon::Impl {
       r_js_ = reader(
           topic(&sensor_msgs_msg_dds__JointState__desc, kRosJointStatesTopic), js);
     }
-    joint_index_.Rebuild(engine_.world());
+    joint_index_.Rebuild(map_.engine().world());
 
     // The initial fact set (transient-local) and grounding (seq 0).
-    const ChangeSet initial = engine_.InitialGrounding();
+    const ChangeSet initial = map_.InitialGrounding();
     WaitForSubscribers();
     Publish(initial);
     WriteStatus();
@@ -191,7 +192,7 @@ class Daemon::Impl {
 
   DaemonCounters counters() const {
     DaemonCounters c = c_;
-    c.seq = engine_.seq();
+    c.seq = map_.engine().seq();
     return c;
   }
 
@@ -277,14 +278,14 @@ class Daemon::Impl {
           "JointUpdate \"" + internal::Str(s.instance) + "\"");
     });
     auto tf = [&](const tf2_msgs_msg_dds__TFMessage_& m) {
-      Add(out, internal::TfToBatch(m, engine_.world(), &c_.ignored),
+      Add(out, internal::TfToBatch(m, map_.engine().world(), &c_.ignored),
           "TFMessage");
     };
     TakeAll<tf2_msgs_msg_dds__TFMessage_>(r_tfs_, tf);
     TakeAll<tf2_msgs_msg_dds__TFMessage_>(r_tf_, tf);
     TakeAll<sensor_msgs_msg_dds__JointState_>(
         r_js_, [&](const sensor_msgs_msg_dds__JointState_& m) {
-          Add(out, joint_index_.ToBatch(m, engine_.world(), &c_.ignored),
+          Add(out, joint_index_.ToBatch(m, map_.engine().world(), &c_.ignored),
               "JointState");
         });
   }
@@ -299,7 +300,14 @@ class Daemon::Impl {
     std::string error;
     bool ok = false;
     try {
-      const World& world = engine_.world();
+      if (req.why != nullptr && req.why[0] != '\0') {
+        const rules::Explanation e =
+            map_.Why(rules::ParseFactName(internal::Str(req.why)));
+        const std::string text = e.ToJson();
+        WriteReply(req, true, error, rows, e.holds, text);
+        return;
+      }
+      const World& world = map_.engine().world();
       const ParsedQuery parsed = ParseQueryOptions(
           world, internal::FromSample(req), OptionNames::kFields);
       std::vector<PairFact> facts;
@@ -345,8 +353,11 @@ class Daemon::Impl {
   }
 
   void WriteReply(const semap_QueryRequest& req, bool ok,
-                  const std::string& error, std::vector<semap_QueryRow>& rows) {
+                  const std::string& error, std::vector<semap_QueryRow>& rows,
+                  bool holds = false, const std::string& explanation = "") {
     semap_QueryReply r{};
+    r.holds = holds;
+    r.explanation = const_cast<char*>(explanation.c_str());
     r.request_id = req.request_id;
     r.client_id = req.client_id;
     r.ok = ok;
@@ -370,7 +381,7 @@ class Daemon::Impl {
         merged.updates.insert(merged.updates.end(), p.batch.updates.begin(),
                               p.batch.updates.end());
       }
-      Expected<ChangeSet> r = engine_.Apply(merged);
+      Expected<ChangeSet> r = map_.Apply(merged);
       if (r) {
         c_.applied += pending.size();
         Applied(merged, r.value());
@@ -379,7 +390,7 @@ class Daemon::Impl {
       // Fall back to one batch per sample so only the bad ones are rejected.
     }
     for (const Pending& p : pending) {
-      Expected<ChangeSet> r = engine_.Apply(p.batch);
+      Expected<ChangeSet> r = map_.Apply(p.batch);
       if (!r) {
         Reject(p.what, r.errors());
         continue;
@@ -391,7 +402,7 @@ class Daemon::Impl {
 
   void Applied(const UpdateBatch& b, const ChangeSet& cs) {
     ++c_.batches;
-    if (TouchesInstances(b)) joint_index_.Rebuild(engine_.world());
+    if (TouchesInstances(b)) joint_index_.Rebuild(map_.engine().world());
     Publish(cs);
   }
 
@@ -433,7 +444,7 @@ class Daemon::Impl {
 
   void WriteStatus() {
     semap_Status s{};
-    s.seq = engine_.seq();
+    s.seq = map_.engine().seq();
     s.applied = c_.applied;
     s.rejected = c_.rejected;
     s.ignored = c_.ignored;
@@ -443,7 +454,7 @@ class Daemon::Impl {
   }
 
   DaemonOptions opt_;
-  incremental::Engine engine_;
+  rules::SemanticMap map_;
   internal::JointIndex joint_index_;
   DaemonCounters c_;
   std::string last_error_;

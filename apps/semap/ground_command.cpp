@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// `semap ground`: the initial grounding of a scene's relation specs as
-// change-stream lines, sorted so that two runs give the same bytes.
+// `semap ground`: the initial grounding of a scene's relation specs, and the
+// facts its rules derive from them, as change-stream lines, sorted so that
+// two runs give the same bytes.
 #include "apps/semap/ground_command.h"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -15,6 +17,7 @@
 #include "apps/semap/check_command.h"
 #include "core/common/error.h"
 #include "core/query/query.h"
+#include "rules/semantic_map.h"
 
 namespace semap::apps {
 namespace {
@@ -55,6 +58,22 @@ std::vector<const RelationSpec*> SelectSpecs(
   return out;
 }
 
+// The facts the scene's rules derive from the grounded facts `lines`.
+void AppendDerivedFacts(const LoadedInput& input, Progress* progress,
+                        std::vector<ChangeLine>* lines) {
+  std::optional<rules::Program> program = rules::CompileSceneRules(input.scene);
+  if (!program) return;
+  progress->Phase("evaluating the rules");
+  rules::Evaluator evaluator(std::move(*program));
+  rules::AddInstances(input.world, evaluator);
+  for (const ChangeLine& line : *lines) {
+    evaluator.Apply(rules::ToBaseChange(line));
+  }
+  for (const rules::DerivedChange& d : evaluator.Commit()) {
+    lines->push_back(rules::ToChangeLine(d, 0));
+  }
+}
+
 int RunGround(const GroundArgs& args) {
   Progress progress("ground");
   return RunReportingErrors("ground", args.file, &progress, [&] {
@@ -70,6 +89,7 @@ int RunGround(const GroundArgs& args) {
       lines.insert(lines.end(), std::make_move_iterator(more.begin()),
                    std::make_move_iterator(more.end()));
     }
+    if (args.specs.empty()) AppendDerivedFacts(input, &progress, &lines);
     std::sort(lines.begin(), lines.end(), ChangeLineLess);
     progress.Clear();
     std::string out;
@@ -127,11 +147,12 @@ void AddGroundCommand(CLI::App& app) {
   auto args = std::make_shared<GroundArgs>();
   CLI::App* cmd = app.add_subcommand(
       "ground",
-      "Print every fact of the scene's relation specs as change-stream lines "
-      "(seq 0, all +)");
+      "Print every fact of the scene's relation specs, and the facts its "
+      "rules derive, as change-stream lines (seq 0, all +)");
   cmd->add_option("SCENE", args->file, "Scene file (or URDF)")->required();
   cmd->add_option("--spec", args->specs,
-                  "Only this relation spec (repeatable; default: all)")
+                  "Only this relation spec (repeatable; default: all specs "
+                  "and the derived facts)")
       ->type_name("NAME");
   AddInputOptions(*cmd, &args->input);
   cmd->callback([args] {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The `semap` command line: subcommands check, ground, query and replay. Exit status
+// The `semap` command line: subcommands check, ground, query, replay and why. Exit status
 // 0 on success, 2 for bad input or a usage error (one message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -10,6 +10,7 @@
 #include "apps/semap/ground_command.h"
 #include "apps/semap/query_command.h"
 #include "apps/semap/replay_command.h"
+#include "apps/semap/why_command.h"
 
 int main(int argc, char** argv) {
   try {
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     semap::apps::AddGroundCommand(app);
     semap::apps::AddQueryCommand(app);
     semap::apps::AddReplayCommand(app);
+    semap::apps::AddWhyCommand(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

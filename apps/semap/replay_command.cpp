@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `semap replay`: the initial grounding as seq 0, then one change batch per
 // update batch, on stdout; on stderr the counts and the per-batch latency
-// (median and p99). The change stream is byte-identical for the same input.
+// (median and p99). Derived facts of the scene's rules join each batch under
+// its seq. The change stream is byte-identical for the same input.
 #include "apps/semap/replay_command.h"
 
 #include <CLI/CLI.hpp>
@@ -17,8 +18,8 @@
 #include "apps/semap/check_command.h"
 #include "core/common/error.h"
 #include "core/scene/scene.h"
-#include "core/scene/scene_world.h"
 #include "incremental/engine.h"
+#include "rules/semantic_map.h"
 #include "incremental/update_batch.h"
 
 namespace semap::apps {
@@ -57,7 +58,7 @@ double Percentile(std::vector<double> v, double q) {
 
 int RunReplay(const ReplayOptions& options) {
   const SceneDescription scene = LoadScene(options.scene);
-  auto batches = incremental::ParseUpdateStream(ReadFile(options.updates));
+  auto batches = ReadUpdateStream(options.updates);
   if (!batches) {
     for (const ErrorInfo& e : batches.errors()) {
       std::fprintf(stderr, "semap replay: %s: %s\n", options.updates.c_str(),
@@ -65,9 +66,9 @@ int RunReplay(const ReplayOptions& options) {
     }
     return kExitBadInput;
   }
-  incremental::Engine engine(BuildWorld(scene), scene.relations);
+  rules::SemanticMap map(scene);
   std::string out;
-  const incremental::ChangeSet initial = engine.InitialGrounding();
+  const incremental::ChangeSet initial = map.InitialGrounding();
   PrintChanges(initial, out);
   std::fwrite(out.data(), 1, out.size(), stdout);
   std::vector<double> latency_us;
@@ -75,7 +76,7 @@ int RunReplay(const ReplayOptions& options) {
   size_t changes = 0, rejected = 0;
   for (const incremental::UpdateBatch& batch : *batches) {
     const auto start = std::chrono::steady_clock::now();
-    auto result = engine.Apply(batch);
+    auto result = map.Apply(batch);
     const auto stop = std::chrono::steady_clock::now();
     latency_us.push_back(
         std::chrono::duration<double, std::micro>(stop - start).count());
@@ -104,6 +105,11 @@ int RunReplay(const ReplayOptions& options) {
 }
 
 }  // namespace
+
+Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
+    const std::string& path) {
+  return incremental::ParseUpdateStream(ReadFile(path));
+}
 
 void AddReplayCommand(CLI::App& app) {
   auto options = std::make_shared<ReplayOptions>();

@@ -94,8 +94,10 @@ struct SceneDescription {
   std::vector<ModelSource> model_sources;  // parallel to models
   std::vector<InstanceDesc> instances;
   std::vector<RelationSpecDesc> relations;
-  /** Each rule as compact JSON text of one object, kept for the rules engine. */
+  /** The rules (DESIGN section 8), one rule a string, in file order. */
   std::vector<std::string> rules;
+  /** The line of each rule in the file (0 when unknown), parallel to rules. */
+  std::vector<int> rule_lines;
 
   /** Index into models, by name (linear search). */
   std::optional<size_t> FindModel(const std::string& name) const;

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
     app.add_option(flag, *field, std::string("as semap query ") + flag);
   }
   app.add_flag("--per-link", q.per_link, "test link by link");
+  std::string why;
+  app.add_option("--why", why, "explain a fact (as semap why) instead of a query");
   app.add_option("--timeout-ms", timeout_ms, "wait for semapd and the reply");
   app.add_option("--repeat", repeat, "ask the same query N times (prints the last)");
   CLI11_PARSE(app, argc, argv);
@@ -48,7 +50,7 @@ int main(int argc, char** argv) {
     }
     std::optional<semap::dds::QueryAnswer> a;
     for (int i = 0; i < std::max(repeat, 1); ++i) {
-      a = client.Ask(q, timeout_ms);
+      a = why.empty() ? client.Ask(q, timeout_ms) : client.Why(why, timeout_ms);
       if (!a) {
         std::fprintf(stderr, "semap-dds-query: no reply in %d ms\n", timeout_ms);
         return 4;
@@ -59,6 +61,7 @@ int main(int argc, char** argv) {
       return 3;
     }
     std::string out;
+    if (!why.empty()) out = a->explanation + "\n";
     for (const auto& r : a->rows) {
       out += q.nearest_to.empty()
                  ? semap::FormatQueryLine(q.test, r.subject, r.object, r.value,
@@ -67,6 +70,7 @@ int main(int argc, char** argv) {
       out += '\n';
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
+    if (!why.empty() && !a->holds) return 1;  // as semap why
   } catch (const semap::Error& e) {
     std::fprintf(stderr, "semap-dds-query: %s\n", e.info().ToString().c_str());
     return 1;
