@@ -368,7 +368,7 @@ void Ratios(benchmark::State& state, SizeData& d, double ours_ns) {
 void CheckAgainstBrute(const Engine& e) {
   for (const std::string& name : e.spec_names()) {
     const auto want = GroundBruteForce(e.world(), *e.FindSpec(name));
-    const auto got = e.Facts(name);
+    const auto got = e.Facts(name).value();
     bool same = want.size() == got.size();
     for (size_t i = 0; same && i < want.size(); ++i) {
       same = want[i].subject == got[i].subject &&

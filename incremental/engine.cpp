@@ -750,7 +750,7 @@ class Engine::Impl {
       } else if (const auto* rr = std::get_if<RemoveRelationUpdate>(&u.op)) {
         const std::string loc = at + ", relation " + Quote(rr->name);
         if (!spec_exists(rr->name)) {
-          errors->push_back({ErrorCode::kBadValue, loc,
+          errors->push_back({ErrorCode::kUnknownRelation, loc,
                              "no relation named " + Quote(rr->name)});
         } else {
           auto it = std::find(added_specs.begin(), added_specs.end(),
@@ -1402,7 +1402,17 @@ Expected<ChangeSet> Engine::Apply(const UpdateBatch& batch) {
   return impl_->Apply(batch);
 }
 
-std::vector<PairFact> Engine::Facts(const std::string& spec) const {
+Expected<std::vector<PairFact>> Engine::Facts(const std::string& spec) const {
+  if (impl_->Find(spec) == nullptr) {
+    std::string known;
+    for (const std::string& name : impl_->spec_names()) {
+      known += (known.empty() ? "" : ", ") + Quote(name);
+    }
+    return ErrorInfo{ErrorCode::kUnknownRelation, "Engine::Facts",
+                     "no relation named " + Quote(spec) +
+                         (known.empty() ? std::string(" (there are none)")
+                                        : " (relations: " + known + ")")};
+  }
   return impl_->Facts(spec);
 }
 

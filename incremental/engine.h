@@ -88,17 +88,21 @@ class Engine {
    * @returns every validation error (kNotANumber, kBadQuaternion,
    *   kUnknownFrame, kUnknownInstance, kUnknownModel, kUnknownJoint,
    *   kBadValue (limits, fixed joint, link frame), kInvalidState (moving
-   *   the root or a link frame), kDuplicateName, kCycle, kUnknownClass and
-   *   the spec errors), each located `update line N, <element>` (or
+   *   the root or a link frame), kDuplicateName, kCycle, kUnknownClass,
+   *   kUnknownRelation (removing a relation that does not exist) and the
+   *   spec errors), each located `update line N, <element>` (or
    *   `update K` for API batches, 1-based). On error the world, the facts
    *   and seq are exactly as before.
    * Invalidates: FactData/geometry pointers obtained before.
    */
   Expected<ChangeSet> Apply(const UpdateBatch& batch);
 
-  /** The facts of a spec, sorted (subject name, object name); empty for an
-   * unknown spec. */
-  std::vector<PairFact> Facts(const std::string& spec) const;
+  /**
+   * The facts of a spec, sorted (subject name, object name).
+   * @returns kUnknownRelation (located `Engine::Facts`) when no live spec
+   *   has that name; the message lists the live ones.
+   */
+  Expected<std::vector<PairFact>> Facts(const std::string& spec) const;
   /** The compiled spec, or nullptr. */
   const RelationSpec* FindSpec(const std::string& name) const;
   /** Names of the live specs, in the order they were added. */

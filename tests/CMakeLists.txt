@@ -5,8 +5,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(SEMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "Third-party test data (URDFs, meshes, QSRlib outputs)")
+set(SEMAP_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH
+    "Third-party test data (URDFs, meshes, QSRlib outputs; see its README.md)")
+
+# tests/common/: error checks, dumps and builders shared by the executables
+# (header-only, included as "tests/common/...").
+add_library(semap_test_common INTERFACE)
+target_include_directories(semap_test_common INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(semap_test_common INTERFACE Eigen3::Eigen GTest::gtest)
 
 # semap_test(NAME <exe> PARTS <core parts...> SOURCES <files...> [LIBS ...])
 function(semap_test)
@@ -17,10 +23,10 @@ function(semap_test)
   endforeach()
   add_executable(${T_NAME} ${T_SOURCES} ${objects})
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen GTest::gtest_main
-    GTest::gmock ${T_LIBS})
+  target_link_libraries(${T_NAME} PRIVATE semap_test_common Eigen3::Eigen
+    GTest::gtest_main GTest::gmock ${T_LIBS})
   target_compile_definitions(${T_NAME} PRIVATE
-    SEMAP_SHARED_DATA="${SEMAP_SHARED_DATA_DIR}"
+    SEMAP_TEST_DATA="${SEMAP_TEST_DATA_DIR}"
     SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SEMAP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   semap_warnings(${T_NAME})
@@ -28,7 +34,7 @@ function(semap_test)
 endfunction()
 
 semap_test(NAME semap_common_tests PARTS common
-  SOURCES core/pose_test.cpp core/error_test.cpp)
+  SOURCES core/pose_test.cpp core/error_test.cpp common/expect_error_test.cpp)
 
 semap_test(NAME semap_geometry_tests PARTS common geometry
   SOURCES core/mesh_test.cpp core/mesh_io_test.cpp core/geometry_set_test.cpp

@@ -43,7 +43,7 @@ std::vector<const RelationSpec*> SelectSpecs(
       for (const RelationSpec& spec : input.specs) {
         known += (known.empty() ? "" : ", ") + spec.name;
       }
-      throw Error(ErrorCode::kBadValue, input.path + " --spec",
+      throw Error(ErrorCode::kUnknownRelation, input.path + " --spec",
                   "relation \"" + name + "\" is not defined in the scene" +
                       (known.empty() ? std::string(" (it has no relations)")
                                      : " (relations: " + known + ")"));

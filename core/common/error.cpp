@@ -19,6 +19,7 @@ const char* ToString(ErrorCode code) {
     case ErrorCode::kUnknownJoint: return "unknown_joint";
     case ErrorCode::kUnknownLink: return "unknown_link";
     case ErrorCode::kUnknownClass: return "unknown_class";
+    case ErrorCode::kUnknownRelation: return "unknown_relation";
     case ErrorCode::kDuplicateName: return "duplicate_name";
     case ErrorCode::kCycle: return "cycle";
     case ErrorCode::kFileNotFound: return "file_not_found";

@@ -27,6 +27,7 @@ enum class ErrorCode {
   kUnknownJoint,     // a joint name that does not exist
   kUnknownLink,      // a link name that does not exist
   kUnknownClass,     // a class name absent from the taxonomy
+  kUnknownRelation,  // a relation (spec) name that does not exist
   kDuplicateName,    // a name defined twice
   kCycle,            // a parent chain that would loop
   kFileNotFound,     // a file that cannot be opened

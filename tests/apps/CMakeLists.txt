@@ -6,7 +6,7 @@ find_package(Python3 COMPONENTS Interpreter)
 
 set(cli_script ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 set(cli_work ${CMAKE_CURRENT_BINARY_DIR}/work)
-set(urdf_dir ${SEMAP_SHARED_DATA_DIR}/urdf)
+set(urdf_dir ${SEMAP_TEST_DATA_DIR}/urdf)
 
 # cli_test(NAME <test> CASE <case> [ARGS ...] [LABELS ...])
 function(cli_test)
@@ -14,7 +14,7 @@ function(cli_test)
   set(work ${cli_work}/${T_NAME})
   add_test(NAME ${T_NAME}
     COMMAND ${CMAKE_COMMAND} -E env
-      SEMAP=$<TARGET_FILE:semap> DATA=${SEMAP_SHARED_DATA_DIR}
+      SEMAP=$<TARGET_FILE:semap> DATA=${SEMAP_TEST_DATA_DIR}
       SRC=${PROJECT_SOURCE_DIR} WORK=${work} PYTHON=${Python3_EXECUTABLE}
       bash ${cli_script} ${T_CASE} ${T_ARGS})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "cli;${T_LABELS}"

@@ -53,17 +53,44 @@ json_field() {  # json_field EXPR: evaluates EXPR on the JSON object j of stdout
   "$PYTHON" -c "import json,sys; j=json.load(open(sys.argv[1])); print($1)" "$WORK/out"
 }
 
+# expect_huge_refused NAME: `semap check` refuses a sparse 5 GB file
+# $WORK/NAME as too large before reading it, in 1 GB of address space and
+# well under 20 s.
+expect_huge_refused() {
+  local file="$WORK/$1"
+  truncate -s 5G "$file" || fail "truncate failed"
+  trap "rm -f '$file'" EXIT
+  ulimit -v 1048576
+  SECONDS=0
+  run check "$file"
+  expect_bad_input "$file" "too_large"
+  [[ $SECONDS -lt 20 ]] || fail "took $SECONDS s"
+}
+
 write_scene() {  # write_scene NAME: stdin to $WORK/NAME
   cat >"$WORK/$1"
 }
 
-# A valid base of small scenes: one box model.
+# A valid base of small scenes: the header and taxonomy ...
 scene_header() {
   cat <<'EOF'
 semap: 1
 taxonomy:
   Object: null
   Box: Object
+EOF
+}
+
+# ... and `models:` with one unit box model named `box`.
+box_model() {
+  cat <<'EOF'
+models:
+  - name: box
+    class: Box
+    links:
+      - name: body
+        geometry:
+          - box: {size: [1, 1, 1]}
 EOF
 }
 
@@ -134,13 +161,7 @@ case "$case_name" in
     ;;
 
   urdf_huge)  # a sparse 5 GB .urdf is refused before reading
-    truncate -s 5G "$WORK/huge.urdf" || fail "truncate failed"
-    trap 'rm -f "$WORK/huge.urdf"' EXIT
-    ulimit -v 1048576
-    SECONDS=0
-    run check "$WORK/huge.urdf"
-    expect_bad_input "huge.urdf" "too_large"
-    [[ $SECONDS -lt 20 ]] || fail "took $SECONDS s"
+    expect_huge_refused huge.urdf
     ;;
 
   urdf_all_listed)  # every .urdf outside invalid/ has a test (LIST in $@)
@@ -154,14 +175,7 @@ case "$case_name" in
 
   # ---- Scenes ---------------------------------------------------------------
   scene_nan_pose)
-    { scene_header; cat <<'EOF'
-models:
-  - name: box
-    class: Box
-    links:
-      - name: body
-        geometry:
-          - box: {size: [1, 1, 1]}
+    { scene_header; box_model; cat <<'EOF'
 instances:
   - name: box1
     model: box
@@ -173,14 +187,7 @@ EOF
     ;;
 
   scene_bad_quaternion)
-    { scene_header; cat <<'EOF'
-models:
-  - name: box
-    class: Box
-    links:
-      - name: body
-        geometry:
-          - box: {size: [1, 1, 1]}
+    { scene_header; box_model; cat <<'EOF'
 instances:
   - name: box1
     model: box
@@ -273,14 +280,8 @@ EOF
     expect_bad_input "$WORK"
     ;;
 
-  scene_huge)  # a sparse 5 GB .json is refused before reading, in bounded memory
-    truncate -s 5G "$WORK/huge.json" || fail "truncate failed"
-    trap 'rm -f "$WORK/huge.json"' EXIT
-    ulimit -v 1048576
-    SECONDS=0
-    run check "$WORK/huge.json"
-    expect_bad_input "$WORK/huge.json" "too_large"
-    [[ $SECONDS -lt 20 ]] || fail "took $SECONDS s"
+  scene_huge)  # a sparse 5 GB .json is refused before reading
+    expect_huge_refused huge.json
     ;;
 
   scene_deep_nesting)  # pathological nesting: an error, never a crash
@@ -359,7 +360,7 @@ EOF
     fi
     expect_line '"rel":"mug_on_table"'
     run ground "$SRC/examples/office/office.yaml" --spec no_such_spec
-    expect_bad_input "office.yaml" "no_such_spec"
+    expect_bad_input "office.yaml" "no_such_spec" "[unknown_relation]"
     ;;
 
   office_replay)  # deterministic; seq 0 is the grounding; the carried mug

@@ -12,49 +12,26 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/builders.h"
+#include "tests/common/dump.h"
+#include "tests/common/expect_error.h"
+
 namespace semap {
 namespace {
 
-// prefix + number, built by appending (GCC 12 warns falsely on
-// "literal" + std::to_string(...)).
-std::string Named(const char* prefix, long i) {
-  std::string s(prefix);
-  s += std::to_string(i);
-  return s;
-}
+using test::DumpFrameTree;
+using test::ExpectError;
+using test::Literal;
+using test::Named;
+using test::RandomTransform;
+using test::Translation;
 
 // Cached world poses and recomputed ones agree to this (a few products of
 // rotations; the trees here are at most a few dozen frames deep).
 constexpr double kPoseTolerance = 1e-9;
 
-Transform RandomTransform(std::mt19937& rng, double reach = 2.0) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
-  if (q.norm() < 1e-3) q = Eigen::Quaterniond::Identity();
-  q.normalize();
-  return MakeTransform(Vec3(reach * u(rng), reach * u(rng), reach * u(rng)),
-                       q.toRotationMatrix());
-}
-
-Transform Translation(double x, double y, double z) {
-  return MakeTransform(Vec3(x, y, z), Mat3::Identity());
-}
-
-// Everything observable about the tree, exact to the bit.
-std::string Dump(const FrameTree& tree) {
-  std::ostringstream os;
-  os << std::hexfloat << "num_frames " << tree.num_frames() << "\n";
-  for (FrameId f : tree.frames()) {
-    os << f << " " << tree.name(f) << " parent " << tree.parent(f)
-       << " version " << tree.world_version(f) << " children";
-    for (FrameId c : tree.children(f)) os << " " << c;
-    os << " X_PF";
-    const auto& M = tree.relative_pose(f).matrix();
-    for (int i = 0; i < 16; ++i) os << " " << M(i);
-    os << " find " << *tree.Find(tree.name(f)) << "\n";
-  }
-  return os.str();
-}
+// Reach of the random relative poses (metres).
+constexpr double kReach = 2.0;
 
 // X_WF from the relative poses alone.
 Transform Recompute(const FrameTree& tree, FrameId f) {
@@ -105,7 +82,7 @@ TEST(FrameTree, AddFrameComposesWorldPoses) {
 TEST(FrameTree, AddFrameRejectsBadInputAndLeavesTreeUnchanged) {
   FrameTree tree;
   const FrameId a = *tree.AddFrame("a", tree.root(), Translation(1, 2, 3));
-  const std::string before = Dump(tree);
+  const std::string before = DumpFrameTree(tree);
 
   auto dup = tree.AddFrame("a", tree.root(), Transform::Identity());
   ASSERT_FALSE(dup);
@@ -114,32 +91,23 @@ TEST(FrameTree, AddFrameRejectsBadInputAndLeavesTreeUnchanged) {
             std::string::npos);
 
   auto root_dup = tree.AddFrame("map", a, Transform::Identity());
-  ASSERT_FALSE(root_dup);
-  EXPECT_EQ(root_dup.errors().front().code, ErrorCode::kDuplicateName);
+  ExpectError(root_dup, ErrorCode::kDuplicateName, "", "");
 
   auto unknown = tree.AddFrame("b", FrameId::FromIndex(42), Transform::Identity());
-  ASSERT_FALSE(unknown);
-  EXPECT_EQ(unknown.errors().front().code, ErrorCode::kUnknownFrame);
-  EXPECT_NE(unknown.errors().front().message.find("parent"), std::string::npos);
+  ExpectError(unknown, ErrorCode::kUnknownFrame, "", Literal("parent"));
 
   auto invalid = tree.AddFrame("b", FrameId(), Transform::Identity());
-  ASSERT_FALSE(invalid);
-  EXPECT_EQ(invalid.errors().front().code, ErrorCode::kUnknownFrame);
+  ExpectError(invalid, ErrorCode::kUnknownFrame, "", "");
 
   Transform nan = Transform::Identity();
   nan.translation().x() = std::nan("");
   auto not_finite = tree.AddFrame("b", a, nan);
-  ASSERT_FALSE(not_finite);
-  EXPECT_EQ(not_finite.errors().front().code, ErrorCode::kNotANumber);
-  EXPECT_NE(not_finite.errors().front().message.find("nan"), std::string::npos);
+  ExpectError(not_finite, ErrorCode::kNotANumber, "", Literal("nan"));
 
   Transform scaled = Transform::Identity();
   scaled.linear() *= 2.0;
   auto non_rigid = tree.AddFrame("b", a, scaled);
-  ASSERT_FALSE(non_rigid);
-  EXPECT_EQ(non_rigid.errors().front().code, ErrorCode::kBadValue);
-  EXPECT_NE(non_rigid.errors().front().message.find("not rigid"),
-            std::string::npos);
+  ExpectError(non_rigid, ErrorCode::kBadValue, "", Literal("not rigid"));
 
   Transform mirrored = Transform::Identity();
   mirrored.linear()(2, 2) = -1.0;
@@ -147,15 +115,14 @@ TEST(FrameTree, AddFrameRejectsBadInputAndLeavesTreeUnchanged) {
             ErrorCode::kBadValue);
 
   auto empty = tree.AddFrame("", a, Transform::Identity());
-  ASSERT_FALSE(empty);
-  EXPECT_EQ(empty.errors().front().code, ErrorCode::kBadValue);
+  ExpectError(empty, ErrorCode::kBadValue, "", "");
 
   // Several problems at once are all reported.
   auto many = tree.AddFrame("a", FrameId::FromIndex(7), nan);
   ASSERT_FALSE(many);
   EXPECT_EQ(many.errors().size(), 3u);
 
-  EXPECT_EQ(Dump(tree), before);
+  EXPECT_EQ(DumpFrameTree(tree), before);
 }
 
 TEST(FrameTree, ReparentRejectsCycleAndLeavesTreeUnchanged) {
@@ -163,35 +130,28 @@ TEST(FrameTree, ReparentRejectsCycleAndLeavesTreeUnchanged) {
   const FrameId a = *tree.AddFrame("a", tree.root(), Translation(1, 0, 0));
   const FrameId b = *tree.AddFrame("b", a, Translation(0, 1, 0));
   const FrameId c = *tree.AddFrame("c", b, Translation(0, 0, 1));
-  const std::string before = Dump(tree);
+  const std::string before = DumpFrameTree(tree);
 
   for (KeepPose keep : {KeepPose::kWorld, KeepPose::kRelative}) {
     auto self = tree.Reparent(a, a, keep);
-    ASSERT_FALSE(self);
-    EXPECT_EQ(self.errors().front().code, ErrorCode::kCycle);
-    EXPECT_NE(self.errors().front().message.find("itself"), std::string::npos);
+    ExpectError(self, ErrorCode::kCycle, "", Literal("itself"));
 
     auto below = tree.Reparent(a, c, keep);
-    ASSERT_FALSE(below);
-    EXPECT_EQ(below.errors().front().code, ErrorCode::kCycle);
-    EXPECT_NE(below.errors().front().message.find("\"c\" is a descendant of "
-                                                  "frame \"a\""),
-              std::string::npos);
+    ExpectError(below, ErrorCode::kCycle, "",
+                Literal("\"c\" is a descendant of frame \"a\""));
 
     auto root = tree.Reparent(tree.root(), c, keep);
-    ASSERT_FALSE(root);
-    EXPECT_EQ(root.errors().front().code, ErrorCode::kInvalidState);
+    ExpectError(root, ErrorCode::kInvalidState, "", "");
 
     auto unknown = tree.Reparent(b, FrameId::FromIndex(99), keep);
-    ASSERT_FALSE(unknown);
-    EXPECT_EQ(unknown.errors().front().code, ErrorCode::kUnknownFrame);
-    EXPECT_EQ(Dump(tree), before);
+    ExpectError(unknown, ErrorCode::kUnknownFrame, "", "");
+    EXPECT_EQ(DumpFrameTree(tree), before);
   }
 }
 
 TEST(FrameTree, RootCannotBeMovedOrRemoved) {
   FrameTree tree;
-  const std::string before = Dump(tree);
+  const std::string before = DumpFrameTree(tree);
   EXPECT_EQ(tree.SetRelativePose(tree.root(), Translation(1, 0, 0))
                 .errors()
                 .front()
@@ -203,18 +163,15 @@ TEST(FrameTree, RootCannotBeMovedOrRemoved) {
                 .code,
             ErrorCode::kInvalidState);
   auto removed = tree.RemoveSubtree(tree.root());
-  ASSERT_FALSE(removed);
-  EXPECT_EQ(removed.errors().front().code, ErrorCode::kInvalidState);
-  EXPECT_NE(removed.errors().front().message.find("\"map\""),
-            std::string::npos);
-  EXPECT_EQ(Dump(tree), before);
+  ExpectError(removed, ErrorCode::kInvalidState, "", Literal("\"map\""));
+  EXPECT_EQ(DumpFrameTree(tree), before);
 }
 
 TEST(FrameTree, SetPoseRejectsBadTransformsAndLeavesTreeUnchanged) {
   FrameTree tree;
   const FrameId a = *tree.AddFrame("a", tree.root(), Translation(1, 0, 0));
   (void)tree.world_pose(a);
-  const std::string before = Dump(tree);
+  const std::string before = DumpFrameTree(tree);
   Transform inf = Transform::Identity();
   inf.linear()(0, 1) = INFINITY;
   EXPECT_EQ(tree.SetRelativePose(a, inf).errors().front().code,
@@ -225,7 +182,7 @@ TEST(FrameTree, SetPoseRejectsBadTransformsAndLeavesTreeUnchanged) {
   shear.linear()(0, 1) = 0.5;
   EXPECT_EQ(tree.SetRelativePose(a, shear).errors().front().code,
             ErrorCode::kBadValue);
-  EXPECT_EQ(Dump(tree), before);
+  EXPECT_EQ(DumpFrameTree(tree), before);
   EXPECT_TRUE(tree.world_pose(a).isApprox(Translation(1, 0, 0)));
 }
 
@@ -251,11 +208,9 @@ TEST(FrameTree, StaleIdsAreDetectedAfterSlotReuse) {
   EXPECT_FALSE(tree.contains(a));
   EXPECT_FALSE(tree.contains(b));
 
-  const std::string before = Dump(tree);
+  const std::string before = DumpFrameTree(tree);
   auto set = tree.SetRelativePose(a, Transform::Identity());
-  ASSERT_FALSE(set);
-  EXPECT_EQ(set.errors().front().code, ErrorCode::kUnknownFrame);
-  EXPECT_NE(set.errors().front().message.find("stale"), std::string::npos);
+  ExpectError(set, ErrorCode::kUnknownFrame, "", Literal("stale"));
   EXPECT_EQ(tree.Reparent(b, tree.root(), KeepPose::kWorld)
                 .errors()
                 .front()
@@ -265,7 +220,7 @@ TEST(FrameTree, StaleIdsAreDetectedAfterSlotReuse) {
             ErrorCode::kUnknownFrame);
   EXPECT_EQ(tree.AddFrame("e", b, Transform::Identity()).errors().front().code,
             ErrorCode::kUnknownFrame);
-  EXPECT_EQ(Dump(tree), before);
+  EXPECT_EQ(DumpFrameTree(tree), before);
   EXPECT_TRUE(tree.world_pose(d).isApprox(Translation(3, 0, 0)));
 }
 
@@ -385,8 +340,8 @@ TEST(FrameTree, RandomizedCachedWorldPosesMatchRecomputation) {
           rng)];
     };
     for (int i = 0; i < 30; ++i) {
-      ASSERT_TRUE(tree.AddFrame(Named("f", next_name++),
-                                random_frame(true), RandomTransform(rng)));
+      ASSERT_TRUE(tree.AddFrame(Named("f", next_name++), random_frame(true),
+                                RandomTransform(rng, kReach)));
     }
     std::map<FrameId, std::pair<uint64_t, Transform>> seen;
     auto snapshot = [&] {
@@ -398,22 +353,22 @@ TEST(FrameTree, RandomizedCachedWorldPosesMatchRecomputation) {
     snapshot();
     for (int step = 0; step < 400; ++step) {
       SCOPED_TRACE(Named("step ", step));
-      const std::string before = Dump(tree);
+      const std::string before = DumpFrameTree(tree);
       const int op = std::uniform_int_distribution<int>(0, 9)(rng);
       bool expect_ok = true;
       bool ok = true;
       std::optional<std::pair<FrameId, Transform>> keeps_world;
       if (op <= 1) {
-        ok = static_cast<bool>(
-            tree.AddFrame(Named("f", next_name++),
-                          random_frame(true), RandomTransform(rng)));
+        ok = static_cast<bool>(tree.AddFrame(Named("f", next_name++),
+                                             random_frame(true),
+                                             RandomTransform(rng, kReach)));
       } else if (op <= 3) {
-        ok = static_cast<bool>(
-            tree.SetRelativePose(random_frame(false), RandomTransform(rng)));
+        ok = static_cast<bool>(tree.SetRelativePose(
+            random_frame(false), RandomTransform(rng, kReach)));
         expect_ok = tree.num_frames() > 1;
       } else if (op == 4) {
-        ok = static_cast<bool>(
-            tree.SetWorldPose(random_frame(false), RandomTransform(rng)));
+        ok = static_cast<bool>(tree.SetWorldPose(random_frame(false),
+                                                 RandomTransform(rng, kReach)));
         expect_ok = tree.num_frames() > 1;
       } else if (op <= 7) {
         const FrameId f = random_frame(false);
@@ -434,14 +389,14 @@ TEST(FrameTree, RandomizedCachedWorldPosesMatchRecomputation) {
         }
       } else {
         // A deliberately bad operation.
-        Transform bad = RandomTransform(rng);
+        Transform bad = RandomTransform(rng, kReach);
         bad.translation().y() = std::nan("");
         ok = static_cast<bool>(tree.SetRelativePose(random_frame(false), bad));
         expect_ok = false;
       }
       ASSERT_EQ(ok, expect_ok);
       if (!ok) {
-        ASSERT_EQ(Dump(tree), before);
+        ASSERT_EQ(DumpFrameTree(tree), before);
       }
       // Read a random subset of world poses (fills the cache partially).
       for (FrameId f : tree.frames()) {

@@ -431,7 +431,7 @@ TEST(ComputeGeometrySet, DegenerateInputsDoNotCrash) {
   EXPECT_NEAR(s.obb3.half_extents.maxCoeff(), std::sqrt(3.0), 1e-12);
   // The plane.obj of bullet3 (2 triangles, zero thickness).
   auto plane = std::make_shared<const TriangleMesh>(
-      ReadMeshFile(std::string(SEMAP_SHARED_DATA) + "/urdf/bullet3/plane.obj"));
+      ReadMeshFile(std::string(SEMAP_TEST_DATA) + "/urdf/bullet3/plane.obj"));
   const GeometrySet p = ComputeGeometrySet(plane);
   EXPECT_NEAR(4.0 * p.obb2.half_extents.prod(), 900.0, 1e-9);
 }
@@ -481,7 +481,7 @@ TEST(MergeGeometrySets, UnionOfTwoBoxes) {
 TEST(ComputeGeometrySet, IsRepeatable) {
   // CGAL's hull order depends on allocation; the set must not.
   auto body = std::make_shared<const TriangleMesh>(ReadMeshFile(
-      std::string(SEMAP_SHARED_DATA) + "/urdf/bullet3/husky/meshes/wheel.stl"));
+      std::string(SEMAP_TEST_DATA) + "/urdf/bullet3/husky/meshes/wheel.stl"));
   const GeometrySet a = ComputeGeometrySet(body);
   const GeometrySet b = ComputeGeometrySet(body);
   EXPECT_EQ(a.hull3.mesh.vertices, b.hull3.mesh.vertices);
@@ -494,7 +494,7 @@ TEST(ComputeGeometrySet, IsRepeatable) {
 TEST(ComputeGeometrySet, LargeMeshFromData) {
   // franka visual link6: 21,620 triangles. Timing is printed, not asserted.
   auto body = std::make_shared<const TriangleMesh>(
-      ReadMeshFile(std::string(SEMAP_SHARED_DATA) +
+      ReadMeshFile(std::string(SEMAP_TEST_DATA) +
                    "/urdf/bullet3/franka_panda/meshes/visual/link6.obj"));
   const auto t0 = std::chrono::steady_clock::now();
   const GeometrySet set = ComputeGeometrySet(body);

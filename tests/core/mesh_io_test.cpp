@@ -17,14 +17,16 @@
 #include <string>
 
 #include "core/common/error.h"
+#include "tests/common/expect_error.h"
 
 namespace semap {
 namespace {
 
 namespace fs = std::filesystem;
+using test::CatchError;
 using ::testing::HasSubstr;
 
-const std::string kUrdf = std::string(SEMAP_SHARED_DATA) + "/urdf/";
+const std::string kUrdf = std::string(SEMAP_TEST_DATA) + "/urdf/";
 
 // File (relative to data/urdf) -> triangles, from SOURCES.md's mesh
 // inventory; PLY counts are the fanned face counts of the headers.
@@ -123,17 +125,6 @@ const std::map<std::string, ErrorCode>& ExpectedFailures() {
       {"urdf_tutorial/meshes/l_finger_tip.dae", ErrorCode::kUnsupported},
   };
   return failures;
-}
-
-template <class F>
-Error CatchError(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an Error";
-  return Error(ErrorCode::kBadValue, "", "none");
 }
 
 std::string TempPath(const std::string& name) {

@@ -13,11 +13,12 @@
 #include <utility>
 
 #include "core/common/error.h"
+#include "tests/common/expect_error.h"
 
 namespace semap {
 namespace {
 
-using ::testing::HasSubstr;
+using test::ExpectError;
 
 constexpr double kTol = 1e-12;
 
@@ -49,17 +50,6 @@ void ExpectVecNear(const Vec3& a, const Vec3& b, double tol) {
   EXPECT_NEAR(a.x(), b.x(), tol);
   EXPECT_NEAR(a.y(), b.y(), tol);
   EXPECT_NEAR(a.z(), b.z(), tol);
-}
-
-template <class F>
-void ExpectError(F&& f, ErrorCode code, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), code) << e.what();
-    EXPECT_THAT(e.what(), HasSubstr(part));
-  }
 }
 
 TEST(Tessellate, BoxHasKnownExtentsAndVolume) {
@@ -186,37 +176,37 @@ TEST(Tessellate, MeshAppliesScaleThenOrigin) {
 TEST(Tessellate, RejectsBadSizes) {
   Shape box;
   box.size = Vec3(1.0, 0.0, 1.0);
-  ExpectError([&] { Tessellate(box); }, ErrorCode::kBadValue, "size.y");
+  ExpectError([&] { Tessellate(box); }, ErrorCode::kBadValue, "", R"(size\.y)");
   box.size = Vec3(1.0, 1.0, std::nan(""));
-  ExpectError([&] { Tessellate(box); }, ErrorCode::kBadValue, "size.z");
+  ExpectError([&] { Tessellate(box); }, ErrorCode::kBadValue, "", R"(size\.z)");
   Shape cyl;
   cyl.kind = ShapeKind::kCylinder;
   cyl.radius = -1.0;
   cyl.length = 1.0;
-  ExpectError([&] { Tessellate(cyl); }, ErrorCode::kBadValue, "-1");
+  ExpectError([&] { Tessellate(cyl); }, ErrorCode::kBadValue, "", "-1");
   Shape sphere;
   sphere.kind = ShapeKind::kSphere;
   sphere.radius = std::numeric_limits<double>::infinity();
-  ExpectError([&] { Tessellate(sphere); }, ErrorCode::kBadValue, "radius");
+  ExpectError([&] { Tessellate(sphere); }, ErrorCode::kBadValue, "", "radius");
   Shape poly;
   poly.kind = ShapeKind::kPolygon;
   poly.polygon = {{0, 0}, {1, 1}, {0, 0}};
   poly.height = 1.0;
-  ExpectError([&] { Tessellate(poly); }, ErrorCode::kBadMesh, "3 distinct");
+  ExpectError([&] { Tessellate(poly); }, ErrorCode::kBadMesh, "", "3 distinct");
   poly.polygon = {{0, 0}, {1, 1}, {2, 2}};
-  ExpectError([&] { Tessellate(poly); }, ErrorCode::kBadMesh, "area");
+  ExpectError([&] { Tessellate(poly); }, ErrorCode::kBadMesh, "", "area");
   poly.polygon = {{0, 0}, {1, 0}, {1, 1}};
   poly.height = 0.0;
-  ExpectError([&] { Tessellate(poly); }, ErrorCode::kBadValue, "height");
+  ExpectError([&] { Tessellate(poly); }, ErrorCode::kBadValue, "", "height");
   Shape mesh;
   mesh.kind = ShapeKind::kMesh;
-  ExpectError([&] { Tessellate(mesh); }, ErrorCode::kBadMesh, "mesh");
+  ExpectError([&] { Tessellate(mesh); }, ErrorCode::kBadMesh, "", "mesh");
   mesh.mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   mesh.mesh.triangles = {{0, 1, 3}};
-  ExpectError([&] { Tessellate(mesh); }, ErrorCode::kBadMesh, "vertex 3");
+  ExpectError([&] { Tessellate(mesh); }, ErrorCode::kBadMesh, "", "vertex 3");
   mesh.mesh.triangles = {{0, 1, 2}};
   mesh.scale = Vec3(1.0, 0.0, 1.0);
-  ExpectError([&] { Tessellate(mesh); }, ErrorCode::kBadValue, "scale");
+  ExpectError([&] { Tessellate(mesh); }, ErrorCode::kBadValue, "", "scale");
 }
 
 TEST(TriangleMesh, AppendOffsetsIndicesAndMapsVertices) {

@@ -18,27 +18,17 @@
 #include <gtest/gtest.h>
 
 #include "core/common/error.h"
+#include "tests/common/expect_error.h"
 
 namespace semap {
 namespace {
 
+using test::ExpectError;
+using test::Literal;
 using ::testing::HasSubstr;
 
 constexpr double kTol = 1e-9;
 constexpr double kPi = 3.14159265358979323846;
-
-// Runs `fn`, expects an Error with `code` whose what() contains `text`.
-void ExpectError(const std::function<void()>& fn, ErrorCode code,
-                 const std::string& text) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected Error " << ToString(code) << " with \"" << text
-                  << "\", nothing was thrown";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), code) << e.what();
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
 
 Link MakeLink(const std::string& name) {
   Link link;
@@ -263,16 +253,17 @@ TEST(Model, LinksBelowJoint) {
   EXPECT_EQ(model.LinksBelowJoint(1), (std::vector<int>{2}));
   EXPECT_EQ(model.LinksBelowJoint(2), (std::vector<int>{3}));
   ExpectError([&] { model.LinksBelowJoint(3); }, ErrorCode::kUnknownJoint,
-              "joint index 3 is out of range");
+              "model \"small\"", Literal("joint index 3 is out of range"));
   ExpectError([&] { model.LinksBelowJoint(-1); }, ErrorCode::kUnknownJoint,
-              "out of range");
+              "model \"small\"", "joint index -1 is out of range");
 }
 
 // Finalize must reject and leave the model as it was.
 void ExpectFinalizeRejects(Model model, ErrorCode code,
-                           const std::string& text) {
+                           const std::string& location,
+                           const std::string& message_regex) {
   const Model before = model;
-  ExpectError([&] { model.Finalize(); }, code, text);
+  ExpectError([&] { model.Finalize(); }, code, location, message_regex);
   EXPECT_TRUE(model.joint_order().empty());
   EXPECT_EQ(model.root_link, before.root_link);
   ASSERT_EQ(model.joints.size(), before.joints.size());
@@ -289,7 +280,8 @@ void ExpectFinalizeRejects(Model model, ErrorCode code,
 TEST(ModelFinalize, RejectsEmptyModel) {
   Model model;
   model.name = "empty";
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "model \"empty\"");
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "model \"empty\"",
+                        "no links");
 }
 
 TEST(ModelFinalize, RejectsCycleWithoutRoot) {
@@ -298,7 +290,8 @@ TEST(ModelFinalize, RejectsCycleWithoutRoot) {
   model.links = {MakeLink("a"), MakeLink("b")};
   model.joints = {MakeJoint("ab", JointType::kFixed, 0, 1),
                   MakeJoint("ba", JointType::kFixed, 1, 0)};
-  ExpectFinalizeRejects(model, ErrorCode::kCycle, "no root link");
+  ExpectFinalizeRejects(model, ErrorCode::kCycle, "model \"loop\"",
+                        "^no root link");
 }
 
 TEST(ModelFinalize, RejectsCycleBesideRoot) {
@@ -307,70 +300,73 @@ TEST(ModelFinalize, RejectsCycleBesideRoot) {
   model.links = {MakeLink("root"), MakeLink("a"), MakeLink("b")};
   model.joints = {MakeJoint("ab", JointType::kFixed, 1, 2),
                   MakeJoint("ba", JointType::kFixed, 2, 1)};
-  ExpectFinalizeRejects(model, ErrorCode::kCycle, "link \"a\"");
-  ExpectFinalizeRejects(model, ErrorCode::kCycle, "cycle");
+  ExpectFinalizeRejects(model, ErrorCode::kCycle, "link \"a\"", "cycle");
 }
 
 TEST(ModelFinalize, RejectsParentEqualToChild) {
   Model model = MakeSmallTree();
   model.joints[1].child_link = 1;
-  ExpectFinalizeRejects(model, ErrorCode::kCycle, "joint \"j_b\"");
+  ExpectFinalizeRejects(model, ErrorCode::kCycle, "joint \"j_b\"",
+                        "the same link");
 }
 
 TEST(ModelFinalize, RejectsTwoRoots) {
   Model model = MakeSmallTree();
   model.links.push_back(MakeLink("island"));
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue,
-                        "2 root links (links that are no joint's child): "
-                        "\"base\", \"island\"");
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "model \"small\"",
+                        Literal("2 root links (links that are no joint's "
+                                "child): \"base\", \"island\""));
 }
 
 TEST(ModelFinalize, RejectsMissingLinks) {
   Model model = MakeSmallTree();
   model.joints[1].child_link = 7;
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue,
-                        "joint \"j_b\": child link index 7 is out of range");
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "joint \"j_b\"",
+                        "^child link index 7 is out of range");
   model = MakeSmallTree();
   model.joints[0].parent_link = -1;
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue,
-                        "parent link index -1 is out of range");
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "joint \"j_a\"",
+                        "^parent link index -1 is out of range");
 }
 
 TEST(ModelFinalize, RejectsLinkWithTwoParents) {
   Model model = MakeSmallTree();
   model.joints[2].child_link = 2;  // b is also below j_b
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue,
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "joint \"j_c\"",
                         "already the child of joint \"j_b\"");
 }
 
 TEST(ModelFinalize, RejectsDuplicateNames) {
   Model model = MakeSmallTree();
   model.links[3].name = "a";
-  ExpectFinalizeRejects(model, ErrorCode::kDuplicateName,
-                        "link name \"a\" is defined twice");
+  ExpectFinalizeRejects(model, ErrorCode::kDuplicateName, "link \"a\"",
+                        "^link name \"a\" is defined twice");
   model = MakeSmallTree();
   model.joints[2].name = "j_a";
-  ExpectFinalizeRejects(model, ErrorCode::kDuplicateName,
-                        "joint name \"j_a\" is defined twice");
+  ExpectFinalizeRejects(model, ErrorCode::kDuplicateName, "joint \"j_a\"",
+                        "^joint name \"j_a\" is defined twice");
 }
 
 TEST(ModelFinalize, RejectsBadLimits) {
   Model model = MakeSmallTree();
   model.joints[0].lower = 2.0;
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue,
-                        "joint \"j_a\": lower limit 2 is above upper limit 1");
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "joint \"j_a\"",
+                        "^lower limit 2 is above upper limit 1$");
   model = MakeSmallTree();
   model.joints[0].upper = std::nan("");
-  ExpectFinalizeRejects(model, ErrorCode::kNotANumber, "not finite");
+  ExpectFinalizeRejects(model, ErrorCode::kNotANumber, "joint \"j_a\"",
+                        "not finite");
 }
 
 TEST(ModelFinalize, RejectsBadAxes) {
   Model model = MakeSmallTree();
   model.joints[1].axis = Vec3::Zero();
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "axis [0, 0, 0] is zero");
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "joint \"j_b\"",
+                        Literal("axis [0, 0, 0] is zero"));
   model = MakeSmallTree();
   model.joints[0].axis = Vec3(0, std::nan(""), 1);
-  ExpectFinalizeRejects(model, ErrorCode::kNotANumber, "is not finite");
+  ExpectFinalizeRejects(model, ErrorCode::kNotANumber, "joint \"j_a\"",
+                        "^axis .* is not finite$");
   // A fixed joint's axis is unused: zero is accepted.
   model = MakeSmallTree();
   model.joints[2].axis = Vec3::Zero();
@@ -380,7 +376,7 @@ TEST(ModelFinalize, RejectsBadAxes) {
 TEST(ModelFinalize, RejectsBadOrigin) {
   Model model = MakeSmallTree();
   model.joints[2].origin.linear() *= 2.0;
-  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "joint \"j_c\"");
+  ExpectFinalizeRejects(model, ErrorCode::kBadValue, "joint \"j_c\"", "origin");
 }
 
 TEST(ModelFinalize, MessageNamesSourceWhenKnown) {
@@ -388,7 +384,7 @@ TEST(ModelFinalize, MessageNamesSourceWhenKnown) {
   model.source = "robots/small.urdf";
   model.joints[0].lower = 5.0;
   ExpectFinalizeRejects(model, ErrorCode::kBadValue,
-                        "robots/small.urdf, joint \"j_a\"");
+                        "robots/small.urdf, joint \"j_a\"", "lower limit");
 }
 
 TEST(ModelFinalize, BadShapeNamesLink) {
@@ -398,7 +394,7 @@ TEST(ModelFinalize, BadShapeNamesLink) {
   box.size = Vec3(1, -1, 1);
   model.links[2].shapes.push_back(box);
   ExpectError([&] { model.Finalize(); }, ErrorCode::kBadValue,
-              "model \"small\", link \"b\", shape 0");
+              "model \"small\", link \"b\", shape 0", "size");
 }
 
 Shape UnitBox(const Vec3& center) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Reproduces QSRlib's recorded outputs (SEMAP_SHARED_DATA/qsrlib, described
+// Reproduces QSRlib's recorded outputs (SEMAP_TEST_DATA/qsrlib, described
 // in its README) line for line: every single-QSR file of rcc2..rcc8, cardir
 // and ra, and the rcc*, cardir and ra values inside the *_multiple_* files.
 // The inputs are read with a small CSV reader, the expected outputs with
@@ -25,7 +25,7 @@
 namespace semap {
 namespace {
 
-const std::string kDataDir = std::string(SEMAP_SHARED_DATA) + "/qsrlib/";
+const std::string kDataDir = std::string(SEMAP_TEST_DATA) + "/qsrlib/";
 // Mismatches printed per file before the rest are only counted.
 constexpr int kMaxReported = 20;
 

@@ -23,39 +23,23 @@
 #include "core/scene/scene.h"
 #include "core/scene/scene_world.h"
 #include "core/spatial/metric.h"
+#include "tests/common/builders.h"
+#include "tests/common/dump.h"
 
 namespace semap {
 namespace {
+
+using test::BoxShape;
+using test::CylinderShape;
+using test::DumpFacts;
+using test::MakeLink;
+using test::MakeModel;
 
 // Seeds of the randomized tests (CI's fixed list).
 constexpr uint32_t kSeeds[] = {1, 2, 3};
 
 Transform Pose(const Vec3& xyz, double yaw) {
   return MakeTransformRpy(xyz, {0.0, 0.0, yaw});
-}
-
-Shape BoxShape(const Vec3& size, const Transform& origin) {
-  Shape s;
-  s.kind = ShapeKind::kBox;
-  s.size = size;
-  s.origin = origin;
-  return s;
-}
-
-Shape CylinderShape(double radius, double length, const Transform& origin) {
-  Shape s;
-  s.kind = ShapeKind::kCylinder;
-  s.radius = radius;
-  s.length = length;
-  s.origin = origin;
-  return s;
-}
-
-Link MakeLink(const std::string& name, std::vector<Shape> shapes) {
-  Link l;
-  l.name = name;
-  l.shapes = std::move(shapes);
-  return l;
 }
 
 Joint FixedJoint(const std::string& name, int parent, int child,
@@ -67,17 +51,6 @@ Joint FixedJoint(const std::string& name, int parent, int child,
   j.child_link = child;
   j.origin = origin;
   return j;
-}
-
-Model MakeModel(const std::string& name, const std::string& cls,
-                std::vector<Link> links, std::vector<Joint> joints = {}) {
-  Model m;
-  m.name = name;
-  m.class_name = cls;
-  m.links = std::move(links);
-  m.joints = std::move(joints);
-  m.Finalize();
-  return m;
 }
 
 // An L-shaped prism: non-convex, so body, hull and footprint differ.
@@ -232,19 +205,6 @@ RandomWorld MakeRandomWorld(uint32_t seed, int num_things) {
   return rw;
 }
 
-std::string Describe(const World& world, const std::vector<PairFact>& facts) {
-  std::ostringstream os;
-  os.precision(17);
-  for (const PairFact& f : facts) {
-    os << "  " << PartyName(world, f.subject) << " -> "
-       << PartyName(world, f.object);
-    if (f.value) os << " = " << *f.value;
-    if (!f.label.empty()) os << " " << f.label;
-    os << "\n";
-  }
-  return os.str();
-}
-
 bool SameFacts(const std::vector<PairFact>& a, const std::vector<PairFact>& b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -336,8 +296,8 @@ bool CheckQuery(const World& world, const Query& q, size_t* num_facts = nullptr,
     return true;
   }
   EXPECT_TRUE(SameFacts(got, want)) << "RunQuery:\n"
-                                    << Describe(world, got) << "brute force:\n"
-                                    << Describe(world, want);
+                                    << DumpFacts(world, got) << "brute force:\n"
+                                    << DumpFacts(world, want);
   EXPECT_LE(stats.candidates, stats.all_pairs);
   EXPECT_LE(stats.narrow_tests, stats.candidates);
   EXPECT_EQ(stats.results, got.size());

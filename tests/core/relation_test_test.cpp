@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/expect_error.h"
+
 namespace semap {
 namespace {
 
@@ -168,13 +170,8 @@ TEST(CatalogueTest, NamesRoundTripAndRangeIsRequired) {
   }
   EXPECT_FALSE(ParseTestKind("near").has_value());
   const GeometrySet a = BoxAt({1, 1, 1}, {0, 0, 0}, 0);
-  try {
-    Holds(TestKind::kWithinRange, a, a);
-    FAIL() << "within_range without range must throw";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kBadValue);
-    EXPECT_NE(std::string(e.what()).find("range"), std::string::npos);
-  }
+  test::ExpectError([&] { Holds(TestKind::kWithinRange, a, a); },
+                    ErrorCode::kBadValue, "", "range");
   EXPECT_TRUE(Holds(TestKind::kWithinRange, a, BoxAt({1, 1, 1}, {1.5, 0, 0}, 0),
                     GeometryKind::kAabb3d, WithRange(0.5)));
 }

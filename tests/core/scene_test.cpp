@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry/mesh_io.h"
+#include "tests/common/expect_error.h"
 
 namespace semap {
 namespace {
@@ -113,13 +114,9 @@ rules:
 
 Error LoadError(const std::string& text, const std::string& name = "s.yaml",
                 const SceneOptions& options = {}) {
-  try {
-    LoadSceneString(text, "/nonexistent", name, options);
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an error for:\n" << text;
-  return Error(ErrorCode::kInvalidState, "", "no error");
+  SCOPED_TRACE("scene:\n" + text);
+  return test::CatchError(
+      [&] { LoadSceneString(text, "/nonexistent", name, options); });
 }
 
 // The small scene with one line replaced (first occurrence of `from`).
@@ -144,7 +141,7 @@ void WriteText(const fs::path& path, const std::string& text) {
 }
 
 std::string Urdf(const std::string& name) {
-  return std::string(SEMAP_SHARED_DATA) + "/urdf/bullet3/" + name;
+  return std::string(SEMAP_TEST_DATA) + "/urdf/bullet3/" + name;
 }
 
 // --- comparison of descriptions ----------------------------------------

@@ -4,31 +4,20 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/builders.h"
+
 namespace semap {
 namespace {
 
-constexpr const char* kScene = R"(
+const std::string kScene = R"(
 semap: 1
 taxonomy:
   Furniture: null
   Table: Furniture
   Mug: null
 models:
-  - name: table
-    class: Table
-    links:
-      - name: base
-        geometry:
-          - box: {size: [1.0, 1.0, 0.1]}
-            origin: {xyz: [0, 0, 0.7]}
-  - name: mug
-    class: Mug
-    links:
-      - name: body
-        geometry:
-          - cylinder: {radius: 0.04, length: 0.1}
-            origin: {xyz: [0, 0, 0.05]}
-instances:
+)" + test::BoxModelYaml("table", "Table", "base", "[1.0, 1.0, 0.1]", "0.7") +
+                           test::kMugModelYaml + R"(instances:
   - name: mug1
     model: mug
     parent: table1

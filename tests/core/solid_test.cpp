@@ -7,6 +7,7 @@
 // math, SAT, half-spaces, GJK, FCL on meshes) against plain references.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -22,11 +23,13 @@
 #include "core/geometry/mesh_io.h"
 #include "core/spatial/metric.h"
 #include "core/spatial/topology.h"
+#include "tests/common/expect_error.h"
 
 namespace semap {
 namespace {
 
 using K = GeometryKind;
+using test::ExpectError;
 
 std::shared_ptr<const TriangleMesh> MeshOf(const Shape& shape) {
   return std::make_shared<const TriangleMesh>(Tessellate(shape));
@@ -236,15 +239,8 @@ TEST(SolidDispatch, MixedDimensionsAreRejectedNamingBothOperands) {
   const GeometrySet s = SetOf(MeshOf(BoxShape(Vec3(1, 1, 1))));
   const Operand a = Op(s, K::kAabb3d, "mug3");
   const Operand b = Op(s, K::kHull2d, "desk2");
-  auto expect_bad = [&](auto&& f) {
-    try {
-      f();
-      FAIL() << "no error";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kBadValue);
-      EXPECT_NE(std::string(e.what()).find("mug3"), std::string::npos);
-      EXPECT_NE(std::string(e.what()).find("desk2"), std::string::npos);
-    }
+  auto expect_bad = [&](const std::function<void()>& f) {
+    ExpectError(f, ErrorCode::kBadValue, "", "mug3.*desk2|desk2.*mug3");
   };
   expect_bad([&] { MinDistance(a, b); });
   expect_bad([&] { MaxDistance(b, a); });
@@ -262,22 +258,12 @@ TEST(SolidDispatch, NullSetNegativeRangeAndRelate3dAreRejected) {
   const GeometrySet s = SetOf(MeshOf(BoxShape(Vec3(1, 1, 1))));
   const Operand good = Op(s, K::kAabb3d, "good");
   const Operand null_op{nullptr, K::kAabb3d, "ghost"};
-  try {
-    MinDistance(good, null_op);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kBadValue);
-    EXPECT_NE(std::string(e.what()).find("ghost"), std::string::npos);
-  }
+  ExpectError([&] { MinDistance(good, null_op); }, ErrorCode::kBadValue, "",
+              "ghost");
   EXPECT_THROW(Intersects(null_op, good), Error);
   EXPECT_THROW(WithinRange(good, good, -1.0), Error);
   EXPECT_THROW(WithinRange(good, good, std::nan("")), Error);
-  try {
-    Relate2d(good, good);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kBadValue);
-  }
+  ExpectError([&] { Relate2d(good, good); }, ErrorCode::kBadValue, "", "");
   GeometrySet no_body = s;
   no_body.body = nullptr;
   EXPECT_THROW(MinDistance(Op(no_body, K::kBody), good), Error);
@@ -777,7 +763,7 @@ TEST(SolidRandomized, MeshDistanceMatchesBruteForceTriangles) {
 
 TEST(SolidRandomized, RealMeshesKukaLinks) {
   const std::string dir =
-      std::string(SEMAP_SHARED_DATA) + "/urdf/bullet3/kuka_iiwa/meshes/";
+      std::string(SEMAP_TEST_DATA) + "/urdf/bullet3/kuka_iiwa/meshes/";
   TriangleMesh m0, m1;
   try {
     m0 = ReadMeshFile(dir + "link_1.stl");

@@ -9,16 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/builders.h"
+
 namespace semap {
 namespace {
 
-// prefix + number, built by appending (GCC 12 warns falsely on
-// "literal" + std::to_string(...)).
-std::string Named(const char* prefix, long i) {
-  std::string s(prefix);
-  s += std::to_string(i);
-  return s;
-}
+using test::Named;
 
 std::string Dump(const Taxonomy& t) {
   std::ostringstream os;

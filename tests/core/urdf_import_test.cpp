@@ -20,29 +20,17 @@
 #include <gtest/gtest.h>
 
 #include "core/common/error.h"
+#include "tests/common/expect_error.h"
 
 namespace semap {
 namespace {
 
 namespace fs = std::filesystem;
+using test::ExpectError;
+using test::Literal;
 using ::testing::HasSubstr;
 
-const fs::path kUrdfDir = fs::path(SEMAP_SHARED_DATA) / "urdf";
-
-// Runs `fn`, expects an Error with `code` whose what() contains every text.
-void ExpectError(const std::function<void()>& fn, ErrorCode code,
-                 const std::vector<std::string>& texts) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected Error " << ToString(code)
-                  << ", nothing was thrown";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), code) << e.what();
-    for (const std::string& text : texts) {
-      EXPECT_THAT(e.what(), HasSubstr(text));
-    }
-  }
-}
+const fs::path kUrdfDir = fs::path(SEMAP_TEST_DATA) / "urdf";
 
 struct Counts {
   int links = 0;
@@ -153,8 +141,8 @@ TEST(UrdfImport, EveryThirdPartyFileLoadsWithItsCountsOrFailsCleanly) {
     const std::string path = (kUrdfDir / rel).string();
     if (rel == "bullet3/husky/husky.urdf") {
       // Unexpanded xacro: urdfdom's reason must reach the message.
-      ExpectError([&] { ImportUrdf(path); }, ErrorCode::kParse,
-                  {"husky.urdf", "$(optenv"});
+      ExpectError([&] { ImportUrdf(path); }, ErrorCode::kParse, "husky.urdf",
+                  Literal("$(optenv"));
       continue;
     }
     auto expected = ExpectedCounts().find(rel);
@@ -163,7 +151,7 @@ TEST(UrdfImport, EveryThirdPartyFileLoadsWithItsCountsOrFailsCleanly) {
     if (UsesDae(rel)) {
       // By default an unreadable mesh format fails the import ...
       ExpectError([&] { ImportUrdf(path); }, ErrorCode::kUnsupported,
-                  {rel, "link \"", ".dae"});
+                  rel + ", link \"", R"(\.dae)");
       // ... and on request the shape is dropped with a warning.
       options.skip_unsupported_meshes = true;
     }
@@ -291,7 +279,7 @@ TEST(UrdfImport, InvalidFilesFailNamingTheFile) {
     auto it = failing.find(name);
     ASSERT_NE(it, failing.end());
     ExpectError([&] { ImportUrdf(entry.path().string()); }, ErrorCode::kParse,
-                {name, it->second});
+                name, Literal(it->second));
   }
   EXPECT_EQ(seen, failing.size() + 2);
 }
@@ -367,14 +355,14 @@ TEST(UrdfImport, PackageMapTakesPrecedenceOverFallbacks) {
 TEST(UrdfImport, UnknownPackageIsFileNotFoundListingTriedPaths) {
   TempUrdf urdf("unknown_pkg", OneMeshUrdf("package://nopkg/meshes/x.stl"));
   ExpectError([&] { ImportUrdf(urdf.path()); }, ErrorCode::kFileNotFound,
-              {urdf.path(), "link \"finger\"", "package://nopkg/meshes/x.stl",
-               "tried"});
+              urdf.path() + ", link \"finger\"",
+              Literal("package://nopkg/meshes/x.stl") + ".*tried");
 }
 
 TEST(UrdfImport, MissingMeshFileNamesLinkAndFile) {
   TempUrdf urdf("missing", OneMeshUrdf("meshes/absent.stl"));
   ExpectError([&] { ImportUrdf(urdf.path()); }, ErrorCode::kFileNotFound,
-              {"missing.urdf", "link \"finger\"", "meshes/absent.stl"});
+              "missing.urdf, link \"finger\"", Literal("meshes/absent.stl"));
 }
 
 TEST(UrdfImport, FileUriAndAbsolutePath) {
@@ -391,7 +379,7 @@ TEST(UrdfImport, FileUriAndAbsolutePath) {
 TEST(UrdfImport, UnknownUriSchemeIsUnsupported) {
   TempUrdf urdf("scheme", OneMeshUrdf("http://example.com/m.stl"));
   ExpectError([&] { ImportUrdf(urdf.path()); }, ErrorCode::kUnsupported,
-              {"link \"finger\"", "http"});
+              "link \"finger\"", "http");
 }
 
 TEST(UrdfImport, MeshScaleScalesExtents) {
@@ -488,17 +476,17 @@ TEST(UrdfImport, PlanarAndFloatingJointsAreUnsupported) {
   for (const std::string type : {"planar", "floating"}) {
     SCOPED_TRACE(type);
     ExpectError([&] { ImportUrdfString(JointUrdf(type), ".", "j.urdf"); },
-                ErrorCode::kUnsupported,
-                {"j.urdf", "joint \"slide\"", "joint type " + type});
+                ErrorCode::kUnsupported, "j.urdf, joint \"slide\"",
+                "joint type " + type);
   }
   EXPECT_NO_THROW(ImportUrdfString(JointUrdf("continuous"), ".", "j.urdf"));
 }
 
 TEST(UrdfImport, ParseErrorCarriesUrdfdomReason) {
   ExpectError([&] { ImportUrdfString("<robot name=\"x\">", ".", "bad.urdf"); },
-              ErrorCode::kParse, {"bad.urdf", "urdfdom could not parse"});
+              ErrorCode::kParse, "bad.urdf", "urdfdom could not parse");
   ExpectError([&] { ImportUrdfString("", ".", "empty.urdf"); },
-              ErrorCode::kParse, {"empty.urdf"});
+              ErrorCode::kParse, "empty.urdf", "");
 }
 
 TEST(UrdfImport, RefusesFilesAboveTheLimit) {
@@ -506,14 +494,15 @@ TEST(UrdfImport, RefusesFilesAboveTheLimit) {
   options.max_file_bytes = 100;
   ExpectError(
       [&] { ImportUrdf((kUrdfDir / "bullet3/r2d2.urdf").string(), options); },
-      ErrorCode::kTooLarge, {"r2d2.urdf", "more than the limit of 100"});
+      ErrorCode::kTooLarge, "r2d2.urdf", "more than the limit of 100");
 }
 
 TEST(UrdfImport, MissingUrdfFile) {
   ExpectError([&] { ImportUrdf((kUrdfDir / "no_such.urdf").string()); },
-              ErrorCode::kFileNotFound, {"no_such.urdf", "does not exist"});
+              ErrorCode::kFileNotFound, "no_such.urdf",
+              R"(^URDF file ".*no_such\.urdf" does not exist$)");
   ExpectError([&] { ImportUrdf(kUrdfDir.string()); }, ErrorCode::kFileNotFound,
-              {"not a regular file"});
+              kUrdfDir.string(), "not a regular file");
 }
 
 }  // namespace

@@ -13,32 +13,25 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/builders.h"
+#include "tests/common/dump.h"
+#include "tests/common/expect_error.h"
+
 namespace semap {
 namespace {
 
-// prefix + number, built by appending (GCC 12 warns falsely on
-// "literal" + std::to_string(...)).
-std::string Named(const char* prefix, long i) {
-  std::string s(prefix);
-  s += std::to_string(i);
-  return s;
-}
+using test::DumpWorld;
+using test::ExpectError;
+using test::Literal;
+using test::Named;
+using test::RandomTransform;
+using test::Translation;
 
 // Cached vs. fresh geometry, and world poses vs. forward kinematics.
 constexpr double kTolerance = 1e-9;
 
-Transform Translation(double x, double y, double z) {
-  return MakeTransform(Vec3(x, y, z), Mat3::Identity());
-}
-
-Transform RandomTransform(std::mt19937& rng, double reach = 3.0) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
-  if (q.norm() < 1e-3) q = Eigen::Quaterniond::Identity();
-  q.normalize();
-  return MakeTransform(Vec3(reach * u(rng), reach * u(rng), reach * u(rng)),
-                       q.toRotationMatrix());
-}
+// Reach of the random poses (metres).
+constexpr double kReach = 3.0;
 
 Link BoxLink(const std::string& name, const Vec3& size,
              const Transform& origin = Transform::Identity()) {
@@ -130,34 +123,6 @@ Model EmptyModel() {
   return m;
 }
 
-std::string Dump(const World& w) {
-  std::ostringstream os;
-  os << std::hexfloat;
-  const FrameTree& t = w.frame_tree();
-  os << "frames " << t.num_frames() << "\n";
-  for (FrameId f : t.frames()) {
-    os << f << " " << t.name(f) << " parent " << t.parent(f) << " version "
-       << t.world_version(f) << " children";
-    for (FrameId c : t.children(f)) os << " " << c;
-    const auto& M = t.relative_pose(f).matrix();
-    for (int i = 0; i < 16; ++i) os << " " << M(i);
-    os << "\n";
-  }
-  os << "instances " << w.num_instances() << "\n";
-  for (InstanceId id : w.instances()) {
-    const Instance& inst = w.instance(id);
-    os << id << " " << inst.name() << " model " << inst.model() << " frame "
-       << inst.frame() << " links";
-    for (FrameId f : inst.link_frames()) os << " " << f;
-    os << " q";
-    for (double q : inst.joint_positions()) os << " " << q;
-    os << " v " << w.geometry_version(id) << "\n";
-  }
-  os << "models " << w.num_models() << "\nclasses";
-  for (const auto& c : w.taxonomy().classes()) os << " " << c;
-  return os.str();
-}
-
 // Fresh world geometry from the relative poses and the model alone.
 std::optional<GeometrySet> FreshGeometry(const World& w, InstanceId id) {
   const Instance& inst = w.instance(id);
@@ -240,21 +205,16 @@ TEST_F(WorldTest, ModelLibraryAndTaxonomy) {
 }
 
 TEST_F(WorldTest, AddModelRejectsDuplicatesAndUnfinalizedModels) {
-  const std::string before = Dump(world_);
+  const std::string before = DumpWorld(world_);
   auto dup = world_.AddModel(BoxModel("mug", "Cup", Vec3(1, 1, 1)));
-  ASSERT_FALSE(dup);
-  EXPECT_EQ(dup.errors().front().code, ErrorCode::kDuplicateName);
-  EXPECT_NE(dup.errors().front().message.find("\"mug\""), std::string::npos);
+  ExpectError(dup, ErrorCode::kDuplicateName, "", Literal("\"mug\""));
 
   Model raw;
   raw.name = "raw";
   raw.class_name = "Raw";
   raw.links.push_back(BoxLink("base", Vec3(1, 1, 1)));
   auto unfinalized = world_.AddModel(raw);
-  ASSERT_FALSE(unfinalized);
-  EXPECT_EQ(unfinalized.errors().front().code, ErrorCode::kInvalidState);
-  EXPECT_NE(unfinalized.errors().front().message.find("Finalize"),
-            std::string::npos);
+  ExpectError(unfinalized, ErrorCode::kInvalidState, "", Literal("Finalize"));
 
   Model arm = ArmModel();
   arm.name = "arm2";
@@ -264,7 +224,7 @@ TEST_F(WorldTest, AddModelRejectsDuplicatesAndUnfinalizedModels) {
   raw_arm.joints = arm.joints;
   EXPECT_EQ(world_.AddModel(raw_arm).errors().front().code,
             ErrorCode::kInvalidState);
-  EXPECT_EQ(Dump(world_), before);
+  EXPECT_EQ(DumpWorld(world_), before);
   EXPECT_FALSE(world_.taxonomy().Contains("Raw"));
   EXPECT_TRUE(world_.AddModel(arm));
 }
@@ -323,7 +283,7 @@ TEST_F(WorldTest, JointDefaultsAreClampedIntoTheLimits) {
 TEST_F(WorldTest, AddInstanceRejectsBadInputAndLeavesWorldUnchanged) {
   ASSERT_TRUE(world_.AddInstance("table1", box_, room_, Transform::Identity()));
   ASSERT_TRUE(world_.AddInstance("robot", arm_, room_, Transform::Identity()));
-  const std::string before = Dump(world_);
+  const std::string before = DumpWorld(world_);
   auto code_of = [](const auto& e) { return e.errors().front().code; };
   auto message_of = [](const auto& e) {
     return e.errors().front().ToString();
@@ -351,7 +311,7 @@ TEST_F(WorldTest, AddInstanceRejectsBadInputAndLeavesWorldUnchanged) {
 
   // A plain frame whose name a link frame would take.
   ASSERT_TRUE(world_.AddFrame("robot2/fore", room_, Transform::Identity()));
-  const std::string before2 = Dump(world_);
+  const std::string before2 = DumpWorld(world_);
   auto clash = world_.AddInstance("robot2", arm_, room_, Transform::Identity());
   ASSERT_FALSE(clash);
   EXPECT_EQ(code_of(clash), ErrorCode::kDuplicateName);
@@ -401,7 +361,7 @@ TEST_F(WorldTest, AddInstanceRejectsBadInputAndLeavesWorldUnchanged) {
   ASSERT_FALSE(many);
   EXPECT_EQ(many.errors().size(), 4u);
 
-  EXPECT_EQ(Dump(world_), before2);
+  EXPECT_EQ(DumpWorld(world_), before2);
   EXPECT_NE(before, before2);  // only the deliberate AddFrame changed it
 }
 
@@ -460,7 +420,7 @@ TEST_F(WorldTest, JointUpdateTouchesOnlyLinkFramesBelowTheJoint) {
 TEST_F(WorldTest, SetJointPositionsRejectsBadInputAndLeavesWorldUnchanged) {
   const InstanceId robot =
       *world_.AddInstance("robot", arm_, room_, Transform::Identity());
-  const std::string before = Dump(world_);
+  const std::string before = DumpWorld(world_);
   auto e = world_.SetJointPositions(
       robot, {{"shoulder", 0.1}, {"elbow", 2.0}, {"nose", 1.0}});
   ASSERT_FALSE(e);
@@ -469,7 +429,7 @@ TEST_F(WorldTest, SetJointPositionsRejectsBadInputAndLeavesWorldUnchanged) {
   EXPECT_NE(e.errors()[0].message.find("[-1.5, 1.5]"), std::string::npos);
   EXPECT_EQ(e.errors()[1].code, ErrorCode::kUnknownJoint);
   EXPECT_NE(e.errors()[0].location.find("\"robot\""), std::string::npos);
-  EXPECT_EQ(Dump(world_), before);  // shoulder was not applied either
+  EXPECT_EQ(DumpWorld(world_), before);  // shoulder was not applied either
   EXPECT_EQ(world_.SetJointPositions(InstanceId::FromIndex(5), {})
                 .errors()
                 .front()
@@ -521,11 +481,9 @@ TEST_F(WorldTest, RemoveInstanceReparentsChildrenKeepingWorldPose) {
       *world_.AddInstance("robot", arm_, room_, Transform::Identity());
   EXPECT_EQ(again.index(), robot.index());
   EXPECT_NE(again, robot);
-  const std::string before = Dump(world_);
+  const std::string before = DumpWorld(world_);
   auto e = world_.RemoveInstance(robot);
-  ASSERT_FALSE(e);
-  EXPECT_EQ(e.errors().front().code, ErrorCode::kUnknownInstance);
-  EXPECT_NE(e.errors().front().message.find("stale"), std::string::npos);
+  ExpectError(e, ErrorCode::kUnknownInstance, "", Literal("stale"));
   EXPECT_EQ(world_.SetPose(robot, Transform::Identity()).errors().front().code,
             ErrorCode::kUnknownInstance);
   EXPECT_EQ(world_.Reparent(robot, room_, KeepPose::kWorld)
@@ -533,7 +491,7 @@ TEST_F(WorldTest, RemoveInstanceReparentsChildrenKeepingWorldPose) {
                 .front()
                 .code,
             ErrorCode::kUnknownInstance);
-  EXPECT_EQ(Dump(world_), before);
+  EXPECT_EQ(DumpWorld(world_), before);
 }
 
 TEST_F(WorldTest, LinkFramesAndCyclesAreRefusedAndWorldUnchanged) {
@@ -542,27 +500,20 @@ TEST_F(WorldTest, LinkFramesAndCyclesAreRefusedAndWorldUnchanged) {
   const InstanceId cup =
       *world_.AddInstance("cup", mug_, room_, Transform::Identity());
   const Instance& inst = world_.instance(robot);
-  const std::string before = Dump(world_);
+  const std::string before = DumpWorld(world_);
   auto link = world_.SetPose(inst.link_frame(2), Transform::Identity());
-  ASSERT_FALSE(link);
-  EXPECT_EQ(link.errors().front().code, ErrorCode::kInvalidState);
-  EXPECT_NE(link.errors().front().message.find("\"robot/fore\""),
-            std::string::npos);
+  ExpectError(link, ErrorCode::kInvalidState, "", Literal("\"robot/fore\""));
   EXPECT_EQ(world_.Reparent(inst.link_frame(2), room_, KeepPose::kWorld)
                 .errors()
                 .front()
                 .code,
             ErrorCode::kInvalidState);
   auto cycle = world_.Reparent(robot, inst.link_frame(4), KeepPose::kWorld);
-  ASSERT_FALSE(cycle);
-  EXPECT_EQ(cycle.errors().front().code, ErrorCode::kCycle);
+  ExpectError(cycle, ErrorCode::kCycle, "", "");
   EXPECT_EQ(world_.RemoveFrame(inst.link_frame(4)).errors().front().code,
             ErrorCode::kInvalidState);
   auto holds = world_.RemoveFrame(room_);
-  ASSERT_FALSE(holds);
-  EXPECT_EQ(holds.errors().front().code, ErrorCode::kInvalidState);
-  EXPECT_NE(holds.errors().front().message.find("instance"),
-            std::string::npos);
+  ExpectError(holds, ErrorCode::kInvalidState, "", Literal("instance"));
   EXPECT_EQ(world_.SetPose(world_.frame_tree().root(), Transform::Identity())
                 .errors()
                 .front()
@@ -572,7 +523,7 @@ TEST_F(WorldTest, LinkFramesAndCyclesAreRefusedAndWorldUnchanged) {
   nan(0, 0) = std::nan("");
   EXPECT_EQ(world_.SetPose(cup, nan).errors().front().code,
             ErrorCode::kNotANumber);
-  EXPECT_EQ(Dump(world_), before);
+  EXPECT_EQ(DumpWorld(world_), before);
 
   // Moving an instance by its frame id is allowed.
   ASSERT_TRUE(world_.SetPose(inst.frame(), Translation(1, 0, 0)));
@@ -654,8 +605,8 @@ TEST(WorldRandomized, GeometryCacheEqualsFreshRecomputation) {
       const FrameId parent =
           frames[std::uniform_int_distribution<size_t>(0, frames.size() - 1)(
               rng)];
-      auto id = world.AddInstance(Named("i", i), is_arm ? arm : box,
-                                  parent, RandomTransform(rng));
+      auto id = world.AddInstance(Named("i", i), is_arm ? arm : box, parent,
+                                  RandomTransform(rng, kReach));
       ASSERT_TRUE(id);
       ids.push_back(*id);
       for (FrameId f : world.instance(*id).link_frames()) frames.push_back(f);
@@ -670,9 +621,9 @@ TEST(WorldRandomized, GeometryCacheEqualsFreshRecomputation) {
       const InstanceId id = ids[pick(ids.size())];
       const int op = std::uniform_int_distribution<int>(0, 4)(rng);
       if (op == 0) {
-        ASSERT_TRUE(world.SetPose(id, RandomTransform(rng)));
+        ASSERT_TRUE(world.SetPose(id, RandomTransform(rng, kReach)));
       } else if (op == 1) {
-        ASSERT_TRUE(world.SetWorldPose(id, RandomTransform(rng)));
+        ASSERT_TRUE(world.SetWorldPose(id, RandomTransform(rng, kReach)));
       } else if (op == 2) {
         if (world.instance(id).model() == arm) {
           ASSERT_TRUE(world.SetJointPositions(
@@ -731,9 +682,8 @@ TEST(WorldRandomized, RemovalsKeepAttachedObjectsInPlace) {
         const FrameId parent = frames[std::uniform_int_distribution<size_t>(
             0, frames.size() - 1)(rng)];
         const int n = next++;
-        auto id = world.AddInstance(Named("o", n),
-                                    n % 4 == 0 ? arm : box, parent,
-                                    RandomTransform(rng));
+        auto id = world.AddInstance(Named("o", n), n % 4 == 0 ? arm : box,
+                                    parent, RandomTransform(rng, kReach));
         ASSERT_TRUE(id);
         ids.push_back(*id);
       } else {

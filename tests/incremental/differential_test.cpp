@@ -25,9 +25,17 @@
 #include "core/query/relation_spec.h"
 #include "incremental/engine.h"
 #include "incremental/fact_store.h"
+#include "tests/common/builders.h"
+#include "tests/common/dump.h"
 
 namespace semap::incremental {
 namespace {
+
+using test::BoxShape;
+using test::CylinderShape;
+using test::DumpFacts;
+using test::DumpWorld;
+using test::MakeLink;
 
 using Rng = std::mt19937;
 
@@ -51,30 +59,6 @@ const T& Pick(Rng& r, const std::vector<T>& v) {
 
 // ---- Scene ----------------------------------------------------------------
 
-Shape BoxShape(const Vec3& size, const Vec3& at) {
-  Shape s;
-  s.kind = ShapeKind::kBox;
-  s.size = size;
-  s.origin = MakeTransform(at, Mat3::Identity());
-  return s;
-}
-
-Shape CylinderShape(double radius, double length, const Vec3& at) {
-  Shape s;
-  s.kind = ShapeKind::kCylinder;
-  s.radius = radius;
-  s.length = length;
-  s.origin = MakeTransform(at, Mat3::Identity());
-  return s;
-}
-
-Link MakeLink(const std::string& name, std::vector<Shape> shapes) {
-  Link l;
-  l.name = name;
-  l.shapes = std::move(shapes);
-  return l;
-}
-
 Joint MakeJoint(const std::string& name, JointType type, int parent, int child,
                 const Vec3& at, const Vec3& axis, double lower, double upper) {
   Joint j;
@@ -92,13 +76,8 @@ Joint MakeJoint(const std::string& name, JointType type, int parent, int child,
 
 void AddModel(World& w, const std::string& name, const std::string& cls,
               std::vector<Link> links, std::vector<Joint> joints = {}) {
-  Model m;
-  m.name = name;
-  m.class_name = cls;
-  m.links = std::move(links);
-  m.joints = std::move(joints);
-  m.Finalize();
-  auto id = w.AddModel(std::move(m));
+  auto id = w.AddModel(
+      test::MakeModel(name, cls, std::move(links), std::move(joints)));
   ASSERT_TRUE(id.has_value()) << id.errors().front().ToString();
 }
 
@@ -431,25 +410,6 @@ struct Sim {
   }
 };
 
-std::string DumpWorld(const World& w) {
-  std::ostringstream os;
-  os.precision(17);
-  const FrameTree& tree = w.frame_tree();
-  for (FrameId f : tree.frames()) {
-    os << tree.name(f) << " <- ";
-    if (tree.parent(f).is_valid()) os << tree.name(tree.parent(f));
-    os << " [" << tree.relative_pose(f).matrix().reshaped().transpose()
-       << "]\n";
-  }
-  for (InstanceId id : w.instances()) {
-    const Instance& inst = w.instance(id);
-    os << inst.name() << " " << w.model(inst.model()).name;
-    for (double q : inst.joint_positions()) os << " " << q;
-    os << "\n";
-  }
-  return os.str();
-}
-
 // ---- Checks ----------------------------------------------------------------
 
 using Key = std::tuple<std::string, std::string, std::string>;
@@ -564,7 +524,7 @@ class Differential {
     const std::string world_before = DumpWorld(w);
     std::map<std::string, std::vector<PairFact>> facts_before;
     for (const std::string& s : engine.spec_names()) {
-      facts_before[s] = engine.Facts(s);
+      facts_before[s] = engine.Facts(s).value();
     }
     const uint64_t seq_before = engine.seq();
     std::optional<Expected<ChangeSet>> applied;
@@ -616,12 +576,9 @@ class Differential {
       std::vector<std::string> names = engine.spec_names();
       ASSERT_EQ(names.size(), facts_before.size());
       for (const std::string& s : names) {
-        const auto now = engine.Facts(s);
-        ASSERT_EQ(now.size(), facts_before[s].size()) << s;
-        for (size_t k = 0; k < now.size(); ++k) {
-          ASSERT_EQ(now[k].subject, facts_before[s][k].subject);
-          ASSERT_EQ(now[k].object, facts_before[s][k].object);
-        }
+        ASSERT_EQ(DumpFacts(engine.world(), engine.Facts(s).value()),
+                  DumpFacts(engine.world(), facts_before[s]))
+            << s;
       }
       return;
     }
@@ -685,7 +642,7 @@ class Differential {
                    std::string(ToString(engine.FindSpec(s)->test)) + " " +
                    ToString(engine.FindSpec(s)->subject.geometry) + "/" +
                    ToString(engine.FindSpec(s)->object.geometry) + ")");
-      const std::vector<PairFact> got = engine.Facts(s);
+      const std::vector<PairFact> got = engine.Facts(s).value();
       const std::vector<PairFact>& want = oracle_prev_[s];
       const World& w = engine.world();
       auto describe = [&](const PairFact& f) {
@@ -731,7 +688,8 @@ class Differential {
   void CheckReplay(const Engine& engine) {
     std::map<Key, Replayed> now;
     for (const std::string& s : engine.spec_names()) {
-      for (const PairFact& f : engine.Facts(s)) {
+      const std::vector<PairFact> facts = engine.Facts(s).value();
+      for (const PairFact& f : facts) {
         now[{s, PartyName(engine.world(), f.subject),
              PartyName(engine.world(), f.object)}] = {f.value, f.label};
       }

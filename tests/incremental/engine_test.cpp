@@ -16,60 +16,17 @@
 
 #include "core/scene/scene.h"
 #include "incremental/fact_store.h"
+#include "tests/common/builders.h"
+#include "tests/common/dump.h"
+#include "tests/common/expect_error.h"
 
 namespace semap::incremental {
 namespace {
 
+using test::DumpWorld;
 using ::testing::HasSubstr;
 
-constexpr const char* kScene = R"(
-semap: 1
-taxonomy:
-  Object: null
-  Table: Object
-  Mug: Object
-  Cabinet: Object
-models:
-  - name: table
-    class: Table
-    links:
-      - name: top
-        geometry:
-          - box: {size: [1.0, 0.8, 0.75]}
-            origin: {xyz: [0, 0, 0.375]}
-  - name: mug
-    class: Mug
-    links:
-      - name: body
-        geometry:
-          - cylinder: {radius: 0.04, length: 0.1}
-            origin: {xyz: [0, 0, 0.05]}
-  - name: cabinet
-    class: Cabinet
-    links:
-      - name: carcass
-        geometry:
-          - box: {size: [0.5, 0.5, 0.6]}
-            origin: {xyz: [0, 0, 0.3]}
-      - name: drawer
-        geometry:
-          - box: {size: [0.45, 0.45, 0.2]}
-      - name: knob
-        geometry:
-          - box: {size: [0.02, 0.05, 0.02]}
-    joints:
-      - name: slide
-        type: prismatic
-        parent: carcass
-        child: drawer
-        origin: {xyz: [0, 0, 0.4]}
-        axis: [1, 0, 0]
-        limits: {lower: 0, upper: 0.4}
-      - name: knob_fix
-        type: fixed
-        parent: drawer
-        child: knob
-        origin: {xyz: [0.235, 0, 0]}
+const std::string kScene = test::kTableMugCabinetYaml + std::string(R"(
 instances:
   - name: table1
     model: table
@@ -104,11 +61,10 @@ relations:
     object: {class: Cabinet}
     range: 0.3
     per_link: true
-)";
+)");
 
 SceneDescription Scene(const std::string& extra_relations = "") {
-  return LoadSceneString(std::string(kScene) + extra_relations, ".",
-                         "engine_test.yaml");
+  return LoadSceneString(kScene + extra_relations, ".", "engine_test.yaml");
 }
 
 std::vector<std::string> Lines(const ChangeSet& cs) {
@@ -120,13 +76,24 @@ std::vector<std::string> Lines(const ChangeSet& cs) {
 void ExpectMatchesOracle(const Engine& engine) {
   for (const std::string& name : engine.spec_names()) {
     const auto got = engine.Facts(name);
+    ASSERT_TRUE(got.has_value()) << got.errors().front().ToString();
     const auto want = GroundBruteForce(engine.world(), *engine.FindSpec(name));
-    ASSERT_EQ(got.size(), want.size()) << name;
-    for (size_t i = 0; i < got.size(); ++i) {
-      EXPECT_EQ(got[i].subject, want[i].subject) << name;
-      EXPECT_EQ(got[i].object, want[i].object) << name;
+    ASSERT_EQ(got->size(), want.size()) << name;
+    for (size_t i = 0; i < got->size(); ++i) {
+      EXPECT_EQ((*got)[i].subject, want[i].subject) << name;
+      EXPECT_EQ((*got)[i].object, want[i].object) << name;
     }
   }
+}
+
+// Every fact of every spec, by name with value and label (DumpFacts).
+std::string AllFacts(const Engine& engine) {
+  std::string out;
+  for (const std::string& name : engine.spec_names()) {
+    out += name + ":\n" +
+           test::DumpFacts(engine.world(), engine.Facts(name).value());
+  }
+  return out;
 }
 
 Transform At(double x, double y, double z) {
@@ -165,7 +132,12 @@ TEST(Engine, MovingTheMugOffTheTableEmitsMinus) {
 
 TEST(Engine, RejectedBatchLeavesWorldFactsAndSeqUnchanged) {
   Engine engine(Scene());
-  const auto before = engine.Facts("mug_on_table");
+  // mug2 off its table first, so that mug_near_table holds a fact with a
+  // non-zero value.
+  ASSERT_TRUE(engine.Apply(UpdateBatch().Pose("mug2", At(3.2, 0, 1.0))));
+  const std::string world_before = DumpWorld(engine.world());
+  const std::string facts_before = AllFacts(engine);
+  ASSERT_THAT(facts_before, HasSubstr("mug2 -> table2 = 0.25"));
   const Transform X_before =
       engine.world().world_pose(*engine.world().FindInstance("mug1"));
   UpdateBatch batch;
@@ -187,7 +159,7 @@ TEST(Engine, RejectedBatchLeavesWorldFactsAndSeqUnchanged) {
   EXPECT_THAT(all, HasSubstr("update 5, frame \"mug1\", parent: new parent "
                              "\"table1\" is below \"mug1\""));
   EXPECT_EQ(result.errors()[0].code, ErrorCode::kBadQuaternion);
-  EXPECT_EQ(engine.seq(), 0u);
+  EXPECT_EQ(engine.seq(), 1u);
   EXPECT_TRUE(engine.world()
                   .world_pose(*engine.world().FindInstance("mug1"))
                   .isApprox(X_before, 0));
@@ -195,7 +167,9 @@ TEST(Engine, RejectedBatchLeavesWorldFactsAndSeqUnchanged) {
                 engine.world().instance(*engine.world().FindInstance("table1"))
                     .frame())),
             "map");
-  EXPECT_EQ(engine.Facts("mug_on_table").size(), before.size());
+  // Every fact of every spec: subject, object, value and label.
+  EXPECT_EQ(AllFacts(engine), facts_before);
+  EXPECT_EQ(DumpWorld(engine.world()), world_before);
 }
 
 TEST(Engine, ValidationFollowsEarlierUpdatesOfTheBatch) {
@@ -286,7 +260,8 @@ TEST(Engine, ThresholdEmitsValueChangesOnlyPastIt) {
 TEST(Engine, HysteresisHoldsUntilTheExitMargin) {
   Engine engine(Scene());
   auto holds = [&] {
-    for (const PairFact& f : engine.Facts("mug_near_table")) {
+    const std::vector<PairFact> facts = engine.Facts("mug_near_table").value();
+    for (const PairFact& f : facts) {
       if (engine.world().instance(f.subject.instance).name() == "mug1" &&
           engine.world().instance(f.object.instance).name() == "table1") {
         return true;
@@ -330,8 +305,27 @@ TEST(Engine, SpecsAreAddedAndRemovedAtRunTime) {
   EXPECT_EQ(engine.FindSpec("tables_apart"), nullptr);
   auto c = engine.Apply((*batches)[2]);
   ASSERT_FALSE(c.has_value());
-  EXPECT_THAT(c.errors()[0].ToString(),
-              HasSubstr("update line 3, relation \"nope\""));
+  test::ExpectError(c, ErrorCode::kUnknownRelation,
+                    "update line 3, relation \"nope\"",
+                    "^no relation named \"nope\"$");
+}
+
+TEST(Engine, FactsOfAnUnknownRelationIsAnError) {
+  Engine engine(Scene());
+  const auto known = engine.Facts("mug_on_table");
+  ASSERT_TRUE(known.has_value());
+  EXPECT_FALSE(known->empty());
+  test::ExpectError(engine.Facts("mug_under_table"),
+                    ErrorCode::kUnknownRelation, "Engine::Facts",
+                    test::Literal("no relation named \"mug_under_table\" "
+                                  "(relations: \"mug_on_table\", "
+                                  "\"mug_near_table\", "
+                                  "\"mug_near_cabinet_parts\")") +
+                        "$");
+  // A removed spec is unknown too.
+  ASSERT_TRUE(engine.Apply(UpdateBatch().RemoveRelation("mug_on_table")));
+  test::ExpectError(engine.Facts("mug_on_table"), ErrorCode::kUnknownRelation,
+                    "Engine::Facts", "no relation named \"mug_on_table\"");
 }
 
 TEST(Engine, RemoveAndReAddUnderOneNameNetsOut) {
@@ -382,18 +376,14 @@ TEST(Engine, SameInputsGiveIdenticalChangeSets) {
 }
 
 TEST(Engine, ConstructorRejectsSpecsItCannotEvaluate) {
-  try {
-    Engine engine(Scene(R"(
+  const std::string specs = R"(
   - name: rcc_on_bodies
     test: rcc8
     subject: {class: Mug, geometry: body}
     object: {class: Table, geometry: body}
-)"));
-    FAIL() << "accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kBadValue);
-    EXPECT_THAT(e.what(), HasSubstr("rcc_on_bodies"));
-  }
+)";
+  test::ExpectError([&] { Engine engine(Scene(specs)); }, ErrorCode::kBadValue,
+                    "rcc_on_bodies", "");
 }
 
 // One object moves among the office scene's 300 objects with its 17 specs.
