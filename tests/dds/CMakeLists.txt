@@ -6,16 +6,20 @@ target_include_directories(semap-dds-reference PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(semap-dds-reference PRIVATE semap_incremental semap_core)
 semap_warnings(semap-dds-reference)
 
-foreach(mode stream late_facts bad_sample coalesce ros)
-  add_test(NAME dds_${mode}
-    COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
-            ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT 120)
-endforeach()
+# dds/convert.cpp in process: samples built as structs, no participant and
+# no traffic, so it needs neither root nor a network namespace.
+add_executable(semap_dds_convert_tests convert_test.cpp)
+target_include_directories(semap_dds_convert_tests PRIVATE
+  ${PROJECT_SOURCE_DIR})
+target_link_libraries(semap_dds_convert_tests PRIVATE semap_dds semap_dds_types
+  semap_test_common GTest::gtest_main GTest::gmock)
+semap_warnings(semap_dds_convert_tests)
+gtest_discover_tests(semap_dds_convert_tests DISCOVERY_TIMEOUT 60)
 
-# One-shot queries over DDS, a publisher killed mid-stream, two publishers.
-foreach(mode query kill_pub two_pubs)
+# The change stream, late joiners, bad samples, coalescing and the ROS 2
+# topics; one-shot queries over DDS, a publisher killed mid-stream, two
+# publishers.
+foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}
