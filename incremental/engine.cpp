@@ -689,7 +689,7 @@ class Engine::Impl {
     void Check(const RemoveRelationUpdate& rr, const std::string& at) {
       const std::string loc = at + ", relation " + Quote(rr.name);
       if (!SpecExists(rr.name)) {
-        Fail(ErrorCode::kBadValue, loc, "no relation named " + Quote(rr.name));
+        Fail(ErrorCode::kUnknownRelation, loc, "no relation named " + Quote(rr.name));
         return;
       }
       auto it = std::find(added_specs_.begin(), added_specs_.end(), rr.name);
@@ -1434,7 +1434,17 @@ Expected<ChangeSet> Engine::Apply(const UpdateBatch& batch) {
   return impl_->Apply(batch);
 }
 
-std::vector<PairFact> Engine::Facts(const std::string& spec) const {
+Expected<std::vector<PairFact>> Engine::Facts(const std::string& spec) const {
+  if (impl_->Find(spec) == nullptr) {
+    std::string known;
+    for (const std::string& name : impl_->spec_names()) {
+      known += (known.empty() ? "" : ", ") + Quote(name);
+    }
+    return ErrorInfo{ErrorCode::kUnknownRelation, "Engine::Facts",
+                     "no relation named " + Quote(spec) +
+                         (known.empty() ? std::string(" (there are none)")
+                                        : " (relations: " + known + ")")};
+  }
   return impl_->Facts(spec);
 }
 
