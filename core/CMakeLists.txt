@@ -47,6 +47,10 @@ target_link_libraries(semap_core_spatial PRIVATE Boost::boost CGAL::CGAL fcl)
 
 semap_core_part(semap_core_scene
   scene/scene.cpp
+  scene/scene_document.cpp
+  scene/scene_decode.cpp
+  scene/scene_link.cpp
+  scene/scene_write.cpp
   scene/scene_world.cpp)
 target_link_libraries(semap_core_scene PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
