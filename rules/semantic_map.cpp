@@ -259,7 +259,7 @@ class SemanticMap::Impl {
     const RelationSpec& spec = *engine_.FindSpec(f.pred);
     const std::string name = f.pred + "(" + f.subject + ", " + f.object + ")";
     e.text = name + " does not hold (" + SpecText(spec) + ")";
-    for (const PairFact& p : engine_.Facts(f.pred)) {
+    for (const PairFact& p : engine_.Facts(f.pred).value()) {
       if (PartyName(world, p.subject) != f.subject ||
           PartyName(world, p.object) != f.object) {
         continue;

@@ -877,57 +877,22 @@ class SceneDecoder {
     DecodeSpecParams(params, spec);
   }
 
-  // A YAML/JSON node as nlohmann JSON (for rules).
-  nlohmann::ordered_json ToJson(const Node& n, const Path& p) const {
-    using nlohmann::ordered_json;
-    switch (n.kind) {
-      case Node::Kind::kNull: return nullptr;
-      case Node::Kind::kBool: return n.boolean;
-      case Node::Kind::kInt: return n.integer;
-      case Node::Kind::kFloat: return r_.Number(n, p);
-      case Node::Kind::kString: return n.text;
-      case Node::Kind::kScalar: {
-        if (n.text == "true" || n.text == "True" || n.text == "TRUE") return true;
-        if (n.text == "false" || n.text == "False" || n.text == "FALSE") {
-          return false;
-        }
-        std::string_view s = n.text;
-        if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-        int64_t i = 0;
-        auto r = std::from_chars(s.data(), s.data() + s.size(), i);
-        if (!s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size()) {
-          return i;
-        }
-        double d = 0.0;
-        if (ParseYamlNumber(n.text, &d)) return r_.Number(n, p);
-        return n.text;
-      }
-      case Node::Kind::kSeq: {
-        ordered_json a = ordered_json::array();
-        for (size_t i = 0; i < n.items.size(); ++i) {
-          a.push_back(ToJson(n.items[i], p.Index(i)));
-        }
-        return a;
-      }
-      case Node::Kind::kMap: {
-        ordered_json o = ordered_json::object();
-        for (const Member& m : n.members) o[m.key] = ToJson(m.value, p.Key(m.key));
-        return o;
-      }
-    }
-    return nullptr;
-  }
-
   void DecodeRules(const Node& n, const Path& p) {
     r_.ExpectSeq(n, p);
     for (size_t i = 0; i < n.items.size(); ++i) {
       const Node& rule = n.items[i];
       const Path rp = p.Index(i);
-      if (!rule.is_map()) {
+      if (rule.kind != Node::Kind::kString && rule.kind != Node::Kind::kScalar) {
         r_.Fail(ErrorCode::kBadValue, rule, rp,
-                "a rule must be a mapping, got " + Describe(rule));
+                "a rule must be a string such as \"Office(r) :- Room(r), "
+                "object_in_room(d, r), DeskTable(d).\", got " +
+                    Describe(rule));
       }
-      out_.scene.rules.push_back(ToJson(rule, rp).dump());
+      if (rule.text.find_first_not_of(" \t\r\n") == std::string::npos) {
+        r_.Fail(ErrorCode::kBadValue, rule, rp, "a rule must not be empty");
+      }
+      out_.scene.rules.push_back(rule.text);
+      out_.scene.rule_lines.push_back(rule.line);
     }
   }
 

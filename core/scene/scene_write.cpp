@@ -78,21 +78,6 @@ Node Numbers(const V& v, int n) {
   return s;
 }
 
-Node FromJson(const nlohmann::ordered_json& j) {
-  if (j.is_null()) return Node{};
-  if (j.is_boolean()) return Bool(j.get<bool>());
-  if (j.is_number_integer()) return Int(j.get<int64_t>());
-  if (j.is_number()) return Num(j.get<double>());
-  if (j.is_string()) return Str(j.get<std::string>());
-  if (j.is_array()) {
-    Node s = Seq();
-    for (const auto& e : j) s.items.push_back(FromJson(e));
-    return s;
-  }
-  Node m = Map();
-  for (const auto& el : j.items()) Put(m, el.key(), FromJson(el.value()));
-  return m;
-}
 
 class SceneWriter {
  public:
@@ -307,7 +292,7 @@ class SceneWriter {
     out.Section("relations", std::move(rel));
     Node rules = Seq();
     for (const auto& text : s_.rules) {
-      rules.items.push_back(FromJson(nlohmann::ordered_json::parse(text)));
+      rules.items.push_back(Str(text));
     }
     out.Section("rules", std::move(rules));
     out.End();

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // semap-dds-query: asks semapd one one-shot query over DDS (QueryRequest /
 // QueryReply) with the options of `semap query`, and prints the rows as
-// `semap query --json` does. A reply with ok=false prints the
-// daemon's message on stderr and exits 3; no reply in --timeout-ms exits 4.
+// `semap query --json` does; with --why FACT it prints the explanation as
+// `semap why --json` does (exit 1 when the fact does not hold). A reply
+// with ok=false prints the daemon's message on stderr and exits 3; no reply
+// in --timeout-ms exits 4.
 // Run it inside scripts/netns.sh.
 #include <cstdio>
 #include <initializer_list>

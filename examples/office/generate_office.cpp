@@ -2103,11 +2103,45 @@ class SceneWriter {
     WriteInstances();
     b += y ? "relations:\n" : "\n  ],\n  \"relations\": ";
     tw.Block(Relations(), 2);
-    b += y ? "rules: []\n" : ",\n  \"rules\": []\n}\n";
+    WriteRules(y);
     out_.Flush();
   }
 
   long long written() const { return written_; }
+
+  // The office rules (docs/rules.md): rooms classified by their contents,
+  // workplaces and free desks, in_room through `on` chains.
+  static const std::vector<std::string>& OfficeRules() {
+    static const std::vector<std::string> kRules = {
+        "ComputerLab(r) :- Room(r), count(p : object_in_room(p, r), PC(p)) >= 3.",
+        "Office(r) :- Room(r), object_in_room(d, r), DeskTable(d), not ComputerLab(r).",
+        "ConferenceRoom(r) :- Room(r), object_in_room(t, r), ConferenceTable(t), "
+        "count(c : object_in_room(c, r), Chair(c)) >= 4.",
+        "Kitchen(r) :- Room(r), object_in_room(f, r), Fridge(f).",
+        "StorageRoom(r) :- Room(r), object_in_room(s, r), Storage(s), not Office(r), "
+        "not ComputerLab(r), not ConferenceRoom(r), not Kitchen(r).",
+        "Workplace(d) :- DeskTable(d), chair_near_table(c, d), monitor_on_desk(m, d).",
+        "in_room(x, r) :- object_in_room(x, r).",
+        "in_room(x, r) :- object_on_table(x, t), in_room(t, r).",
+        "occupied(d) :- DeskTable(d), laptop_on_table(l, d).",
+        "free_desk(d, r) :- Workplace(d), in_room(d, r), not occupied(d).",
+    };
+    return kRules;
+  }
+
+  void WriteRules(bool yaml) {
+    std::string& b = out_.buf();
+    if (yaml) {
+      b += "rules:\n";
+      for (const std::string& r : OfficeRules()) b += "  - '" + r + "'\n";
+      return;
+    }
+    b += ",\n  \"rules\": [";
+    for (size_t i = 0; i < OfficeRules().size(); ++i) {
+      b += std::string(i ? "," : "") + "\n    \"" + OfficeRules()[i] + "\"";
+    }
+    b += "\n  ]\n}\n";
+  }
   long long floors() const { return floors_; }
 
  private:

@@ -1070,4 +1070,14 @@ relations:
     subject: {class: Mug, geometry: hull3d}
     object: {class: OfficeChair, geometry: hull3d}
     range: 1
-rules: []
+rules:
+  - 'ComputerLab(r) :- Room(r), count(p : object_in_room(p, r), PC(p)) >= 3.'
+  - 'Office(r) :- Room(r), object_in_room(d, r), DeskTable(d), not ComputerLab(r).'
+  - 'ConferenceRoom(r) :- Room(r), object_in_room(t, r), ConferenceTable(t), count(c : object_in_room(c, r), Chair(c)) >= 4.'
+  - 'Kitchen(r) :- Room(r), object_in_room(f, r), Fridge(f).'
+  - 'StorageRoom(r) :- Room(r), object_in_room(s, r), Storage(s), not Office(r), not ComputerLab(r), not ConferenceRoom(r), not Kitchen(r).'
+  - 'Workplace(d) :- DeskTable(d), chair_near_table(c, d), monitor_on_desk(m, d).'
+  - 'in_room(x, r) :- object_in_room(x, r).'
+  - 'in_room(x, r) :- object_on_table(x, t), in_room(t, r).'
+  - 'occupied(d) :- DeskTable(d), laptop_on_table(l, d).'
+  - 'free_desk(d, r) :- Workplace(d), in_room(d, r), not occupied(d).'

@@ -106,10 +106,7 @@ relations:
     frame: extrinsic
     per_link: false
 rules:
-  - name: office
-    if: [{rel: contains, subject: "?r", object: "?d"}, {class: DeskTable, of: "?d"}]
-    then: {class: Office, of: "?r"}
-    weight: 2
+  - "Office(r) :- Room(r), room_contains(r, d), DeskTable(d)."
 )";
 
 Error LoadError(const std::string& text, const std::string& name = "s.yaml",
@@ -300,10 +297,9 @@ TEST(SceneLoad, ReadsSmallInlineScene) {
   EXPECT_EQ(left.per_link, false);
 
   ASSERT_EQ(s.rules.size(), 1u);
-  EXPECT_EQ(s.rules[0],
-            R"({"name":"office","if":[{"rel":"contains","subject":"?r",)"
-            R"("object":"?d"},{"class":"DeskTable","of":"?d"}],)"
-            R"("then":{"class":"Office","of":"?r"},"weight":2})");
+  EXPECT_EQ(s.rules[0], "Office(r) :- Room(r), room_contains(r, d), DeskTable(d).");
+  ASSERT_EQ(s.rule_lines.size(), 1u);
+  EXPECT_GT(s.rule_lines[0], 0);
 }
 
 TEST(SceneLoad, OnGapDefaultsWhenAbsent) {
@@ -370,10 +366,7 @@ TEST(SceneLoad, JsonInputGivesSameDescriptionAsYaml) {
      "object": {"class": "Room", "geometry": "obb3d"}, "mode": "relaxed",
      "model": "halfspace", "scale": 2, "frame": "extrinsic", "per_link": false}
   ],
-  "rules": [{"name": "office",
-             "if": [{"rel": "contains", "subject": "?r", "object": "?d"},
-                    {"class": "DeskTable", "of": "?d"}],
-             "then": {"class": "Office", "of": "?r"}, "weight": 2}]
+  "rules": ["Office(r) :- Room(r), room_contains(r, d), DeskTable(d)."]
 })";
   const SceneDescription j = LoadSceneString(json, "/tmp", "s.json");
   ExpectSameScene(yaml, j);
@@ -805,6 +798,16 @@ TEST(SceneScale, StreamsManyJsonInstances) {
   const Error e = LoadError(json, "many.json");
   EXPECT_EQ(e.code(), ErrorCode::kBadQuaternion);
   EXPECT_EQ(e.info().location, "many.json:12346 instances[12345].pose.quat");
+}
+
+TEST(SceneErrors, RuleMustBeANonEmptyString) {
+  Error e = LoadError("semap: 1\nrules:\n  - {head: Office}\n", "r.yaml");
+  EXPECT_EQ(e.code(), ErrorCode::kBadValue);
+  EXPECT_EQ(e.info().location, "r.yaml:3 rules[0]");
+  EXPECT_THAT(e.info().message, HasSubstr("a rule must be a string"));
+  e = LoadError("semap: 1\nrules:\n  - ok(x) :- Room(x).\n  - \"  \"\n", "r.yaml");
+  EXPECT_EQ(e.info().location, "r.yaml:4 rules[1]");
+  EXPECT_THAT(e.info().message, HasSubstr("must not be empty"));
 }
 
 TEST(SceneTests, UnknownTestNamesTheCatalogue) {
