@@ -836,15 +836,33 @@ class Evaluator::Impl {
   Explanation Explain(const std::string& pred, const std::string& s,
                       const std::string& o) const;
 
-  // Explanation helpers (evaluator_explain.cpp).
-  Explanation ExplainDerived(int rel, const Tuple& t, std::vector<std::pair<int, Tuple>>* path,
-                             int depth) const;
-  Explanation ExplainClass(const std::string& cls, Val x,
-                           std::vector<std::pair<int, Tuple>>* path, int depth) const;
+  // Explanations: a well-founded derivation for each fact, found by ranking
+  // the facts its possible derivations need (a least fixpoint over that
+  // closure), so a recursive fact never explains itself.
+  using FactKey = std::pair<int, Tuple>;
+  struct FactLess {
+    bool operator()(const FactKey& a, const FactKey& b) const {
+      if (a.first != b.first) return a.first < b.first;
+      return a.second.v < b.second.v;
+    }
+  };
+  struct Candidate {
+    int rule = -1;
+    std::vector<Val> vars;
+    std::vector<std::vector<FactKey>> deps;  // per literal: any one suffices
+  };
+  struct Proof {
+    std::map<FactKey, std::vector<Candidate>, FactLess> candidates;
+    std::map<FactKey, std::pair<int, int>, FactLess> rank;  // fact -> (rank, candidate)
+    bool truncated = false;
+  };
+  std::vector<FactKey> Alternatives(const Literal& l, const Val* vars) const;
+  void Prove(const FactKey& target, Proof* proof) const;
+  const FactKey* Best(const std::vector<FactKey>& alternatives, const Proof& proof) const;
+  Explanation ExplainFact(const FactKey& f, const Proof& proof, int depth) const;
+  Explanation ExplainClass(const std::string& cls, Val x) const;
   Explanation ExplainBase(const std::string& rel, Val s, Val o) const;
-  bool ExplainBinding(const IRule& r, const Val* vars, std::vector<std::pair<int, Tuple>>* path,
-                      int depth, Explanation* out) const;
-  std::string AtomText(const Literal& l, const Val* vars, const IRule& r) const;
+  std::string AtomText(const Literal& l, const Val* vars) const;
 
   Program program_;
   const CompiledProgram& p_;
@@ -864,20 +882,12 @@ class Evaluator::Impl {
 
 // ---------------------------------------------------------------- explain --
 
-std::string Evaluator::Impl::AtomText(const Literal& l, const Val* vars, const IRule& r) const {
-  (void)r;
-  std::string out;
+std::string Evaluator::Impl::AtomText(const Literal& l, const Val* vars) const {
   const auto& info = p_.rels[l.rel];
-  std::string name = info.kind == RelKind::kIsa || info.kind == RelKind::kClassBase ? info.base
-                                                                                      : info.base.empty() ? info.name : info.base;
-  out = name + "(";
+  std::string out = (info.base.empty() ? info.name : info.base) + "(";
   for (size_t k = 0; k < l.terms.size(); ++k) {
     if (k) out += ", ";
-    if (l.anon[k]) {
-      out += "_";
-    } else {
-      out += Show(OperandValue(l.terms[k], vars));
-    }
+    out += l.anon[k] ? std::string("_") : Show(OperandValue(l.terms[k], vars));
   }
   return out + ")";
 }
@@ -897,9 +907,235 @@ Explanation Evaluator::Impl::ExplainBase(const std::string& rel, Val s, Val o) c
   return e;
 }
 
-Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x,
-                                          std::vector<std::pair<int, Tuple>>* path,
-                                          int depth) const {
+// The facts any one of which makes a positive literal hold under `vars`;
+// empty when it holds without derived facts (relation facts, model class).
+std::vector<Evaluator::Impl::FactKey> Evaluator::Impl::Alternatives(const Literal& l,
+                                                                    const Val* vars) const {
+  std::vector<FactKey> out;
+  const auto& info = p_.rels[l.rel];
+  Tuple t;
+  uint8_t mask = 0;
+  for (size_t k = 0; k < l.terms.size(); ++k) {
+    if (l.anon[k]) continue;
+    t[static_cast<int>(k)] = OperandValue(l.terms[k], vars);
+    mask |= static_cast<uint8_t>(1u << k);
+  }
+  if (info.kind == RelKind::kIsa) {
+    auto it = instances_.find(t[0]);
+    if (it != instances_.end() && p_.IsSubclass(it->second, info.base)) return out;
+    for (const auto& [name, rel] : p_.derived) {
+      if (p_.rels[rel].arity == 1 && p_.IsSubclass(name, info.base) &&
+          rels_[rel].cur.Contains(t)) {
+        out.push_back({rel, t});
+      }
+    }
+  } else if (info.kind == RelKind::kDerived) {
+    rels_[l.rel].cur.ForEach(mask, t, [&](const Tuple& m) {
+      out.push_back({l.rel, m});
+      return false;
+    });
+  }
+  return out;
+}
+
+void Evaluator::Impl::Prove(const FactKey& target, Proof* proof) const {
+  constexpr size_t kMaxFacts = 200000;
+  std::vector<FactKey> queue{target};
+  proof->candidates[target];
+  for (size_t q = 0; q < queue.size(); ++q) {
+    FactKey f = queue[q];
+    std::vector<Candidate> cands;
+    for (int ri : p_.rels[f.first].head_rules) {
+      const IRule& r = p_.rules[ri];
+      Val vars[kMaxVars];
+      if (!BindHead(r, f.second, vars)) continue;
+      auto collect = [&](const Val* vs) {
+        Candidate c;
+        c.rule = ri;
+        c.vars.assign(vs, vs + r.num_vars);
+        for (const Literal& l : r.body) {
+          c.deps.push_back(l.kind == LitKind::kPos ? Alternatives(l, vs) : std::vector<FactKey>{});
+        }
+        cands.push_back(std::move(c));
+        return false;
+      };
+      Run(r, r.head_plan, 0, vars, Mode::kNew, collect);
+    }
+    for (const Candidate& c : cands) {
+      for (const auto& alts : c.deps) {
+        for (const FactKey& g : alts) {
+          if (proof->candidates.count(g)) continue;
+          if (proof->candidates.size() >= kMaxFacts) {
+            proof->truncated = true;
+            continue;
+          }
+          proof->candidates[g];
+          queue.push_back(g);
+        }
+      }
+    }
+    proof->candidates[f] = std::move(cands);
+  }
+  // Least fixpoint: a fact gets rank k once one of its candidates has every
+  // literal satisfied by facts of rank < k.
+  for (int round = 1;; ++round) {
+    std::vector<std::pair<FactKey, int>> now;
+    for (const auto& [f, cands] : proof->candidates) {
+      if (proof->rank.count(f)) continue;
+      for (size_t ci = 0; ci < cands.size(); ++ci) {
+        bool ok = true;
+        for (const auto& alts : cands[ci].deps) {
+          if (alts.empty()) continue;
+          bool any = false;
+          for (const FactKey& g : alts) {
+            auto it = proof->rank.find(g);
+            if (it != proof->rank.end() && it->second.first < round) {
+              any = true;
+              break;
+            }
+          }
+          if (!any) {
+            ok = false;
+            break;
+          }
+        }
+        if (ok) {
+          now.push_back({f, static_cast<int>(ci)});
+          break;
+        }
+      }
+    }
+    if (now.empty()) break;
+    for (auto& [f, ci] : now) proof->rank[f] = {round, ci};
+  }
+}
+
+const Evaluator::Impl::FactKey* Evaluator::Impl::Best(const std::vector<FactKey>& alternatives,
+                                                      const Proof& proof) const {
+  const FactKey* best = nullptr;
+  int best_rank = 0;
+  for (const FactKey& g : alternatives) {
+    auto it = proof.rank.find(g);
+    if (it == proof.rank.end()) continue;
+    if (!best || it->second.first < best_rank) {
+      best = &g;
+      best_rank = it->second.first;
+    }
+  }
+  return best;
+}
+
+Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof, int depth) const {
+  const auto& info = p_.rels[f.first];
+  const Tuple& t = f.second;
+  Explanation e;
+  e.kind = Explanation::Kind::kDerived;
+  e.pred = info.name;
+  e.subject = Show(t[0]);
+  if (info.arity == 2) e.object = Show(t[1]);
+  std::string fact = e.pred + "(" + e.subject + (info.arity == 2 ? ", " + e.object : "") + ")";
+  auto rk = proof.rank.find(f);
+  if (rk == proof.rank.end()) {
+    e.holds = false;
+    e.text = fact + (proof.truncated ? ": derivation too large to explain" : ": not derived");
+    return e;
+  }
+  const Candidate& c = proof.candidates.at(f)[rk->second.second];
+  const IRule& r = p_.rules[c.rule];
+  const Val* vars = c.vars.data();
+  e.holds = true;
+  e.rule_index = r.user_rule;
+  if (r.user_rule >= 0) {
+    e.rule_text = p_.texts[r.user_rule].text;
+    e.rule_location = p_.texts[r.user_rule].location;
+  }
+  e.text = fact + " by rule " + std::to_string(r.user_rule) + " (" + e.rule_location + ")";
+  for (int v = 0; v < r.num_vars; ++v) e.bindings.push_back({r.var_names[v], Show(vars[v])});
+  for (size_t li = 0; li < r.body.size(); ++li) {
+    const Literal& l = r.body[li];
+    Explanation ch;
+    switch (l.kind) {
+      case LitKind::kPos: {
+        const auto& bi = p_.rels[l.rel];
+        Tuple a;
+        for (size_t k = 0; k < l.terms.size(); ++k) {
+          a[static_cast<int>(k)] = l.anon[k] ? kNone : OperandValue(l.terms[k], vars);
+        }
+        if (bi.kind == RelKind::kBase2 || bi.kind == RelKind::kBase3) {
+          if (l.anon[0] || l.anon[1]) {  // `rel(x, _)`: show one matching fact
+            uint8_t mask = 0;
+            for (size_t k = 0; k < l.anon.size(); ++k) {
+              if (!l.anon[k]) mask |= static_cast<uint8_t>(1u << k);
+            }
+            rels_[l.rel].cur.ForEach(mask, a, [&](const Tuple& m) {
+              a = m;
+              return true;
+            });
+          }
+          ch = ExplainBase(bi.base, a[0], a[1]);
+        } else if (bi.kind == RelKind::kClassBase) {
+          ch = ExplainClass(bi.base, a[0]);
+        } else if (bi.kind == RelKind::kIsa) {
+          const auto& alts = c.deps[li];
+          const FactKey* g = alts.empty() ? nullptr : Best(alts, proof);
+          if (!g) {
+            ch = ExplainClass(bi.base, a[0]);
+          } else {
+            const std::string& d = p_.rels[g->first].name;
+            ch.kind = Explanation::Kind::kClass;
+            ch.holds = true;
+            ch.pred = bi.base;
+            ch.subject = Show(a[0]);
+            ch.text = ch.subject + " is a " + bi.base + " (derived " + d +
+                      (d == bi.base ? "" : ", " + d + " is-a " + bi.base) + ")";
+            ch.children.push_back(depth < 256 ? ExplainFact(*g, proof, depth + 1) : Explanation{});
+          }
+        } else {
+          const FactKey* g = Best(c.deps[li], proof);
+          ch = g && depth < 256 ? ExplainFact(*g, proof, depth + 1) : Explanation{};
+        }
+        break;
+      }
+      case LitKind::kNeg:
+        ch.kind = Explanation::Kind::kNegation;
+        ch.holds = true;
+        ch.text = "no " + AtomText(l, vars);
+        break;
+      case LitKind::kCmp:
+        ch.kind = Explanation::Kind::kComparison;
+        ch.holds = true;
+        ch.text = Show(OperandValue(l.lhs, vars)) + " " + internal::ToString(l.op) + " " +
+                  Show(OperandValue(l.rhs, vars));
+        break;
+      case LitKind::kAgg: {
+        const Aggregate& agg = p_.aggs[l.agg];
+        Tuple g = GroupKey(agg, vars);
+        Val v = AggValue(l.agg, g);
+        ch.kind = Explanation::Kind::kAggregate;
+        ch.holds = true;
+        ch.value = ToValue(v);
+        ch.text = agg.text + ": " + Show(v);
+        uint8_t mask = static_cast<uint8_t>((1u << agg.num_group) - 1);
+        rels_[agg.sol_rel].cur.ForEach(mask, g, [&](const Tuple& m) {
+          std::string s;
+          for (size_t k = 0; k < agg.member_cols.size(); ++k) {
+            if (k) s += ", ";
+            s += Show(m[agg.member_cols[k]]);
+          }
+          if (agg.value_col >= 0) s += " (" + Show(m[agg.value_col]) + ")";
+          ch.members.push_back(s);
+          return false;
+        });
+        std::sort(ch.members.begin(), ch.members.end());
+        break;
+      }
+    }
+    e.children.push_back(std::move(ch));
+  }
+  return e;
+}
+
+Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x) const {
   Explanation e;
   e.kind = Explanation::Kind::kClass;
   e.pred = cls;
@@ -911,26 +1147,24 @@ Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x,
     std::string cur = it->second;
     while (cur != cls) {
       const std::string& parent = p_.schema.taxonomy.at(cur);
-      if (!chain.empty()) chain += ", ";
-      chain += cur + ": " + parent;
+      chain += ", " + cur + ": " + parent;
       cur = parent;
     }
-    e.text = e.subject + " is a " + cls + " (model class " + it->second +
-             (chain.empty() ? "" : ", " + chain) + ")";
+    e.text = e.subject + " is a " + cls + " (model class " + it->second + chain + ")";
     return e;
   }
   Tuple t;
   t[0] = x;
   for (const auto& [name, rel] : p_.derived) {
-    if (p_.rels[rel].arity != 1 || !p_.IsSubclass(name, cls)) continue;
-    if (!rels_[rel].cur.Contains(t)) continue;
-    bool on_path = std::find(path->begin(), path->end(), std::make_pair(rel, t)) != path->end();
-    if (on_path) continue;
-    Explanation sub = ExplainDerived(rel, t, path, depth + 1);
-    if (!sub.holds) continue;
+    if (p_.rels[rel].arity != 1 || !p_.IsSubclass(name, cls) || !rels_[rel].cur.Contains(t)) {
+      continue;
+    }
+    Proof proof;
+    Prove({rel, t}, &proof);
     e.holds = true;
-    e.text = e.subject + " is a " + cls + " (derived " + name + (name == cls ? "" : ", " + name + " is-a " + cls) + ")";
-    e.children.push_back(std::move(sub));
+    e.text = e.subject + " is a " + cls + " (derived " + name +
+             (name == cls ? "" : ", " + name + " is-a " + cls) + ")";
+    e.children.push_back(ExplainFact({rel, t}, proof, 0));
     return e;
   }
   e.holds = false;
@@ -938,138 +1172,8 @@ Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x,
   return e;
 }
 
-// Fills `out` with one child per body literal for a complete binding; false
-// when a derived child has no well-founded explanation off the current path.
-bool Evaluator::Impl::ExplainBinding(const IRule& r, const Val* vars,
-                                     std::vector<std::pair<int, Tuple>>* path, int depth,
-                                     Explanation* out) const {
-  for (const Literal& l : r.body) {
-    Explanation c;
-    switch (l.kind) {
-      case LitKind::kPos: {
-        const auto& info = p_.rels[l.rel];
-        Tuple t;
-        for (size_t k = 0; k < l.terms.size(); ++k) {
-          t[static_cast<int>(k)] = l.anon[k] ? kNone : OperandValue(l.terms[k], vars);
-        }
-        if (info.kind == RelKind::kBase2 || info.kind == RelKind::kBase3) {
-          c = ExplainBase(info.base, t[0], t[1]);
-        } else if (info.kind == RelKind::kIsa || info.kind == RelKind::kClassBase) {
-          c = ExplainClass(info.base, t[0], path, depth);
-        } else {
-          bool has_anon = false;
-          for (bool a : l.anon) has_anon |= a;
-          if (has_anon) {
-            // Pick a matching fact for the anonymous positions.
-            uint8_t mask = 0;
-            for (size_t k = 0; k < l.anon.size(); ++k) {
-              if (!l.anon[k]) mask |= static_cast<uint8_t>(1u << k);
-            }
-            rels_[l.rel].cur.ForEach(mask, t, [&](const Tuple& m) {
-              t = m;
-              return true;
-            });
-          }
-          if (std::find(path->begin(), path->end(), std::make_pair(l.rel, t)) != path->end()) {
-            return false;
-          }
-          c = ExplainDerived(l.rel, t, path, depth + 1);
-        }
-        if (!c.holds) return false;
-        break;
-      }
-      case LitKind::kNeg:
-        c.kind = Explanation::Kind::kNegation;
-        c.holds = true;
-        c.text = "no " + AtomText(l, vars, r);
-        break;
-      case LitKind::kCmp:
-        c.kind = Explanation::Kind::kComparison;
-        c.holds = true;
-        c.text = Show(OperandValue(l.lhs, vars)) + " " + internal::ToString(l.op) + " " +
-                 Show(OperandValue(l.rhs, vars));
-        break;
-      case LitKind::kAgg: {
-        const Aggregate& agg = p_.aggs[l.agg];
-        Tuple g = GroupKey(agg, vars);
-        Val v = AggValue(l.agg, g);
-        c.kind = Explanation::Kind::kAggregate;
-        c.holds = true;
-        c.value = ToValue(v);
-        c.text = agg.text + ": " + Show(v);
-        uint8_t mask = static_cast<uint8_t>((1u << agg.num_group) - 1);
-        rels_[agg.sol_rel].cur.ForEach(mask, g, [&](const Tuple& t) {
-          std::string m;
-          for (size_t k = 0; k < agg.member_cols.size(); ++k) {
-            if (k) m += ", ";
-            m += Show(t[agg.member_cols[k]]);
-          }
-          if (agg.value_col >= 0) m += " (" + Show(t[agg.value_col]) + ")";
-          c.members.push_back(m);
-          return false;
-        });
-        std::sort(c.members.begin(), c.members.end());
-        break;
-      }
-    }
-    out->children.push_back(std::move(c));
-  }
-  return true;
-}
-
-Explanation Evaluator::Impl::ExplainDerived(int rel, const Tuple& t,
-                                            std::vector<std::pair<int, Tuple>>* path,
-                                            int depth) const {
-  const auto& info = p_.rels[rel];
-  Explanation e;
-  e.kind = Explanation::Kind::kDerived;
-  e.pred = info.name;
-  e.subject = Show(t[0]);
-  if (info.arity == 2) e.object = Show(t[1]);
-  std::string fact = e.pred + "(" + e.subject + (info.arity == 2 ? ", " + e.object : "") + ")";
-  if (depth > 64 || !rels_[rel].cur.Contains(t)) {
-    e.holds = false;
-    e.text = fact + ": not derived";
-    return e;
-  }
-  path->push_back({rel, t});
-  for (int ri : info.head_rules) {
-    const IRule& r = p_.rules[ri];
-    Val vars[kMaxVars];
-    if (!BindHead(r, t, vars)) continue;
-    Explanation found;
-    auto try_binding = [&](const Val* vs) {
-      Explanation cand;
-      if (!ExplainBinding(r, vs, path, depth, &cand)) return false;
-      cand.bindings.clear();
-      for (int v = 0; v < r.num_vars; ++v) {
-        cand.bindings.push_back({r.var_names[v], Show(vs[v])});
-      }
-      found = std::move(cand);
-      return true;
-    };
-    if (!Run(r, r.head_plan, 0, vars, Mode::kNew, try_binding)) continue;
-    e.holds = true;
-    e.children = std::move(found.children);
-    e.bindings = std::move(found.bindings);
-    e.rule_index = r.user_rule;
-    if (r.user_rule >= 0) {
-      e.rule_text = p_.texts[r.user_rule].text;
-      e.rule_location = p_.texts[r.user_rule].location;
-    }
-    e.text = fact + " by rule " + std::to_string(r.user_rule) + " (" + e.rule_location + ")";
-    path->pop_back();
-    return e;
-  }
-  path->pop_back();
-  e.holds = false;
-  e.text = fact + ": no well-founded derivation found";
-  return e;
-}
-
 Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string& s,
                                      const std::string& o) const {
-  std::vector<std::pair<int, Tuple>> path;
   auto d = p_.derived.find(pred);
   auto sv = Find(s);
   auto ov = o.empty() ? std::optional<Val>(kNone) : Find(o);
@@ -1083,7 +1187,7 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
         e.text = s + " is not a " + pred;
         return e;
       }
-      return ExplainClass(pred, *sv, &path, 0);
+      return ExplainClass(pred, *sv);
     }
     if (base_index_.count(pred) && sv && ov) return ExplainBase(pred, *sv, *ov);
     Explanation e;
@@ -1101,13 +1205,15 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
     Tuple x;
     x[0] = *sv;
     // A derived class that holds by the model class (or a subclass) only.
-    if (!rels_[rel].cur.Contains(x)) return ExplainClass(pred, *sv, &path, 0);
+    if (!rels_[rel].cur.Contains(x)) return ExplainClass(pred, *sv);
   }
   Tuple t;
   if (sv) t[0] = *sv;
   if (info.arity == 2 && ov) t[1] = *ov;
   if (sv && (info.arity == 1 || ov) && rels_[rel].cur.Contains(t)) {
-    return ExplainDerived(rel, t, &path, 0);
+    Proof proof;
+    Prove({rel, t}, &proof);
+    return ExplainFact({rel, t}, proof, 0);
   }
   // Not derived: per rule, the first literal (left to right under the head's
   // bindings) for which no binding survives.

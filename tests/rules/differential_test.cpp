@@ -653,7 +653,7 @@ std::string Show(const std::vector<DerivedChange>& v) {
 }
 
 struct Totals {
-  long batches = 0, added = 0, removed = 0, value_changes = 0, instance_ops = 0;
+  long batches = 0, added = 0, removed = 0, value_changes = 0, instance_ops = 0, explained = 0;
   int recursive_programs = 0;
 };
 
@@ -794,6 +794,26 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
           ASSERT_EQ(ev.IsA(n, c), naive.ClassHolds(c, n)) << n << " is-a " << c;
         }
       }
+      if (batch % 8 == 0) {
+        // Explanations agree with the facts: every derived fact has a
+        // well-founded derivation, and a fact that does not hold says so.
+        for (const auto& [pred, facts] : naive.derived) {
+          bool unary = w.derived.at(pred).first == 1;
+          for (const Fact& fact : facts) {
+            Explanation e = ev.Explain(pred, fact.first, fact.second);
+            ASSERT_TRUE(e.holds) << pred << "(" << fact.first << ", " << fact.second << ")\n"
+                                 << e.ToText();
+            totals->explained++;
+          }
+          std::string a = names[pick(static_cast<int>(names.size()))];
+          std::string b = unary ? "" : names[pick(static_cast<int>(names.size()))];
+          if (!facts.count({a, b}) && !(unary && naive.ClassHolds(pred, a))) {
+            Explanation e = ev.Explain(pred, a, b);
+            ASSERT_FALSE(e.holds) << e.ToText();
+            ASSERT_FALSE(e.children.empty()) << e.ToText();
+          }
+        }
+      }
       for (const auto& c : got) (c.op == '+' ? totals->added : totals->removed)++;
       prev = naive.derived;
       totals->batches++;
@@ -820,6 +840,7 @@ TEST(RulesDifferential, EvaluatorEqualsNaiveAfterEveryBatch) {
               f.recursion, f.negation, f.count, f.count_bind, f.min, f.max, f.value_cmp,
               f.constant, f.anon_neg, f.class_atom, f.two_groups);
   EXPECT_GE(totals.batches, 5000);
+  EXPECT_GT(totals.explained, 1000);
   EXPECT_GT(totals.added, 1000);
   EXPECT_GT(totals.removed, 1000);
   EXPECT_GT(totals.value_changes, 1000);

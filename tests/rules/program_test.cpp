@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -234,6 +235,41 @@ TEST(Compile, DesignExamplesStratifyWithTheOfficeTaxonomy) {
   EXPECT_FALSE(p.DependsOn("near_pair", "on", &neg));
   EXPECT_TRUE(p.DependsOn("in_room", "on", &neg));
   EXPECT_FALSE(neg);
+}
+
+// Mangled rules (characters dropped, duplicated or replaced) either compile
+// or throw semap::Error with the rule's location; nothing else escapes.
+TEST(Compile, MangledRulesFailCleanly) {
+  const std::vector<std::string> good = {
+      "Office(r) :- Room(r), object_in_room(d, r), DeskTable(d), not ComputerLab(r).",
+      "ComputerLab(r) :- Room(r), count(p : object_in_room(p, r), PC(p)) >= 3.",
+      "near(a, b) :- object_near(a, b, v), v < 0.5, a != b, m = min(w, z : object_near(a, z, w)), v = m.",
+      "x(a, b) :- on(a, \"desk_1\"), on(b, _), not on(a, b)."};
+  const std::string alphabet = "(),:-._\"%=<>!notcuamxinrv0123456789 ";
+  std::mt19937 rng(7);
+  int errors = 0, compiled = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string t = good[trial % good.size()];
+    int edits = 1 + static_cast<int>(rng() % 3);
+    for (int k = 0; k < edits && !t.empty(); ++k) {
+      size_t at = rng() % t.size();
+      switch (rng() % 3) {
+        case 0: t.erase(at, 1); break;
+        case 1: t.insert(at, 1, t[at]); break;
+        default: t[at] = alphabet[rng() % alphabet.size()]; break;
+      }
+    }
+    try {
+      Compile(Rules({t}), TestSchema());
+      ++compiled;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.info().location, "scene.yaml:10 rules[0]") << t;
+      EXPECT_FALSE(e.info().message.empty());
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 1000);
+  EXPECT_GT(compiled, 10);
 }
 
 TEST(Compile, MessagesQuoteTheRuleWithoutComments) {
