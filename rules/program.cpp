@@ -564,14 +564,6 @@ class Compiler {
     return v;
   }
 
-  static std::set<std::string> AggBodyVars(const AstAggregate& a) {
-    std::set<std::string> s;
-    for (const AstLiteral& l : a.body) {
-      for (auto& [v, c] : OuterVarsOf(l)) s.insert(v);
-    }
-    return s;
-  }
-
   void CheckRule(int r) {
     const AstRule& rule = p_->ast[r];
     std::set<std::string> pos, entity, agg_bound;
@@ -659,7 +651,8 @@ class Compiler {
              "unsafe variable `" + a.threshold.text + "` in `" + a.text +
                  "`: not bound by a positive atom of the body");
       }
-      // Group variables: aggregate body variables that appear elsewhere.
+      // Group variables: aggregate body variables that appear outside every
+      // aggregate body (each aggregate's other variables are its own).
       std::set<std::string> elsewhere;
       for (const AstTerm& t : rule.head.args) {
         if (t.kind == AstTerm::kVar) elsewhere.insert(t.text);
@@ -668,10 +661,6 @@ class Compiler {
         if (lj == li) continue;
         const AstLiteral& o = rule.body[lj];
         for (auto& [v, c] : OuterVarsOf(o)) elsewhere.insert(v);
-        if (o.kind == AstLiteral::kAggregate) {
-          auto s = AggBodyVars(o.agg[0]);
-          elsewhere.insert(s.begin(), s.end());
-        }
       }
       int cols = 0;
       for (const std::string& v : apos) {
@@ -889,10 +878,6 @@ class Compiler {
     for (size_t lj = 0; lj < rule.body.size(); ++lj) {
       if (static_cast<int>(lj) == li) continue;
       for (auto& [v, c] : OuterVarsOf(rule.body[lj])) elsewhere.insert(v);
-      if (rule.body[lj].kind == AstLiteral::kAggregate) {
-        auto s = AggBodyVars(rule.body[lj].agg[0]);
-        elsewhere.insert(s.begin(), s.end());
-      }
     }
     IRule sol;
     sol.user_rule = -1;

@@ -308,6 +308,47 @@ TEST(Evaluator, MinMaxConstantsAndAnonymous) {
   EXPECT_EQ(ev.Commit(), (Changes{Minus("Loose", "a")}));
 }
 
+TEST(Evaluator, TwoAggregatesInOneRule) {
+  Schema s;
+  s.taxonomy = {{"Room", ""}, {"Obj", ""}, {"Mug", "Obj"}};
+  s.relations = {"in", "dist"};
+  // Two mugs and something else in a room, and a room whose farthest thing
+  // is closer than 2 m to the door.
+  Evaluator ev(Compile(Rules({"MugRoom(r) :- Room(r), n = count(x : in(x, r), Mug(x)), "
+                              "m = count(y : in(y, r)), n >= 2, n < m.",
+                              "tidy(r, d) :- Room(r), dist(d, r), max(v, x : in(x, r), dist(d, x, v)) < 2, "
+                              "count(x : in(x, r)) >= 1."}),
+                       s));
+  ev.AddInstance("r", "Room");
+  ev.AddInstance("door", "Obj");
+  ev.AddInstance("m1", "Mug");
+  ev.AddInstance("o1", "Obj");
+  ev.Apply(Add("in", "m1", "r"));
+  ev.Apply(Add("in", "o1", "r"));
+  ev.Apply(Add("dist", "door", "r", 0.0));
+  ev.Apply(Add("dist", "door", "m1", 1.5));
+  EXPECT_EQ(ev.Commit(), (Changes{Plus("tidy", "r", "door")}));  // one mug only
+  ev.AddInstance("m2", "Mug");
+  ev.Apply(Add("in", "m2", "r"));
+  ev.Apply(Add("dist", "door", "m2", 2.5));
+  EXPECT_EQ(ev.Commit(), (Changes{Plus("MugRoom", "r"), Minus("tidy", "r", "door")}));
+  ev.Apply(Change("dist", "door", "m2", 1.0));
+  EXPECT_EQ(ev.Commit(), (Changes{Plus("tidy", "r", "door")}));
+}
+
+TEST(Evaluator, ValueChangeLeavesRulesWithoutTheValueAlone) {
+  Schema s;
+  s.taxonomy = {{"Obj", ""}};
+  s.relations = {"near"};
+  Evaluator ev(Compile(Rules({"linked(a, b) :- near(a, b)."}), s));
+  ev.Apply(Add("near", "a", "b", 0.5));
+  EXPECT_EQ(ev.Commit(), (Changes{Plus("linked", "a", "b")}));
+  ev.Apply(Change("near", "a", "b", 0.7));
+  EXPECT_TRUE(ev.Commit().empty());
+  EXPECT_TRUE(ev.Holds("near", "a", "b"));
+  EXPECT_EQ(std::get<double>(ev.Explain("near", "a", "b").value), 0.7);
+}
+
 TEST(Evaluator, CountWithZeroGroupBindsZero) {
   Schema s;
   s.taxonomy = {{"Room", ""}, {"Obj", ""}};
