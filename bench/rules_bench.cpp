@@ -16,11 +16,15 @@
 //                            of the desk and of everything stacked on it
 //                            (recursion), Office and free_desk flip;
 //   BM_InitialEvaluation     AddInstance + Apply of every fact + Commit.
-// Each batch benchmark times every iteration (steady clock around
-// Apply + Commit) and reports p50_us and p99_us, plus the baseline measured
+// Each batch benchmark times every iteration (steady clock and the thread's
+// CPU clock around Apply + Commit) and reports p50_us and p99_us (wall) and
+// p50_cpu_us and p99_cpu_us, plus the baseline measured
 // in the same run: the same evaluator re-run from scratch on the same facts
-// (scratch_us, the better of two runs, destruction not included), and the
-// ratio x_vs_scratch = scratch_us / p50_us.
+// (scratch_us / scratch_cpu_us, the better of two runs, destruction not
+// included), and the ratios x_vs_scratch = scratch_us / p50_us and
+// x_vs_scratch_cpu = scratch_cpu_us / p50_cpu_us.
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -38,6 +42,14 @@ namespace semap::rules {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// The calling thread's CPU time in microseconds: the figure that holds on a
+// machine shared with other work.
+double CpuMicros() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
 
 Schema OfficeSchema() {
   Schema s;
@@ -155,19 +167,25 @@ Evaluator Load(const Program& p, const Office& o) {
   return ev;
 }
 
-double ScratchMicros(const Program& p, const Office& o) {
+struct Times {
+  double wall_us, cpu_us;
+};
+
+Times ScratchMicros(const Program& p, const Office& o) {
+  double c0 = CpuMicros();
   auto t0 = Clock::now();
   auto ev = std::make_unique<Evaluator>(Load(p, o));
   auto t1 = Clock::now();
+  double c1 = CpuMicros();
   benchmark::DoNotOptimize(ev);
-  return std::chrono::duration<double, std::micro>(t1 - t0).count();
+  return {std::chrono::duration<double, std::micro>(t1 - t0).count(), c1 - c0};
 }
 
 struct Fixture {
   Program program;
   Office office;
   std::unique_ptr<Evaluator> ev;
-  double scratch_us = 0;
+  double scratch_us = 0, scratch_cpu_us = 0;
 };
 
 Fixture& Get(int n) {
@@ -175,11 +193,12 @@ Fixture& Get(int n) {
   auto& f = cache[n];
   if (!f) {
     Program p = Compile(OfficeRules(), OfficeSchema());
-    f = std::make_unique<Fixture>(Fixture{p, MakeOffice(n), nullptr, 0});
+    f = std::make_unique<Fixture>(Fixture{p, MakeOffice(n), nullptr, 0, 0});
     f->ev = std::make_unique<Evaluator>(Load(f->program, f->office));
     // The baseline: the best of two from-scratch evaluations.
-    f->scratch_us = std::min(ScratchMicros(f->program, f->office),
-                             ScratchMicros(f->program, f->office));
+    Times a = ScratchMicros(f->program, f->office), b = ScratchMicros(f->program, f->office);
+    f->scratch_us = std::min(a.wall_us, b.wall_us);
+    f->scratch_cpu_us = std::min(a.cpu_us, b.cpu_us);
   }
   return *f;
 }
@@ -187,23 +206,33 @@ Fixture& Get(int n) {
 // Runs `step(i)` (one Apply batch) + Commit per iteration, timing each.
 template <class Step>
 void RunBatches(benchmark::State& state, Fixture& f, Step step, size_t expect_changes) {
-  std::vector<double> us;
+  std::vector<double> us, cpu;
   size_t changes = 0, i = 0;
   for (auto _ : state) {
+    double c0 = CpuMicros();
     auto t0 = Clock::now();
     step(i++);
     std::vector<DerivedChange> c = f.ev->Commit();
     auto t1 = Clock::now();
+    double c1 = CpuMicros();
     changes += c.size();
     benchmark::DoNotOptimize(c);
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    cpu.push_back(c1 - c0);
   }
-  std::sort(us.begin(), us.end());
-  double p50 = us[us.size() / 2], p99 = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  auto pct = [](std::vector<double>& v, size_t q) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, v.size() * q / 100)];
+  };
+  double p50 = pct(us, 50), p99 = pct(us, 99), p50_cpu = pct(cpu, 50), p99_cpu = pct(cpu, 99);
   state.counters["p50_us"] = p50;
   state.counters["p99_us"] = p99;
+  state.counters["p50_cpu_us"] = p50_cpu;
+  state.counters["p99_cpu_us"] = p99_cpu;
   state.counters["scratch_us"] = f.scratch_us;
+  state.counters["scratch_cpu_us"] = f.scratch_cpu_us;
   state.counters["x_vs_scratch"] = f.scratch_us / p50;
+  state.counters["x_vs_scratch_cpu"] = f.scratch_cpu_us / p50_cpu;
   state.counters["changes_per_batch"] = static_cast<double>(changes) / static_cast<double>(i);
   if (changes != expect_changes * i) state.SkipWithError("unexpected number of derived changes");
 }
@@ -259,8 +288,13 @@ void BM_InitialEvaluation(benchmark::State& state) {
   Program p = Compile(OfficeRules(), OfficeSchema());
   Office o = MakeOffice(n);
   size_t facts = 0;
+  double cpu_us = 0;
+  int runs = 0;
   for (auto _ : state) {
+    double c0 = CpuMicros();
     auto ev = std::make_unique<Evaluator>(Load(p, o));
+    cpu_us += CpuMicros() - c0;
+    ++runs;
     facts = ev->num_base_facts();
     benchmark::DoNotOptimize(ev);
     state.PauseTiming();  // destruction is not part of the evaluation
@@ -268,6 +302,7 @@ void BM_InitialEvaluation(benchmark::State& state) {
     state.ResumeTiming();
   }
   state.counters["base_facts"] = static_cast<double>(facts);
+  state.counters["cpu_ms"] = cpu_us / 1000.0 / runs;
   state.counters["instances"] = static_cast<double>(o.instances.size());
 }
 
