@@ -1280,7 +1280,15 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
       std::vector<Partial> next;
       for (Partial& pb : cur) {
         if (l.kind == LitKind::kPos) {
-          rels_[l.rel].cur.ForAll([&](const Tuple& tu) {
+          Tuple key;
+          uint8_t mask = 0;
+          for (size_t k = 0; k < l.terms.size(); ++k) {
+            const Operand& op = l.terms[k];
+            if (l.anon[k] || (op.is_var && !pb.bound[op.var])) continue;
+            key[static_cast<int>(k)] = op.is_var ? pb.vars[op.var] : op.value;
+            mask |= static_cast<uint8_t>(1u << k);
+          }
+          rels_[l.rel].cur.ForEach(mask, key, [&](const Tuple& tu) {
             Partial q = pb;
             for (size_t k = 0; k < l.terms.size(); ++k) {
               if (l.anon[k]) continue;

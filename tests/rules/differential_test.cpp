@@ -409,7 +409,21 @@ using Fact = std::pair<std::string, std::string>;
 
 class Naive {
  public:
-  Naive(const World& w, const std::vector<GRule>& rules) : w_(w), rules_(rules) {}
+  Naive(const World& w, const std::vector<GRule>& rules) : w_(w), rules_(rules) {
+    // Names that only rules mention (a head constant can make a fact about
+    // a name no instance or base fact has).
+    auto add = [&](const GAtom& a) {
+      for (const GTerm& t : a.args) {
+        if (t.k == GTerm::kSym) constants_.insert(t.s);
+      }
+    };
+    for (const GRule& r : rules) {
+      add(r.head);
+      for (const GLit& l : r.body) {
+        if (l.k == GLit::kPos || l.k == GLit::kNeg) add(l.atom);
+      }
+    }
+  }
 
   std::map<std::string, std::string> instances;
   std::map<std::string, std::map<Fact, V>> base;  // rel -> (s, o) -> value
@@ -418,7 +432,7 @@ class Naive {
   void Evaluate() {
     derived.clear();
     for (const auto& [d, al] : w_.derived) derived[d];
-    universe_.clear();
+    universe_ = constants_;
     for (const auto& [n, c] : instances) universe_.insert(n);
     for (const auto& [rel, facts] : base) {
       for (const auto& [f, v] : facts) {
@@ -621,7 +635,7 @@ class Naive {
 
   const World& w_;
   const std::vector<GRule>& rules_;
-  std::set<std::string> universe_;
+  std::set<std::string> universe_, constants_;
 };
 
 // ------------------------------------------------------------------ run --
@@ -824,10 +838,12 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
 TEST(RulesDifferential, EvaluatorEqualsNaiveAfterEveryBatch) {
   Totals totals;
   Features f;
-  // SEMAP_RULES_SEEDS=n runs seeds 1..n instead of the fixed five (the long run).
+  // SEMAP_RULES_SEEDS=n runs n seeds instead of the fixed five (the long run).
   uint32_t seeds = 5;
   if (const char* env = std::getenv("SEMAP_RULES_SEEDS")) seeds = static_cast<uint32_t>(std::atoi(env));
-  for (uint32_t seed = 1; seed <= seeds; ++seed) {
+  uint32_t first = 1;  // SEMAP_RULES_FIRST_SEED=k starts there (to replay one seed)
+  if (const char* env = std::getenv("SEMAP_RULES_FIRST_SEED")) first = static_cast<uint32_t>(std::atoi(env));
+  for (uint32_t seed = first; seed < first + seeds; ++seed) {
     RunSeed(seed, 25, 45, &totals, &f);
     if (HasFatalFailure()) return;
   }
