@@ -23,6 +23,7 @@
 // (scratch_us / scratch_cpu_us, the better of two runs, destruction not
 // included), and the ratios x_vs_scratch = scratch_us / p50_us and
 // x_vs_scratch_cpu = scratch_cpu_us / p50_cpu_us.
+#include <benchmark/benchmark.h>
 #include <time.h>
 
 #include <algorithm>
@@ -32,8 +33,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "rules/evaluator.h"
 #include "rules/program.h"
@@ -48,17 +47,30 @@ using Clock = std::chrono::steady_clock;
 double CpuMicros() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+  return static_cast<double>(ts.tv_sec) * 1e6 +
+         static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
 Schema OfficeSchema() {
   Schema s;
-  s.taxonomy = {{"Object", ""},       {"Furniture", "Object"}, {"Table", "Furniture"},
-                {"DeskTable", "Table"}, {"OfficeDesk", "DeskTable"}, {"Seat", "Furniture"},
-                {"Chair", "Seat"},     {"OfficeChair", "Chair"}, {"Device", "Object"},
-                {"PC", "Device"},      {"Monitor", "Device"},   {"Container", "Object"},
-                {"Mug", "Container"},  {"Person", "Object"},    {"Room", ""},
-                {"Office", "Room"},    {"ComputerLab", "Room"}, {"Corridor", "Room"}};
+  s.taxonomy = {{"Object", ""},
+                {"Furniture", "Object"},
+                {"Table", "Furniture"},
+                {"DeskTable", "Table"},
+                {"OfficeDesk", "DeskTable"},
+                {"Seat", "Furniture"},
+                {"Chair", "Seat"},
+                {"OfficeChair", "Chair"},
+                {"Device", "Object"},
+                {"PC", "Device"},
+                {"Monitor", "Device"},
+                {"Container", "Object"},
+                {"Mug", "Container"},
+                {"Person", "Object"},
+                {"Room", ""},
+                {"Office", "Room"},
+                {"ComputerLab", "Room"},
+                {"Corridor", "Room"}};
   s.relations = {"object_in_room",   "object_on_table", "chair_near_table",
                  "monitor_on_table", "person_on",       "object_near"};
   return s;
@@ -66,19 +78,24 @@ Schema OfficeSchema() {
 
 std::vector<RuleText> OfficeRules() {
   std::vector<std::string> t = {
-      "Office(r) :- Room(r), object_in_room(d, r), DeskTable(d), not ComputerLab(r).",
+      "Office(r) :- Room(r), object_in_room(d, r), DeskTable(d), not "
+      "ComputerLab(r).",
       "ComputerLab(r) :- Room(r), count(p : object_in_room(p, r), PC(p)) >= 3.",
-      "Workplace(d) :- DeskTable(d), chair_near_table(c, d), monitor_on_table(m, d).",
+      "Workplace(d) :- DeskTable(d), chair_near_table(c, d), "
+      "monitor_on_table(m, d).",
       "near_pair(a, b) :- object_near(a, b, v), v < 0.5, a != b.",
       "in_room(x, r) :- object_on_table(x, t), in_room(t, r).",
       "in_room(x, r) :- object_in_room(x, r).",
       "free_desk(d, r) :- in_room(d, r), DeskTable(d), not occupied(d).",
       "occupied(d) :- chair_near_table(c, d), person_on(p, c).",
-      "mug_near_chair(m, c) :- object_near(m, c, v), Mug(m), Chair(c), v < 1.0.",
-      "nearest_chair(m, c) :- object_near(m, c, v), Mug(m), n = min(w, z : object_near(m, z, w), Chair(z)), v = n.",
+      "mug_near_chair(m, c) :- object_near(m, c, v), Mug(m), Chair(c), v < "
+      "1.0.",
+      "nearest_chair(m, c) :- object_near(m, c, v), Mug(m), n = min(w, z : "
+      "object_near(m, z, w), Chair(z)), v = n.",
   };
   std::vector<RuleText> out;
-  for (size_t i = 0; i < t.size(); ++i) out.push_back({t[i], "bench rules[" + std::to_string(i) + "]"});
+  for (size_t i = 0; i < t.size(); ++i)
+    out.push_back({t[i], "bench rules[" + std::to_string(i) + "]"});
   return out;
 }
 
@@ -95,8 +112,11 @@ struct Office {
 Office MakeOffice(int n) {
   Office o;
   int rooms = std::max(2, n / 50);
-  auto add = [&](const std::string& name, const std::string& cls) { o.instances.push_back({name, cls}); };
-  auto fact = [&](const char* rel, const std::string& a, const std::string& b, Value v = {}) {
+  auto add = [&](const std::string& name, const std::string& cls) {
+    o.instances.push_back({name, cls});
+  };
+  auto fact = [&](const char* rel, const std::string& a, const std::string& b,
+                  Value v = {}) {
     o.facts.push_back({BaseChange::kAdd, rel, a, b, v});
   };
   int id = 0;
@@ -106,7 +126,8 @@ Office MakeOffice(int n) {
     int per = n / rooms;
     std::vector<std::string> desks, chairs, monitors;
     for (int k = 0; k < 5; ++k) {
-      std::string d = "desk_" + std::to_string(id), c = "chair_" + std::to_string(id),
+      std::string d = "desk_" + std::to_string(id),
+                  c = "chair_" + std::to_string(id),
                   m = "monitor_" + std::to_string(id);
       ++id;
       add(d, "OfficeDesk");
@@ -196,7 +217,8 @@ Fixture& Get(int n) {
     f = std::make_unique<Fixture>(Fixture{p, MakeOffice(n), nullptr, 0, 0});
     f->ev = std::make_unique<Evaluator>(Load(f->program, f->office));
     // The baseline: the best of two from-scratch evaluations.
-    Times a = ScratchMicros(f->program, f->office), b = ScratchMicros(f->program, f->office);
+    Times a = ScratchMicros(f->program, f->office),
+          b = ScratchMicros(f->program, f->office);
     f->scratch_us = std::min(a.wall_us, b.wall_us);
     f->scratch_cpu_us = std::min(a.cpu_us, b.cpu_us);
   }
@@ -205,7 +227,8 @@ Fixture& Get(int n) {
 
 // Runs `step(i)` (one Apply batch) + Commit per iteration, timing each.
 template <class Step>
-void RunBatches(benchmark::State& state, Fixture& f, Step step, size_t expect_changes) {
+void RunBatches(benchmark::State& state, Fixture& f, Step step,
+                size_t expect_changes) {
   std::vector<double> us, cpu;
   size_t changes = 0, i = 0;
   for (auto _ : state) {
@@ -224,7 +247,8 @@ void RunBatches(benchmark::State& state, Fixture& f, Step step, size_t expect_ch
     std::sort(v.begin(), v.end());
     return v[std::min(v.size() - 1, v.size() * q / 100)];
   };
-  double p50 = pct(us, 50), p99 = pct(us, 99), p50_cpu = pct(cpu, 50), p99_cpu = pct(cpu, 99);
+  double p50 = pct(us, 50), p99 = pct(us, 99), p50_cpu = pct(cpu, 50),
+         p99_cpu = pct(cpu, 99);
   state.counters["p50_us"] = p50;
   state.counters["p99_us"] = p99;
   state.counters["p50_cpu_us"] = p50_cpu;
@@ -233,35 +257,54 @@ void RunBatches(benchmark::State& state, Fixture& f, Step step, size_t expect_ch
   state.counters["scratch_cpu_us"] = f.scratch_cpu_us;
   state.counters["x_vs_scratch"] = f.scratch_us / p50;
   state.counters["x_vs_scratch_cpu"] = f.scratch_cpu_us / p50_cpu;
-  state.counters["changes_per_batch"] = static_cast<double>(changes) / static_cast<double>(i);
-  if (changes != expect_changes * i) state.SkipWithError("unexpected number of derived changes");
+  state.counters["changes_per_batch"] =
+      static_cast<double>(changes) / static_cast<double>(i);
+  if (changes != expect_changes * i)
+    state.SkipWithError("unexpected number of derived changes");
 }
 
 void BM_ValueNoDerivedChange(benchmark::State& state) {
   Fixture& f = Get(static_cast<int>(state.range(0)));
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug, f.office.far_chair,
-                 i % 2 == 0 ? 2.1 : 2.0});
-  }, 0);
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug,
+                     f.office.far_chair, i % 2 == 0 ? 2.1 : 2.0});
+      },
+      0);
 }
 
 void BM_ValueOneDerivedChange(benchmark::State& state) {
   Fixture& f = Get(static_cast<int>(state.range(0)));
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug, f.office.far_chair,
-                 i % 2 == 0 ? 0.8 : 2.0});
-  }, 1);
-  f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug, f.office.far_chair, 2.0});
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug,
+                     f.office.far_chair, i % 2 == 0 ? 0.8 : 2.0});
+      },
+      1);
+  f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug,
+               f.office.far_chair, 2.0});
   f.ev->Commit();
 }
 
 void BM_PersonSitsDown(benchmark::State& state) {
   Fixture& f = Get(static_cast<int>(state.range(0)));
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({i % 2 == 0 ? BaseChange::kAdd : BaseChange::kRemove, "person_on", f.office.person,
-                 f.office.desk_chair, {}});
-  }, 2);
-  f.ev->Apply({BaseChange::kRemove, "person_on", f.office.person, f.office.desk_chair, {}});
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({i % 2 == 0 ? BaseChange::kAdd : BaseChange::kRemove,
+                     "person_on",
+                     f.office.person,
+                     f.office.desk_chair,
+                     {}});
+      },
+      2);
+  f.ev->Apply({BaseChange::kRemove,
+               "person_on",
+               f.office.person,
+               f.office.desk_chair,
+               {}});
   f.ev->Commit();
 }
 
@@ -270,16 +313,28 @@ void BM_MugLeavesRoom(benchmark::State& state) {
   size_t changes = 0;
   {
     // Count the changes of one removal once, so RunBatches can check them.
-    f.ev->Apply({BaseChange::kRemove, "object_in_room", f.office.desk, f.office.room, {}});
+    f.ev->Apply({BaseChange::kRemove,
+                 "object_in_room",
+                 f.office.desk,
+                 f.office.room,
+                 {}});
     changes = f.ev->Commit().size();
-    f.ev->Apply({BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
+    f.ev->Apply(
+        {BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
     f.ev->Commit();
   }
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({i % 2 == 0 ? BaseChange::kRemove : BaseChange::kAdd, "object_in_room",
-                 f.office.desk, f.office.room, {}});
-  }, changes);
-  f.ev->Apply({BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({i % 2 == 0 ? BaseChange::kRemove : BaseChange::kAdd,
+                     "object_in_room",
+                     f.office.desk,
+                     f.office.room,
+                     {}});
+      },
+      changes);
+  f.ev->Apply(
+      {BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
   f.ev->Commit();
 }
 
@@ -306,11 +361,23 @@ void BM_InitialEvaluation(benchmark::State& state) {
   state.counters["instances"] = static_cast<double>(o.instances.size());
 }
 
-BENCHMARK(BM_ValueNoDerivedChange)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
-BENCHMARK(BM_ValueOneDerivedChange)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
+BENCHMARK(BM_ValueNoDerivedChange)
+    ->ArgName("n")
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000);
+BENCHMARK(BM_ValueOneDerivedChange)
+    ->ArgName("n")
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000);
 BENCHMARK(BM_PersonSitsDown)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
 BENCHMARK(BM_MugLeavesRoom)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
-BENCHMARK(BM_InitialEvaluation)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000)
+BENCHMARK(BM_InitialEvaluation)
+    ->ArgName("n")
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

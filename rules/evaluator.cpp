@@ -55,7 +55,9 @@ struct Rel {
   bool dirty = false;
   bool fresh = true;
   const TupleStore& Added() const { return fresh ? cur : added; }
-  bool Changed() const { return fresh ? !cur.empty() : !added.empty() || !removed.empty(); }
+  bool Changed() const {
+    return fresh ? !cur.empty() : !added.empty() || !removed.empty();
+  }
 };
 
 struct AggGroup {
@@ -76,7 +78,9 @@ struct Trigger {
   int lit;
 };
 
-uint64_t PairKey(uint32_t s, uint32_t o) { return (static_cast<uint64_t>(s) << 32) | o; }
+uint64_t PairKey(uint32_t s, uint32_t o) {
+  return (static_cast<uint64_t>(s) << 32) | o;
+}
 
 }  // namespace
 
@@ -106,8 +110,10 @@ class Evaluator::Impl {
     base_facts_.resize(p_.schema.relations.size());
     base2_of_.assign(p_.schema.relations.size(), -1);
     base3_of_.assign(p_.schema.relations.size(), -1);
-    for (const auto& [name, rel] : p_.base2) base2_of_[base_index_.at(name)] = rel;
-    for (const auto& [name, rel] : p_.base3) base3_of_[base_index_.at(name)] = rel;
+    for (const auto& [name, rel] : p_.base2)
+      base2_of_[base_index_.at(name)] = rel;
+    for (const auto& [name, rel] : p_.base3)
+      base3_of_[base_index_.at(name)] = rel;
     int nc = static_cast<int>(p_.components.size());
     pos_lower_.resize(nc);
     neg_lower_.resize(nc);
@@ -230,7 +236,8 @@ class Evaluator::Impl {
       }
       return internal::NumVal(d);
     }
-    if (std::holds_alternative<std::string>(v)) return Intern(std::get<std::string>(v));
+    if (std::holds_alternative<std::string>(v))
+      return Intern(std::get<std::string>(v));
     return kNone;
   }
 
@@ -293,11 +300,16 @@ class Evaluator::Impl {
       return false;
     }
     switch (op) {
-      case CmpOp::kLt: return c < 0;
-      case CmpOp::kLe: return c <= 0;
-      case CmpOp::kGt: return c > 0;
-      case CmpOp::kGe: return c >= 0;
-      default: return false;
+      case CmpOp::kLt:
+        return c < 0;
+      case CmpOp::kLe:
+        return c <= 0;
+      case CmpOp::kGt:
+        return c > 0;
+      case CmpOp::kGe:
+        return c >= 0;
+      default:
+        return false;
     }
   }
 
@@ -309,12 +321,14 @@ class Evaluator::Impl {
     const Aggregate& agg = p_.aggs[a];
     auto it = aggs_[a].groups.find(g);
     if (agg.kind == AggKind::kCount) {
-      return internal::NumVal(it == aggs_[a].groups.end() ? 0.0
-                                                          : static_cast<double>(it->second.count));
+      return internal::NumVal(it == aggs_[a].groups.end()
+                                  ? 0.0
+                                  : static_cast<double>(it->second.count));
     }
     if (it == aggs_[a].groups.end() || it->second.values.empty()) return kNone;
-    return internal::NumVal(agg.kind == AggKind::kMin ? it->second.values.begin()->first
-                                                      : it->second.values.rbegin()->first);
+    return internal::NumVal(agg.kind == AggKind::kMin
+                                ? it->second.values.begin()->first
+                                : it->second.values.rbegin()->first);
   }
 
   Tuple GroupKey(const Aggregate& agg, const Val* vars) const {
@@ -324,7 +338,8 @@ class Evaluator::Impl {
   }
 
   template <class Emit>
-  bool Run(const IRule& r, const Plan& p, size_t i, Val* vars, Mode mode, Emit& emit) const {
+  bool Run(const IRule& r, const Plan& p, size_t i, Val* vars, Mode mode,
+           Emit& emit) const {
     if (i == p.steps.size()) return emit(vars);
     const Step& s = p.steps[i];
     const Literal& l = r.body[s.lit];
@@ -363,12 +378,14 @@ class Evaluator::Impl {
           if (a.op == ArgOp::kConst) key[static_cast<int>(k)] = a.value;
           if (a.op == ArgOp::kCheck) key[static_cast<int>(k)] = vars[a.var];
         }
-        bool any = rels_[l.rel].cur.ForEach(s.mask, key, [](const Tuple&) { return true; });
+        bool any = rels_[l.rel].cur.ForEach(s.mask, key,
+                                            [](const Tuple&) { return true; });
         if (any) return false;
         return Run(r, p, i + 1, vars, mode, emit);
       }
       case LitKind::kCmp:
-        if (!Compare(OperandValue(l.lhs, vars), l.op, OperandValue(l.rhs, vars), *this)) {
+        if (!Compare(OperandValue(l.lhs, vars), l.op, OperandValue(l.rhs, vars),
+                     *this)) {
           return false;
         }
         return Run(r, p, i + 1, vars, mode, emit);
@@ -382,7 +399,8 @@ class Evaluator::Impl {
           const auto& st = aggs_[l.agg];
           if (!st.old.empty()) {
             auto it = st.old.find(g);
-            if (it != st.old.end() && it->second != values[0]) values[n++] = it->second;
+            if (it != st.old.end() && it->second != values[0])
+              values[n++] = it->second;
           }
         }
         for (int k = 0; k < n; ++k) {
@@ -394,7 +412,8 @@ class Evaluator::Impl {
             } else if (vars[agg.result_var] != v) {
               continue;
             }
-          } else if (!Compare(v, agg.op, OperandValue(agg.threshold, vars), *this)) {
+          } else if (!Compare(v, agg.op, OperandValue(agg.threshold, vars),
+                              *this)) {
             continue;
           }
           if (Run(r, p, i + 1, vars, mode, emit)) return true;
@@ -405,9 +424,11 @@ class Evaluator::Impl {
     return false;
   }
 
-  // Unifies the trigger literal (step 0 of `p`) with tuple `t` and runs the rest.
+  // Unifies the trigger literal (step 0 of `p`) with tuple `t` and runs the
+  // rest.
   template <class Emit>
-  bool RunTrigger(const IRule& r, const Plan& p, const Tuple& t, Mode mode, Emit& emit) const {
+  bool RunTrigger(const IRule& r, const Plan& p, const Tuple& t, Mode mode,
+                  Emit& emit) const {
     Val vars[kMaxVars];
     const Step& s = p.steps[0];
     const Literal& l = r.body[s.lit];
@@ -422,12 +443,15 @@ class Evaluator::Impl {
           case ArgOp::kConst:
             if (x != a.value) return false;
             break;
-          case ArgOp::kBind: vars[a.var] = x; break;
+          case ArgOp::kBind:
+            vars[a.var] = x;
+            break;
           case ArgOp::kCheckLocal:
           case ArgOp::kCheck:
             if (vars[a.var] != x) return false;
             break;
-          case ArgOp::kAnon: break;
+          case ArgOp::kAnon:
+            break;
         }
       }
     }
@@ -505,8 +529,9 @@ class Evaluator::Impl {
       }
       found.clear();
     };
-    auto for_triggers = [&](const std::vector<Trigger>& triggers, bool from_removed, Mode mode,
-                            auto&& on_fact, auto&& flush) {
+    auto for_triggers = [&](const std::vector<Trigger>& triggers,
+                            bool from_removed, Mode mode, auto&& on_fact,
+                            auto&& flush) {
       for (const Trigger& tr : triggers) {
         const Rel& in = rels_[tr.rel_or_agg];
         if (!in.dirty) continue;
@@ -533,7 +558,8 @@ class Evaluator::Impl {
           on_fact(r.head_rel, HeadTuple(r, vars));
           return false;
         };
-        for (const Tuple& g : st.changed) RunTrigger(r, r.trigger_plans[tr.lit], g, mode, emit);
+        for (const Tuple& g : st.changed)
+          RunTrigger(r, r.trigger_plans[tr.lit], g, mode, emit);
         flush();
       }
     };
@@ -632,7 +658,8 @@ class Evaluator::Impl {
       Val vars[kMaxVars];
       auto emit = [&](const Val* vs) {
         Tuple h = HeadTuple(r, vs);
-        if (!rels_[r.head_rel].cur.Contains(h)) pending.push_back({r.head_rel, h});
+        if (!rels_[r.head_rel].cur.Contains(h))
+          pending.push_back({r.head_rel, h});
         return false;
       };
       Run(r, r.full_plan, 0, vars, Mode::kNew, emit);
@@ -646,7 +673,8 @@ class Evaluator::Impl {
           const IRule& r = p_.rules[tr.rule];
           auto emit = [&](const Val* vs) {
             Tuple h = HeadTuple(r, vs);
-            if (!rels_[r.head_rel].cur.Contains(h)) pending.push_back({r.head_rel, h});
+            if (!rels_[r.head_rel].cur.Contains(h))
+              pending.push_back({r.head_rel, h});
             return false;
           };
           RunTrigger(r, r.trigger_plans[tr.lit], t, Mode::kNew, emit);
@@ -745,10 +773,11 @@ class Evaluator::Impl {
       aggs_[a].dirty = false;
     }
     touched_aggs_.clear();
-    std::sort(out.begin(), out.end(), [](const DerivedChange& x, const DerivedChange& y) {
-      return std::tie(x.op, x.rel, x.subject, x.object) <
-             std::tie(y.op, y.rel, y.subject, y.object);
-    });
+    std::sort(out.begin(), out.end(),
+              [](const DerivedChange& x, const DerivedChange& y) {
+                return std::tie(x.op, x.rel, x.subject, x.object) <
+                       std::tie(y.op, y.rel, y.subject, y.object);
+              });
     return out;
   }
 
@@ -761,7 +790,8 @@ class Evaluator::Impl {
     Tuple t;
     t[0] = *x;
     for (const auto& [name, rel] : p_.derived) {
-      if (p_.rels[rel].arity == 1 && p_.IsSubclass(name, cls) && rels_[rel].cur.Contains(t)) {
+      if (p_.rels[rel].arity == 1 && p_.IsSubclass(name, cls) &&
+          rels_[rel].cur.Contains(t)) {
         return true;
       }
     }
@@ -785,7 +815,8 @@ class Evaluator::Impl {
     return it->second;
   }
 
-  bool Holds(const std::string& pred, const std::string& s, const std::string& o) const {
+  bool Holds(const std::string& pred, const std::string& s,
+             const std::string& o) const {
     if (IsClassName(pred)) return IsA(s, pred);
     auto d = p_.derived.find(pred);
     if (d != p_.derived.end()) {
@@ -799,7 +830,8 @@ class Evaluator::Impl {
     return BaseValue(pred, s, o).has_value();
   }
 
-  std::vector<std::pair<std::string, std::string>> Facts(const std::string& pred) const {
+  std::vector<std::pair<std::string, std::string>> Facts(
+      const std::string& pred) const {
     std::vector<std::pair<std::string, std::string>> out;
     auto d = p_.derived.find(pred);
     if (d == p_.derived.end()) return out;
@@ -853,13 +885,16 @@ class Evaluator::Impl {
   };
   struct Proof {
     std::map<FactKey, std::vector<Candidate>, FactLess> candidates;
-    std::map<FactKey, std::pair<int, int>, FactLess> rank;  // fact -> (rank, candidate)
+    std::map<FactKey, std::pair<int, int>, FactLess>
+        rank;  // fact -> (rank, candidate)
     bool truncated = false;
   };
   std::vector<FactKey> Alternatives(const Literal& l, const Val* vars) const;
   void Prove(const FactKey& target, Proof* proof) const;
-  const FactKey* Best(const std::vector<FactKey>& alternatives, const Proof& proof) const;
-  Explanation ExplainFact(const FactKey& f, const Proof& proof, int depth) const;
+  const FactKey* Best(const std::vector<FactKey>& alternatives,
+                      const Proof& proof) const;
+  Explanation ExplainFact(const FactKey& f, const Proof& proof,
+                          int depth) const;
   Explanation ExplainClass(const std::string& cls, Val x) const;
   Explanation ExplainBase(const std::string& rel, Val s, Val o) const;
   std::string AtomText(const Literal& l, const Val* vars) const;
@@ -892,7 +927,8 @@ std::string Evaluator::Impl::AtomText(const Literal& l, const Val* vars) const {
   return out + ")";
 }
 
-Explanation Evaluator::Impl::ExplainBase(const std::string& rel, Val s, Val o) const {
+Explanation Evaluator::Impl::ExplainBase(const std::string& rel, Val s,
+                                         Val o) const {
   Explanation e;
   e.kind = Explanation::Kind::kBase;
   e.pred = rel;
@@ -909,8 +945,8 @@ Explanation Evaluator::Impl::ExplainBase(const std::string& rel, Val s, Val o) c
 
 // The facts any one of which makes a positive literal hold under `vars`;
 // empty when it holds without derived facts (relation facts, model class).
-std::vector<Evaluator::Impl::FactKey> Evaluator::Impl::Alternatives(const Literal& l,
-                                                                    const Val* vars) const {
+std::vector<Evaluator::Impl::FactKey> Evaluator::Impl::Alternatives(
+    const Literal& l, const Val* vars) const {
   std::vector<FactKey> out;
   const auto& info = p_.rels[l.rel];
   Tuple t;
@@ -922,7 +958,8 @@ std::vector<Evaluator::Impl::FactKey> Evaluator::Impl::Alternatives(const Litera
   }
   if (info.kind == RelKind::kIsa) {
     auto it = instances_.find(t[0]);
-    if (it != instances_.end() && p_.IsSubclass(it->second, info.base)) return out;
+    if (it != instances_.end() && p_.IsSubclass(it->second, info.base))
+      return out;
     for (const auto& [name, rel] : p_.derived) {
       if (p_.rels[rel].arity == 1 && p_.IsSubclass(name, info.base) &&
           rels_[rel].cur.Contains(t)) {
@@ -954,7 +991,8 @@ void Evaluator::Impl::Prove(const FactKey& target, Proof* proof) const {
         c.rule = ri;
         c.vars.assign(vs, vs + r.num_vars);
         for (const Literal& l : r.body) {
-          c.deps.push_back(l.kind == LitKind::kPos ? Alternatives(l, vs) : std::vector<FactKey>{});
+          c.deps.push_back(l.kind == LitKind::kPos ? Alternatives(l, vs)
+                                                   : std::vector<FactKey>{});
         }
         cands.push_back(std::move(c));
         return false;
@@ -1010,8 +1048,8 @@ void Evaluator::Impl::Prove(const FactKey& target, Proof* proof) const {
   }
 }
 
-const Evaluator::Impl::FactKey* Evaluator::Impl::Best(const std::vector<FactKey>& alternatives,
-                                                      const Proof& proof) const {
+const Evaluator::Impl::FactKey* Evaluator::Impl::Best(
+    const std::vector<FactKey>& alternatives, const Proof& proof) const {
   const FactKey* best = nullptr;
   int best_rank = 0;
   for (const FactKey& g : alternatives) {
@@ -1025,7 +1063,8 @@ const Evaluator::Impl::FactKey* Evaluator::Impl::Best(const std::vector<FactKey>
   return best;
 }
 
-Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof, int depth) const {
+Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof,
+                                         int depth) const {
   const auto& info = p_.rels[f.first];
   const Tuple& t = f.second;
   Explanation e;
@@ -1033,11 +1072,13 @@ Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof, i
   e.pred = info.name;
   e.subject = Show(t[0]);
   if (info.arity == 2) e.object = Show(t[1]);
-  std::string fact = e.pred + "(" + e.subject + (info.arity == 2 ? ", " + e.object : "") + ")";
+  std::string fact =
+      e.pred + "(" + e.subject + (info.arity == 2 ? ", " + e.object : "") + ")";
   auto rk = proof.rank.find(f);
   if (rk == proof.rank.end()) {
     e.holds = false;
-    e.text = fact + (proof.truncated ? ": derivation too large to explain" : ": not derived");
+    e.text = fact + (proof.truncated ? ": derivation too large to explain"
+                                     : ": not derived");
     return e;
   }
   const Candidate& c = proof.candidates.at(f)[rk->second.second];
@@ -1049,8 +1090,10 @@ Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof, i
     e.rule_text = p_.texts[r.user_rule].text;
     e.rule_location = p_.texts[r.user_rule].location;
   }
-  e.text = fact + " by rule " + std::to_string(r.user_rule) + " (" + e.rule_location + ")";
-  for (int v = 0; v < r.num_vars; ++v) e.bindings.push_back({r.var_names[v], Show(vars[v])});
+  e.text = fact + " by rule " + std::to_string(r.user_rule) + " (" +
+           e.rule_location + ")";
+  for (int v = 0; v < r.num_vars; ++v)
+    e.bindings.push_back({r.var_names[v], Show(vars[v])});
   for (size_t li = 0; li < r.body.size(); ++li) {
     const Literal& l = r.body[li];
     Explanation ch;
@@ -1059,7 +1102,8 @@ Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof, i
         const auto& bi = p_.rels[l.rel];
         Tuple a;
         for (size_t k = 0; k < l.terms.size(); ++k) {
-          a[static_cast<int>(k)] = l.anon[k] ? kNone : OperandValue(l.terms[k], vars);
+          a[static_cast<int>(k)] =
+              l.anon[k] ? kNone : OperandValue(l.terms[k], vars);
         }
         if (bi.kind == RelKind::kBase2 || bi.kind == RelKind::kBase3) {
           if (l.anon[0] || l.anon[1]) {  // `rel(x, _)`: show one matching fact
@@ -1088,11 +1132,14 @@ Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof, i
             ch.subject = Show(a[0]);
             ch.text = ch.subject + " is a " + bi.base + " (derived " + d +
                       (d == bi.base ? "" : ", " + d + " is-a " + bi.base) + ")";
-            ch.children.push_back(depth < 256 ? ExplainFact(*g, proof, depth + 1) : Explanation{});
+            ch.children.push_back(depth < 256
+                                      ? ExplainFact(*g, proof, depth + 1)
+                                      : Explanation{});
           }
         } else {
           const FactKey* g = Best(c.deps[li], proof);
-          ch = g && depth < 256 ? ExplainFact(*g, proof, depth + 1) : Explanation{};
+          ch = g && depth < 256 ? ExplainFact(*g, proof, depth + 1)
+                                : Explanation{};
         }
         break;
       }
@@ -1104,7 +1151,8 @@ Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof, i
       case LitKind::kCmp:
         ch.kind = Explanation::Kind::kComparison;
         ch.holds = true;
-        ch.text = Show(OperandValue(l.lhs, vars)) + " " + internal::ToString(l.op) + " " +
+        ch.text = Show(OperandValue(l.lhs, vars)) + " " +
+                  internal::ToString(l.op) + " " +
                   Show(OperandValue(l.rhs, vars));
         break;
       case LitKind::kAgg: {
@@ -1150,13 +1198,15 @@ Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x) const {
       chain += ", " + cur + ": " + parent;
       cur = parent;
     }
-    e.text = e.subject + " is a " + cls + " (model class " + it->second + chain + ")";
+    e.text = e.subject + " is a " + cls + " (model class " + it->second +
+             chain + ")";
     return e;
   }
   Tuple t;
   t[0] = x;
   for (const auto& [name, rel] : p_.derived) {
-    if (p_.rels[rel].arity != 1 || !p_.IsSubclass(name, cls) || !rels_[rel].cur.Contains(t)) {
+    if (p_.rels[rel].arity != 1 || !p_.IsSubclass(name, cls) ||
+        !rels_[rel].cur.Contains(t)) {
       continue;
     }
     Proof proof;
@@ -1172,7 +1222,8 @@ Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x) const {
   return e;
 }
 
-Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string& s,
+Explanation Evaluator::Impl::Explain(const std::string& pred,
+                                     const std::string& s,
                                      const std::string& o) const {
   auto d = p_.derived.find(pred);
   auto sv = Find(s);
@@ -1196,7 +1247,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
     e.subject = s;
     e.object = o;
     e.text = pred + "(" + s + (o.empty() ? "" : ", " + o) + "): " +
-             (base_index_.count(pred) ? "no such relation fact" : "unknown predicate");
+             (base_index_.count(pred) ? "no such relation fact"
+                                      : "unknown predicate");
     return e;
   }
   int rel = d->second;
@@ -1254,7 +1306,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
       std::vector<Val> vars;
       std::vector<bool> bound;
     };
-    std::vector<Partial> cur{{std::vector<Val>(vars, vars + r.num_vars), head_bound}};
+    std::vector<Partial> cur{
+        {std::vector<Val>(vars, vars + r.num_vars), head_bound}};
     std::vector<int> waiting;
     int failed = -1;
     auto ready = [&](const Literal& l, const std::vector<bool>& b) {
@@ -1313,7 +1366,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
           std::copy(pb.vars.begin(), pb.vars.end(), vs);
           bool pass = false;
           if (l.kind == LitKind::kCmp) {
-            pass = Compare(OperandValue(l.lhs, vs), l.op, OperandValue(l.rhs, vs), *this);
+            pass = Compare(OperandValue(l.lhs, vs), l.op,
+                           OperandValue(l.rhs, vs), *this);
           } else if (l.kind == LitKind::kNeg) {
             Tuple key;
             uint8_t mask = 0;
@@ -1322,7 +1376,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
               key[static_cast<int>(k)] = OperandValue(l.terms[k], vs);
               mask |= static_cast<uint8_t>(1u << k);
             }
-            pass = !rels_[l.rel].cur.ForEach(mask, key, [](const Tuple&) { return true; });
+            pass = !rels_[l.rel].cur.ForEach(mask, key,
+                                             [](const Tuple&) { return true; });
           } else {
             const Aggregate& a = p_.aggs[l.agg];
             Val v = AggValue(l.agg, GroupKey(a, vs));
@@ -1367,7 +1422,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
     const auto& ast = p_.ast[r.user_rule];
     if (failed >= 0) {
       c.text = "rule " + std::to_string(r.user_rule) + " (" + c.rule_location +
-               "): no binding survives `" + ast.body[r.body[failed].user_literal].text + "`";
+               "): no binding survives `" +
+               ast.body[r.body[failed].user_literal].text + "`";
     } else {
       c.text = "rule " + std::to_string(r.user_rule) + " (" + c.rule_location +
                "): every literal has bindings, but not all together";
@@ -1379,18 +1435,27 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
 
 // --------------------------------------------------------------- Evaluator --
 
-Evaluator::Evaluator(Program program) : impl_(std::make_unique<Impl>(std::move(program))) {}
+Evaluator::Evaluator(Program program)
+    : impl_(std::make_unique<Impl>(std::move(program))) {}
 Evaluator::Evaluator(Evaluator&&) noexcept = default;
 Evaluator& Evaluator::operator=(Evaluator&&) noexcept = default;
 Evaluator::~Evaluator() = default;
 
-void Evaluator::AddInstance(const std::string& name, const std::string& base_class) {
+void Evaluator::AddInstance(const std::string& name,
+                            const std::string& base_class) {
   impl_->AddInstance(name, base_class);
 }
-void Evaluator::RemoveInstance(const std::string& name) { impl_->RemoveInstance(name); }
-void Evaluator::Apply(const BaseChange& change) { impl_->Apply(change); }
-std::vector<DerivedChange> Evaluator::Commit() { return impl_->Commit(); }
-bool Evaluator::Holds(const std::string& pred, const std::string& s, const std::string& o) const {
+void Evaluator::RemoveInstance(const std::string& name) {
+  impl_->RemoveInstance(name);
+}
+void Evaluator::Apply(const BaseChange& change) {
+  impl_->Apply(change);
+}
+std::vector<DerivedChange> Evaluator::Commit() {
+  return impl_->Commit();
+}
+bool Evaluator::Holds(const std::string& pred, const std::string& s,
+                      const std::string& o) const {
   return impl_->Holds(pred, s, o);
 }
 bool Evaluator::IsA(const std::string& instance, const std::string& cls) const {
@@ -1407,7 +1472,11 @@ Explanation Evaluator::Explain(const std::string& pred, const std::string& s,
                                const std::string& o) const {
   return impl_->Explain(pred, s, o);
 }
-const Program& Evaluator::program() const { return impl_->program_; }
-size_t Evaluator::num_base_facts() const { return impl_->num_base_facts(); }
+const Program& Evaluator::program() const {
+  return impl_->program_;
+}
+size_t Evaluator::num_base_facts() const {
+  return impl_->num_base_facts();
+}
 
 }  // namespace semap::rules

@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Renderings of an Explanation: an indented text tree and a JSON object.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "rules/evaluator.h"
 
@@ -11,14 +10,22 @@ namespace {
 
 const char* KindName(Explanation::Kind k) {
   switch (k) {
-    case Explanation::Kind::kDerived: return "derived";
-    case Explanation::Kind::kNotDerived: return "not_derived";
-    case Explanation::Kind::kRuleFails: return "rule_fails";
-    case Explanation::Kind::kBase: return "relation";
-    case Explanation::Kind::kClass: return "class";
-    case Explanation::Kind::kNegation: return "negation";
-    case Explanation::Kind::kComparison: return "comparison";
-    case Explanation::Kind::kAggregate: return "aggregate";
+    case Explanation::Kind::kDerived:
+      return "derived";
+    case Explanation::Kind::kNotDerived:
+      return "not_derived";
+    case Explanation::Kind::kRuleFails:
+      return "rule_fails";
+    case Explanation::Kind::kBase:
+      return "relation";
+    case Explanation::Kind::kClass:
+      return "class";
+    case Explanation::Kind::kNegation:
+      return "negation";
+    case Explanation::Kind::kComparison:
+      return "comparison";
+    case Explanation::Kind::kAggregate:
+      return "aggregate";
   }
   return "?";
 }
@@ -57,10 +64,14 @@ nlohmann::json Json(const Explanation& e) {
   if (!e.pred.empty()) j["pred"] = e.pred;
   if (!e.subject.empty()) j["subject"] = e.subject;
   if (!e.object.empty()) j["object"] = e.object;
-  if (std::holds_alternative<double>(e.value)) j["value"] = std::get<double>(e.value);
-  if (std::holds_alternative<std::string>(e.value)) j["value"] = std::get<std::string>(e.value);
+  if (std::holds_alternative<double>(e.value))
+    j["value"] = std::get<double>(e.value);
+  if (std::holds_alternative<std::string>(e.value))
+    j["value"] = std::get<std::string>(e.value);
   if (e.rule_index >= 0) {
-    j["rule"] = {{"index", e.rule_index}, {"text", e.rule_text}, {"location", e.rule_location}};
+    j["rule"] = {{"index", e.rule_index},
+                 {"text", e.rule_text},
+                 {"location", e.rule_location}};
   }
   if (!e.bindings.empty()) {
     nlohmann::json b = nlohmann::json::object();
@@ -84,6 +95,8 @@ std::string Explanation::ToText() const {
   return out;
 }
 
-std::string Explanation::ToJson() const { return Json(*this).dump(); }
+std::string Explanation::ToJson() const {
+  return Json(*this).dump();
+}
 
 }  // namespace semap::rules

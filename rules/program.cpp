@@ -19,12 +19,18 @@ namespace internal {
 
 const char* ToString(CmpOp op) {
   switch (op) {
-    case CmpOp::kEq: return "=";
-    case CmpOp::kNe: return "!=";
-    case CmpOp::kLt: return "<";
-    case CmpOp::kLe: return "<=";
-    case CmpOp::kGt: return ">";
-    case CmpOp::kGe: return ">=";
+    case CmpOp::kEq:
+      return "=";
+    case CmpOp::kNe:
+      return "!=";
+    case CmpOp::kLt:
+      return "<";
+    case CmpOp::kLe:
+      return "<=";
+    case CmpOp::kGt:
+      return ">";
+    case CmpOp::kGe:
+      return ">=";
   }
   return "?";
 }
@@ -60,7 +66,8 @@ std::string RuleDisplay(const std::string& text) {
     if (c == '\n' || c == '\t' || c == '\r') c = ' ';
     t += c;
   }
-  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back())))
+    t.pop_back();
   size_t b = 0;
   while (b < t.size() && std::isspace(static_cast<unsigned char>(t[b]))) ++b;
   return t.substr(b);
@@ -68,8 +75,17 @@ std::string RuleDisplay(const std::string& text) {
 
 struct Token {
   enum Kind {
-    kIdent, kString, kNumber, kLParen, kRParen, kComma, kColon, kImplies,
-    kDot, kOp, kEnd
+    kIdent,
+    kString,
+    kNumber,
+    kLParen,
+    kRParen,
+    kComma,
+    kColon,
+    kImplies,
+    kDot,
+    kOp,
+    kEnd
   } kind = kEnd;
   std::string text;
   double number = 0;
@@ -91,25 +107,30 @@ class Parser {
     if (Peek().kind == Token::kEnd) Fail(1, "the rule is empty");
     r.head = ParseAtom();
     if (Peek().kind != Token::kImplies) {
-      Fail(Peek().column, "expected ':-' after the head, found " + Describe(Peek()));
+      Fail(Peek().column,
+           "expected ':-' after the head, found " + Describe(Peek()));
     }
     Next();
     while (true) {
       r.body.push_back(ParseLiteral(false));
-      if (Peek().kind == Token::kComma) { Next(); continue; }
+      if (Peek().kind == Token::kComma) {
+        Next();
+        continue;
+      }
       break;
     }
     if (Peek().kind == Token::kDot) Next();
     if (Peek().kind != Token::kEnd) {
-      Fail(Peek().column, "expected ',' or the end of the rule, found " + Describe(Peek()));
+      Fail(Peek().column,
+           "expected ',' or the end of the rule, found " + Describe(Peek()));
     }
     return r;
   }
 
   [[noreturn]] void Fail(int column, const std::string& what) const {
     throw Error(ErrorCode::kParse, rule_.location,
-                "column " + std::to_string(column) + ": " + what + " in rule `" +
-                    Trimmed() + "`");
+                "column " + std::to_string(column) + ": " + what +
+                    " in rule `" + Trimmed() + "`");
   }
 
  private:
@@ -117,9 +138,12 @@ class Parser {
 
   static std::string Describe(const Token& t) {
     switch (t.kind) {
-      case Token::kEnd: return "the end of the rule";
-      case Token::kString: return "\"" + t.text + "\"";
-      default: return "'" + t.text + "'";
+      case Token::kEnd:
+        return "the end of the rule";
+      case Token::kString:
+        return "\"" + t.text + "\"";
+      default:
+        return "'" + t.text + "'";
     }
   }
 
@@ -129,7 +153,10 @@ class Parser {
     while (i < s.size()) {
       char c = s[i];
       int col = static_cast<int>(i) + 1;
-      if (std::isspace(static_cast<unsigned char>(c))) { ++i; continue; }
+      if (std::isspace(static_cast<unsigned char>(c))) {
+        ++i;
+        continue;
+      }
       if (c == '%') {
         while (i < s.size() && s[i] != '\n') ++i;
         continue;
@@ -138,7 +165,9 @@ class Parser {
       t.column = col;
       if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
         size_t j = i;
-        while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_')) ++j;
+        while (j < s.size() &&
+               (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_'))
+          ++j;
         t.kind = Token::kIdent;
         t.text = s.substr(i, j - i);
         i = j;
@@ -164,21 +193,46 @@ class Parser {
         t.kind = Token::kString;
         t.text = v;
         i = j + 1;
-      } else if (c == '(') { t.kind = Token::kLParen; t.text = "("; ++i; }
-      else if (c == ')') { t.kind = Token::kRParen; t.text = ")"; ++i; }
-      else if (c == ',') { t.kind = Token::kComma; t.text = ","; ++i; }
-      else if (c == ':' && i + 1 < s.size() && s[i + 1] == '-') {
-        t.kind = Token::kImplies; t.text = ":-"; i += 2;
-      } else if (c == ':') { t.kind = Token::kColon; t.text = ":"; ++i; }
-      else if (c == '.') { t.kind = Token::kDot; t.text = "."; ++i; }
-      else if (c == '=' ) { t.kind = Token::kOp; t.text = "="; ++i; }
-      else if (c == '!' && i + 1 < s.size() && s[i + 1] == '=') {
-        t.kind = Token::kOp; t.text = "!="; i += 2;
+      } else if (c == '(') {
+        t.kind = Token::kLParen;
+        t.text = "(";
+        ++i;
+      } else if (c == ')') {
+        t.kind = Token::kRParen;
+        t.text = ")";
+        ++i;
+      } else if (c == ',') {
+        t.kind = Token::kComma;
+        t.text = ",";
+        ++i;
+      } else if (c == ':' && i + 1 < s.size() && s[i + 1] == '-') {
+        t.kind = Token::kImplies;
+        t.text = ":-";
+        i += 2;
+      } else if (c == ':') {
+        t.kind = Token::kColon;
+        t.text = ":";
+        ++i;
+      } else if (c == '.') {
+        t.kind = Token::kDot;
+        t.text = ".";
+        ++i;
+      } else if (c == '=') {
+        t.kind = Token::kOp;
+        t.text = "=";
+        ++i;
+      } else if (c == '!' && i + 1 < s.size() && s[i + 1] == '=') {
+        t.kind = Token::kOp;
+        t.text = "!=";
+        i += 2;
       } else if (c == '<' || c == '>') {
         t.kind = Token::kOp;
         t.text = std::string(1, c);
         ++i;
-        if (i < s.size() && s[i] == '=') { t.text += "="; ++i; }
+        if (i < s.size() && s[i] == '=') {
+          t.text += "=";
+          ++i;
+        }
       } else {
         Fail(col, std::string("unexpected character '") + c + "'");
       }
@@ -203,7 +257,8 @@ class Parser {
   }
   void Expect(Token::Kind kind, const char* what) {
     if (Peek().kind != kind) {
-      Fail(Peek().column, std::string("expected ") + what + ", found " + Describe(Peek()));
+      Fail(Peek().column,
+           std::string("expected ") + what + ", found " + Describe(Peek()));
     }
     Next();
   }
@@ -233,15 +288,18 @@ class Parser {
         if (!allow_anon) Fail(t.column, "'_' is not allowed here");
         term.kind = AstTerm::kAnon;
       } else {
-        if (!std::islower(static_cast<unsigned char>(t.text[0])) && t.text[0] != '_') {
+        if (!std::islower(static_cast<unsigned char>(t.text[0])) &&
+            t.text[0] != '_') {
           Fail(t.column, "variable '" + t.text +
-                             "' must start with a lower-case letter (quote instance names)");
+                             "' must start with a lower-case letter (quote "
+                             "instance names)");
         }
         term.kind = AstTerm::kVar;
         term.text = t.text;
       }
     } else {
-      Fail(t.column, "expected a variable, a number or a quoted name, found " + Describe(t));
+      Fail(t.column, "expected a variable, a number or a quoted name, found " +
+                         Describe(t));
     }
     Next();
     return term;
@@ -259,7 +317,10 @@ class Parser {
     Expect(Token::kLParen, "'('");
     while (true) {
       a.args.push_back(ParseTerm(true));
-      if (Peek().kind == Token::kComma) { Next(); continue; }
+      if (Peek().kind == Token::kComma) {
+        Next();
+        continue;
+      }
       break;
     }
     Expect(Token::kRParen, "')' or ','");
@@ -269,7 +330,8 @@ class Parser {
   CmpOp ParseOp() {
     const Token& t = Peek();
     if (t.kind != Token::kOp) {
-      Fail(t.column, "expected a comparison (= != < <= > >=), found " + Describe(t));
+      Fail(t.column,
+           "expected a comparison (= != < <= > >=), found " + Describe(t));
     }
     Next();
     if (t.text == "=") return CmpOp::kEq;
@@ -295,7 +357,8 @@ class Parser {
     const Token& name = Next();
     agg.column = name.column;
     agg.kind = name.text == "count" ? AggKind::kCount
-               : name.text == "min" ? AggKind::kMin : AggKind::kMax;
+               : name.text == "min" ? AggKind::kMin
+                                    : AggKind::kMax;
     Expect(Token::kLParen, "'('");
     if (agg.kind != AggKind::kCount) {
       agg.value_var = ParseVarName();
@@ -303,9 +366,13 @@ class Parser {
     }
     while (Peek().kind != Token::kColon) {
       agg.member_vars.push_back(ParseVarName());
-      if (Peek().kind == Token::kComma) { Next(); continue; }
+      if (Peek().kind == Token::kComma) {
+        Next();
+        continue;
+      }
       if (Peek().kind != Token::kColon) {
-        Fail(Peek().column, "expected ',' or ':' in " + name.text + "(...), found " + Describe(Peek()));
+        Fail(Peek().column, "expected ',' or ':' in " + name.text +
+                                "(...), found " + Describe(Peek()));
       }
     }
     if (agg.kind == AggKind::kCount && agg.member_vars.empty()) {
@@ -314,7 +381,10 @@ class Parser {
     Next();  // ':'
     while (true) {
       agg.body.push_back(ParseLiteral(true));
-      if (Peek().kind == Token::kComma) { Next(); continue; }
+      if (Peek().kind == Token::kComma) {
+        Next();
+        continue;
+      }
       break;
     }
     Expect(Token::kRParen, "')' closing the aggregate");
@@ -325,11 +395,13 @@ class Parser {
     AstLiteral lit;
     const Token& t = Peek();
     lit.column = t.column;
-    if (t.kind == Token::kIdent && t.text == "not" && Peek(1).kind == Token::kIdent) {
+    if (t.kind == Token::kIdent && t.text == "not" &&
+        Peek(1).kind == Token::kIdent) {
       if (in_aggregate) {
         throw Error(ErrorCode::kUnsupported, rule_.location,
                     "column " + std::to_string(t.column) +
-                        ": negation inside an aggregate body is not supported in rule `" +
+                        ": negation inside an aggregate body is not supported "
+                        "in rule `" +
                         Trimmed() + "`");
       }
       Next();
@@ -340,7 +412,8 @@ class Parser {
       if (in_aggregate) {
         throw Error(ErrorCode::kUnsupported, rule_.location,
                     "column " + std::to_string(t.column) +
-                        ": an aggregate inside an aggregate is not supported in rule `" +
+                        ": an aggregate inside an aggregate is not supported "
+                        "in rule `" +
                         Trimmed() + "`");
       }
       AstAggregate agg = ParseAggregate();
@@ -349,22 +422,25 @@ class Parser {
       agg.text = TextFrom(lit.column);
       lit.kind = AstLiteral::kAggregate;
       lit.agg.push_back(std::move(agg));
-    } else if (t.kind == Token::kIdent && t.text != "_" && Peek(1).kind == Token::kLParen) {
+    } else if (t.kind == Token::kIdent && t.text != "_" &&
+               Peek(1).kind == Token::kLParen) {
       lit.kind = AstLiteral::kAtom;
       lit.atom = ParseAtom();
     } else {
       AstTerm lhs = ParseTerm(false);
       CmpOp op = ParseOp();
-      if (op == CmpOp::kEq && Peek().kind == Token::kIdent && IsAggName(Peek().text) &&
-          Peek(1).kind == Token::kLParen) {
+      if (op == CmpOp::kEq && Peek().kind == Token::kIdent &&
+          IsAggName(Peek().text) && Peek(1).kind == Token::kLParen) {
         if (in_aggregate) {
           throw Error(ErrorCode::kUnsupported, rule_.location,
                       "column " + std::to_string(Peek().column) +
-                          ": an aggregate inside an aggregate is not supported in rule `" +
+                          ": an aggregate inside an aggregate is not supported "
+                          "in rule `" +
                           Trimmed() + "`");
         }
         if (lhs.kind != AstTerm::kVar) {
-          Fail(lhs.column, "the result of an aggregate must be bound to a variable");
+          Fail(lhs.column,
+               "the result of an aggregate must be bound to a variable");
         }
         AstAggregate agg = ParseAggregate();
         agg.result_var = lhs.text;
@@ -408,7 +484,8 @@ class Compiler {
     CollectHeads();
     for (size_t i = 0; i < p_->ast.size(); ++i) CheckRule(static_cast<int>(i));
     BuildRelations();
-    for (size_t i = 0; i < p_->ast.size(); ++i) BuildUserRule(static_cast<int>(i));
+    for (size_t i = 0; i < p_->ast.size(); ++i)
+      BuildUserRule(static_cast<int>(i));
     BuildClassRules();
     Stratify();
     for (IRule& r : p_->rules) BuildPlans(r);
@@ -416,7 +493,8 @@ class Compiler {
   }
 
  private:
-  [[noreturn]] void Fail(ErrorCode code, int rule, int column, const std::string& what) const {
+  [[noreturn]] void Fail(ErrorCode code, int rule, int column,
+                         const std::string& what) const {
     const RuleText& rt = p_->texts[rule];
     std::string msg;
     if (column > 0) msg = "column " + std::to_string(column) + ": ";
@@ -426,17 +504,20 @@ class Compiler {
 
   std::string Text(int rule) const { return RuleDisplay(p_->texts[rule].text); }
 
-  bool IsClass(const std::string& s) const { return p_->schema.taxonomy.count(s) > 0; }
+  bool IsClass(const std::string& s) const {
+    return p_->schema.taxonomy.count(s) > 0;
+  }
   bool IsRelation(const std::string& s) const {
-    return std::find(p_->schema.relations.begin(), p_->schema.relations.end(), s) !=
-           p_->schema.relations.end();
+    return std::find(p_->schema.relations.begin(), p_->schema.relations.end(),
+                     s) != p_->schema.relations.end();
   }
 
   void CheckTaxonomy() {
     for (const auto& [c, parent] : p_->schema.taxonomy) {
       if (!parent.empty() && !IsClass(parent)) {
         throw Error(ErrorCode::kUnknownClass, "taxonomy",
-                    "class `" + c + "` has parent `" + parent + "`, which is not a class");
+                    "class `" + c + "` has parent `" + parent +
+                        "`, which is not a class");
       }
       std::string cur = parent;
       for (size_t n = 0; !cur.empty(); ++n) {
@@ -461,21 +542,26 @@ class Compiler {
       }
       if (IsRelation(h.pred)) {
         Fail(ErrorCode::kBadValue, r, h.column,
-             "head `" + h.pred + "` is a relation spec; spec facts are base facts and cannot be derived");
+             "head `" + h.pred +
+                 "` is a relation spec; spec facts are base facts and cannot "
+                 "be derived");
       }
-      if (h.pred == "not" || h.pred == "count" || h.pred == "min" || h.pred == "max") {
-        Fail(ErrorCode::kBadValue, r, h.column, "`" + h.pred + "` is reserved and cannot be a head");
+      if (h.pred == "not" || h.pred == "count" || h.pred == "min" ||
+          h.pred == "max") {
+        Fail(ErrorCode::kBadValue, r, h.column,
+             "`" + h.pred + "` is reserved and cannot be a head");
       }
       if (IsClass(h.pred) && n != 1) {
         Fail(ErrorCode::kBadValue, r, h.column,
-             "`" + h.pred + "` is a class and takes one argument, not " + std::to_string(n));
+             "`" + h.pred + "` is a class and takes one argument, not " +
+                 std::to_string(n));
       }
       auto it = head_arity_.find(h.pred);
       if (it != head_arity_.end() && it->second != n) {
         Fail(ErrorCode::kBadValue, r, h.column,
-             "head `" + h.pred + "` has " + std::to_string(n) + " arguments but " +
-                 p_->texts[head_first_[h.pred]].location + " gives it " +
-                 std::to_string(it->second));
+             "head `" + h.pred + "` has " + std::to_string(n) +
+                 " arguments but " + p_->texts[head_first_[h.pred]].location +
+                 " gives it " + std::to_string(it->second));
       }
       if (it == head_arity_.end()) {
         head_arity_[h.pred] = n;
@@ -483,11 +569,13 @@ class Compiler {
       }
       for (const AstTerm& t : h.args) {
         if (t.kind == AstTerm::kAnon) {
-          Fail(ErrorCode::kBadValue, r, t.column, "'_' cannot appear in a head");
+          Fail(ErrorCode::kBadValue, r, t.column,
+               "'_' cannot appear in a head");
         }
         if (t.kind == AstTerm::kNumber) {
           Fail(ErrorCode::kBadValue, r, t.column,
-               "head arguments are variables or quoted names, not the number " + t.text);
+               "head arguments are variables or quoted names, not the number " +
+                   t.text);
         }
       }
       p_->heads.push_back(h.pred);
@@ -500,14 +588,16 @@ class Compiler {
     if (IsClass(a.pred) || (head != head_arity_.end() && head->second == 1)) {
       if (n != 1) {
         Fail(ErrorCode::kBadValue, r, a.column,
-             "`" + a.pred + "` is a class and takes one argument, not " + std::to_string(n));
+             "`" + a.pred + "` is a class and takes one argument, not " +
+                 std::to_string(n));
       }
       return;
     }
     if (IsRelation(a.pred)) {
       if (n != 2 && n != 3) {
         Fail(ErrorCode::kBadValue, r, a.column,
-             "relation `" + a.pred + "` takes two arguments (and optionally its value), not " +
+             "relation `" + a.pred +
+                 "` takes two arguments (and optionally its value), not " +
                  std::to_string(n));
       }
       return;
@@ -515,20 +605,24 @@ class Compiler {
     if (head != head_arity_.end()) {
       if (n == 3) {
         Fail(ErrorCode::kBadValue, r, a.column,
-             "derived relation `" + a.pred + "` has no value; only relation specs take a third argument");
+             "derived relation `" + a.pred +
+                 "` has no value; only relation specs take a third argument");
       }
       if (n != 2) {
         Fail(ErrorCode::kBadValue, r, a.column,
-             "derived relation `" + a.pred + "` takes two arguments, not " + std::to_string(n));
+             "derived relation `" + a.pred + "` takes two arguments, not " +
+                 std::to_string(n));
       }
       return;
     }
     if (n == 1) {
       Fail(ErrorCode::kUnknownClass, r, a.column,
-           "unknown class `" + a.pred + "`: not in the taxonomy and no rule derives it");
+           "unknown class `" + a.pred +
+               "`: not in the taxonomy and no rule derives it");
     }
     Fail(ErrorCode::kBadValue, r, a.column,
-         "unknown relation `" + a.pred + "`: neither a relation spec nor the head of a rule");
+         "unknown relation `" + a.pred +
+             "`: neither a relation spec nor the head of a rule");
   }
 
   static void AtomVars(const AstAtom& a, std::set<std::string>* all,
@@ -540,12 +634,14 @@ class Compiler {
     }
   }
 
-  static void TermVar(const AstTerm& t, std::vector<std::pair<std::string, int>>* out) {
+  static void TermVar(const AstTerm& t,
+                      std::vector<std::pair<std::string, int>>* out) {
     if (t.kind == AstTerm::kVar) out->push_back({t.text, t.column});
   }
 
   // Variables of a literal other than those inside an aggregate body.
-  static std::vector<std::pair<std::string, int>> OuterVarsOf(const AstLiteral& l) {
+  static std::vector<std::pair<std::string, int>> OuterVarsOf(
+      const AstLiteral& l) {
     std::vector<std::pair<std::string, int>> v;
     switch (l.kind) {
       case AstLiteral::kAtom:
@@ -557,8 +653,10 @@ class Compiler {
         TermVar(l.rhs, &v);
         break;
       case AstLiteral::kAggregate:
-        if (!l.agg[0].result_var.empty()) v.push_back({l.agg[0].result_var, l.column});
-        else TermVar(l.agg[0].threshold, &v);
+        if (!l.agg[0].result_var.empty())
+          v.push_back({l.agg[0].result_var, l.column});
+        else
+          TermVar(l.agg[0].threshold, &v);
         break;
     }
     return v;
@@ -569,7 +667,8 @@ class Compiler {
     std::set<std::string> pos, entity, agg_bound;
     int num_pos = 0;
     for (const AstLiteral& l : rule.body) {
-      if (l.kind == AstLiteral::kAtom || l.kind == AstLiteral::kNegated) CheckAtom(r, l.atom);
+      if (l.kind == AstLiteral::kAtom || l.kind == AstLiteral::kNegated)
+        CheckAtom(r, l.atom);
       if (l.kind == AstLiteral::kAtom) {
         AtomVars(l.atom, &pos, &entity);
         ++num_pos;
@@ -582,7 +681,8 @@ class Compiler {
       }
     }
     if (num_pos == 0) {
-      Fail(ErrorCode::kBadValue, r, 0, "the body needs at least one positive atom");
+      Fail(ErrorCode::kBadValue, r, 0,
+           "the body needs at least one positive atom");
     }
     for (const AstTerm& t : rule.head.args) {
       if (t.kind != AstTerm::kVar) continue;
@@ -590,10 +690,12 @@ class Compiler {
         if (pos.count(t.text) || agg_bound.count(t.text)) {
           Fail(ErrorCode::kBadValue, r, t.column,
                "head variable `" + t.text +
-                   "` is bound only to a value; head arguments must be subjects or objects of body atoms");
+                   "` is bound only to a value; head arguments must be "
+                   "subjects or objects of body atoms");
         }
         Fail(ErrorCode::kBadValue, r, t.column,
-             "unsafe variable `" + t.text + "` in the head: not bound by a positive atom of the body");
+             "unsafe variable `" + t.text +
+                 "` in the head: not bound by a positive atom of the body");
       }
     }
     std::set<std::string> bound = pos;
@@ -615,11 +717,13 @@ class Compiler {
       for (const AstLiteral& b : a.body) {
         if (b.kind == AstLiteral::kAtom) AtomVars(b.atom, &apos, &aent);
       }
-      if (apos.empty() && std::none_of(a.body.begin(), a.body.end(), [](const AstLiteral& b) {
+      if (apos.empty() &&
+          std::none_of(a.body.begin(), a.body.end(), [](const AstLiteral& b) {
             return b.kind == AstLiteral::kAtom;
           })) {
-        Fail(ErrorCode::kBadValue, r, a.column,
-             "the aggregate `" + a.text + "` needs a positive atom in its body");
+        Fail(
+            ErrorCode::kBadValue, r, a.column,
+            "the aggregate `" + a.text + "` needs a positive atom in its body");
       }
       for (const AstLiteral& b : a.body) {
         if (b.kind != AstLiteral::kCompare) continue;
@@ -671,7 +775,8 @@ class Compiler {
                  "group variable `" + v + "` of `" + a.text +
                      "` is not bound by a positive atom outside the aggregate");
           }
-        } else if (std::find(agg_vars.begin(), agg_vars.end(), v) != agg_vars.end()) {
+        } else if (std::find(agg_vars.begin(), agg_vars.end(), v) !=
+                   agg_vars.end()) {
           ++cols;
         }
       }
@@ -683,7 +788,8 @@ class Compiler {
     }
   }
 
-  int AddRel(const std::string& name, RelKind kind, int arity, const std::string& base) {
+  int AddRel(const std::string& name, RelKind kind, int arity,
+             const std::string& base) {
     RelInfo info;
     info.name = name;
     info.kind = kind;
@@ -702,8 +808,12 @@ class Compiler {
       std::function<void(const std::vector<AstLiteral>&)> visit =
           [&](const std::vector<AstLiteral>& body) {
             for (const AstLiteral& l : body) {
-              if (l.kind == AstLiteral::kAggregate) { visit(l.agg[0].body); continue; }
-              if (l.kind != AstLiteral::kAtom && l.kind != AstLiteral::kNegated) continue;
+              if (l.kind == AstLiteral::kAggregate) {
+                visit(l.agg[0].body);
+                continue;
+              }
+              if (l.kind != AstLiteral::kAtom && l.kind != AstLiteral::kNegated)
+                continue;
               const std::string& pred = l.atom.pred;
               if (l.atom.args.size() == 1) {
                 class_atoms_.insert(pred);
@@ -712,7 +822,9 @@ class Compiler {
                 p_->relations_used.insert(pred);
                 auto& m = l.atom.args.size() == 2 ? p_->base2 : p_->base3;
                 if (!m.count(pred)) {
-                  m[pred] = AddRel(pred, l.atom.args.size() == 2 ? RelKind::kBase2 : RelKind::kBase3,
+                  m[pred] = AddRel(pred,
+                                   l.atom.args.size() == 2 ? RelKind::kBase2
+                                                           : RelKind::kBase3,
                                    static_cast<int>(l.atom.args.size()), pred);
                 }
               }
@@ -725,7 +837,10 @@ class Compiler {
       std::vector<std::string> contributors;
       for (const auto& [d, n] : head_arity_) {
         if (n != 1) continue;
-        if (d == c) { contributors.push_back(d); continue; }
+        if (d == c) {
+          contributors.push_back(d);
+          continue;
+        }
         if (!p_->IsSubclass(d, c)) continue;
         if (Guarded(d, c)) continue;
         contributors.push_back(d);
@@ -756,8 +871,9 @@ class Compiler {
       bool ok = false;
       for (const AstLiteral& l : rule.body) {
         if (l.kind == AstLiteral::kAtom && l.atom.args.size() == 1 &&
-            l.atom.args[0].kind == AstTerm::kVar && l.atom.args[0].text == h.text &&
-            IsClass(l.atom.pred) && p_->IsSubclass(l.atom.pred, c)) {
+            l.atom.args[0].kind == AstTerm::kVar &&
+            l.atom.args[0].text == h.text && IsClass(l.atom.pred) &&
+            p_->IsSubclass(l.atom.pred, c)) {
           ok = true;
           break;
         }
@@ -778,7 +894,8 @@ class Compiler {
 
   int RelOfAtom(const AstAtom& a) {
     if (a.args.size() == 1) return class_rel_.at(a.pred);
-    if (IsRelation(a.pred)) return (a.args.size() == 2 ? p_->base2 : p_->base3).at(a.pred);
+    if (IsRelation(a.pred))
+      return (a.args.size() == 2 ? p_->base2 : p_->base3).at(a.pred);
     return p_->derived.at(a.pred);
   }
 
@@ -798,10 +915,20 @@ class Compiler {
   Operand MakeOperand(const AstTerm& t, VarScope* scope) {
     Operand o;
     switch (t.kind) {
-      case AstTerm::kVar: o.is_var = true; o.var = scope->Get(t.text); break;
-      case AstTerm::kAnon: o.is_var = false; o.value = kNone; break;
-      case AstTerm::kString: o.value = Intern(t.text); break;
-      case AstTerm::kNumber: o.value = NumVal(t.number); break;
+      case AstTerm::kVar:
+        o.is_var = true;
+        o.var = scope->Get(t.text);
+        break;
+      case AstTerm::kAnon:
+        o.is_var = false;
+        o.value = kNone;
+        break;
+      case AstTerm::kString:
+        o.value = Intern(t.text);
+        break;
+      case AstTerm::kNumber:
+        o.value = NumVal(t.number);
+        break;
     }
     return o;
   }
@@ -820,7 +947,8 @@ class Compiler {
   void CheckVarCount(int r, const VarScope& s) {
     if (s.names.size() > static_cast<size_t>(kMaxVars)) {
       Fail(ErrorCode::kUnsupported, r, 0,
-           "the rule has " + std::to_string(s.names.size()) + " variables; at most 32 are supported");
+           "the rule has " + std::to_string(s.names.size()) +
+               " variables; at most 32 are supported");
     }
   }
 
@@ -830,7 +958,8 @@ class Compiler {
     ir.user_rule = r;
     ir.head_rel = p_->derived.at(rule.head.pred);
     VarScope scope;
-    for (const AstTerm& t : rule.head.args) ir.head.push_back(MakeOperand(t, &scope));
+    for (const AstTerm& t : rule.head.args)
+      ir.head.push_back(MakeOperand(t, &scope));
     auto& deps = p_->deps[rule.head.pred];
     for (size_t li = 0; li < rule.body.size(); ++li) {
       const AstLiteral& l = rule.body[li];
@@ -943,8 +1072,11 @@ class Compiler {
     sol.num_vars = static_cast<int>(scope.names.size());
     sol.var_names = scope.names;
     int agg_id = static_cast<int>(p_->aggs.size());
-    const char* kname = a.kind == AggKind::kCount ? "count" : a.kind == AggKind::kMin ? "min" : "max";
-    int sol_rel = AddRel(std::string(kname) + "#" + std::to_string(agg_id) + " of " + p_->texts[r].location,
+    const char* kname = a.kind == AggKind::kCount ? "count"
+                        : a.kind == AggKind::kMin ? "min"
+                                                  : "max";
+    int sol_rel = AddRel(std::string(kname) + "#" + std::to_string(agg_id) +
+                             " of " + p_->texts[r].location,
                          RelKind::kSol, static_cast<int>(cols.size()), "");
     p_->rels[sol_rel].agg = agg_id;
     sol.head_rel = sol_rel;
@@ -998,8 +1130,10 @@ class Compiler {
     std::vector<std::vector<int>> out(n);
     for (const IRule& r : p_->rules) {
       for (const Literal& l : r.body) {
-        if (l.kind == LitKind::kPos || l.kind == LitKind::kNeg) out[l.rel].push_back(r.head_rel);
-        if (l.kind == LitKind::kAgg) out[p_->aggs[l.agg].sol_rel].push_back(r.head_rel);
+        if (l.kind == LitKind::kPos || l.kind == LitKind::kNeg)
+          out[l.rel].push_back(r.head_rel);
+        if (l.kind == LitKind::kAgg)
+          out[p_->aggs[l.agg].sol_rel].push_back(r.head_rel);
       }
     }
     std::vector<int> index(n, -1), low(n, 0), comp(n, -1);
@@ -1085,9 +1219,9 @@ class Compiler {
         if (bc != hc) continue;
         const Component& c = p_->components[hc];
         int where = r.user_rule >= 0 ? r.user_rule : sol_owner_.at(r.head_rel);
-        std::string lit_text = r.user_rule >= 0
-                                   ? p_->ast[r.user_rule].body[l.user_literal].text
-                                   : std::string("its aggregate");
+        std::string lit_text =
+            r.user_rule >= 0 ? p_->ast[r.user_rule].body[l.user_literal].text
+                             : std::string("its aggregate");
         std::string names;
         for (int u : c.user_rules) {
           if (!names.empty()) names += ", ";
@@ -1095,8 +1229,10 @@ class Compiler {
         }
         throw Error(ErrorCode::kCycle, p_->texts[where].location,
                     "cycle through " +
-                        std::string(l.kind == LitKind::kNeg ? "negation" : "an aggregate") +
-                        " at `" + lit_text + "`; the rules in the cycle: " + names);
+                        std::string(l.kind == LitKind::kNeg ? "negation"
+                                                            : "an aggregate") +
+                        " at `" + lit_text +
+                        "`; the rules in the cycle: " + names);
       }
     }
   }
@@ -1137,16 +1273,19 @@ class Compiler {
     return s;
   }
 
-  bool Ready(const IRule& r, const Literal& l, const std::vector<bool>& bound) const {
+  bool Ready(const IRule& r, const Literal& l,
+             const std::vector<bool>& bound) const {
     auto ok = [&](const Operand& o) { return !o.is_var || bound[o.var]; };
     switch (l.kind) {
-      case LitKind::kPos: return false;
+      case LitKind::kPos:
+        return false;
       case LitKind::kNeg:
         for (size_t k = 0; k < l.terms.size(); ++k) {
           if (!l.anon[k] && !ok(l.terms[k])) return false;
         }
         return true;
-      case LitKind::kCmp: return ok(l.lhs) && ok(l.rhs);
+      case LitKind::kCmp:
+        return ok(l.lhs) && ok(l.rhs);
       case LitKind::kAgg: {
         const Aggregate& a = p_->aggs[l.agg];
         for (int v : a.group_vars) {
@@ -1160,7 +1299,8 @@ class Compiler {
     return false;
   }
 
-  void Complete(IRule& r, Plan* plan, std::vector<bool> bound, std::vector<bool> done) {
+  void Complete(IRule& r, Plan* plan, std::vector<bool> bound,
+                std::vector<bool> done) {
     auto& rels = p_->rels;
     while (true) {
       bool progress = false;
@@ -1197,7 +1337,10 @@ class Compiler {
         }
         int score = nb * 10 - static_cast<int>(l.terms.size());
         if (nb == static_cast<int>(l.terms.size())) score += 1000;
-        if (score > best_score) { best_score = score; best = static_cast<int>(li); }
+        if (score > best_score) {
+          best_score = score;
+          best = static_cast<int>(li);
+        }
       }
       if (best < 0) {
         if (!progress) break;
@@ -1261,12 +1404,18 @@ Program::Program(std::shared_ptr<const internal::CompiledProgram> compiled)
     : compiled_(std::move(compiled)) {}
 Program::~Program() = default;
 
-int Program::num_rules() const { return static_cast<int>(compiled_->texts.size()); }
-const std::string& Program::rule_text(int i) const { return compiled_->texts.at(i).text; }
+int Program::num_rules() const {
+  return static_cast<int>(compiled_->texts.size());
+}
+const std::string& Program::rule_text(int i) const {
+  return compiled_->texts.at(i).text;
+}
 const std::string& Program::rule_location(int i) const {
   return compiled_->texts.at(i).location;
 }
-const std::string& Program::rule_head(int i) const { return compiled_->heads.at(i); }
+const std::string& Program::rule_head(int i) const {
+  return compiled_->heads.at(i);
+}
 
 std::vector<std::vector<int>> Program::strata() const {
   std::vector<std::vector<int>> out;
@@ -1346,7 +1495,9 @@ bool Program::DependsOn(const std::string& pred, const std::string& on,
   return found;
 }
 
-const Schema& Program::schema() const { return compiled_->schema; }
+const Schema& Program::schema() const {
+  return compiled_->schema;
+}
 
 Program Compile(const std::vector<RuleText>& rules, const Schema& schema) {
   return Program(internal::Compiler(rules, schema).Run());

@@ -25,11 +25,21 @@ constexpr uint64_t kTagMask = 0xFFFF000000000000ull;
 constexpr uint64_t kSymTag = 0x7FF9000000000000ull;
 constexpr Val kNone = 0x7FFA000000000000ull;
 
-inline bool IsSym(Val v) { return (v & kTagMask) == kSymTag; }
-inline bool IsNum(Val v) { return (v & 0x7FF0000000000000ull) != 0x7FF0000000000000ull; }
-inline uint32_t SymId(Val v) { return static_cast<uint32_t>(v); }
-inline Val SymVal(uint32_t id) { return kSymTag | id; }
-inline double NumOf(Val v) { return std::bit_cast<double>(v); }
+inline bool IsSym(Val v) {
+  return (v & kTagMask) == kSymTag;
+}
+inline bool IsNum(Val v) {
+  return (v & 0x7FF0000000000000ull) != 0x7FF0000000000000ull;
+}
+inline uint32_t SymId(Val v) {
+  return static_cast<uint32_t>(v);
+}
+inline Val SymVal(uint32_t id) {
+  return kSymTag | id;
+}
+inline double NumOf(Val v) {
+  return std::bit_cast<double>(v);
+}
 inline Val NumVal(double d) {
   if (d == 0.0) d = 0.0;  // one zero
   return std::bit_cast<Val>(d);
@@ -61,7 +71,7 @@ struct AstAtom {
 
 struct AstAggregate {
   AggKind kind = AggKind::kCount;
-  std::string value_var;                // min/max only
+  std::string value_var;                 // min/max only
   std::vector<std::string> member_vars;  // the z variables
   std::vector<AstLiteral> body;
   std::string result_var;  // `n = count(...)`; empty for the compare form
@@ -102,8 +112,8 @@ struct RelInfo {
   int arity = 1;
   std::string base;  // base relation or class name
   int component = -1;
-  int agg = -1;                // kSol: the aggregate it feeds
-  std::set<uint8_t> masks;     // index masks the plans use
+  int agg = -1;                 // kSol: the aggregate it feeds
+  std::set<uint8_t> masks;      // index masks the plans use
   std::vector<int> head_rules;  // internal rules writing it
 };
 
@@ -136,12 +146,12 @@ struct Literal {
 struct Aggregate {
   AggKind kind = AggKind::kCount;
   int sol_rel = -1;
-  int num_group = 0;              // leading columns of the solution relation
-  std::vector<int> group_vars;    // outer rule vars for those columns
-  int value_col = -1;             // min/max
-  std::vector<int> member_cols;   // the z columns
-  int result_var = -1;            // bind/check form
-  CmpOp op = CmpOp::kGe;          // compare form
+  int num_group = 0;             // leading columns of the solution relation
+  std::vector<int> group_vars;   // outer rule vars for those columns
+  int value_col = -1;            // min/max
+  std::vector<int> member_cols;  // the z columns
+  int result_var = -1;           // bind/check form
+  CmpOp op = CmpOp::kGe;         // compare form
   Operand threshold;
   std::string text;
   int rule = -1;  // the internal rule using it
@@ -164,9 +174,9 @@ struct IRule {
   std::vector<Literal> body;
   int num_vars = 0;
   std::vector<std::string> var_names;
-  int user_rule = -1;  // -1 for internal rules
-  Plan head_plan;                  // head bound
-  Plan full_plan;                  // nothing bound (first evaluation)
+  int user_rule = -1;               // -1 for internal rules
+  Plan head_plan;                   // head bound
+  Plan full_plan;                   // nothing bound (first evaluation)
   std::vector<Plan> trigger_plans;  // per body literal; empty if none
 };
 

@@ -22,7 +22,8 @@ struct Tuple {
   Val& operator[](int i) { return v[i]; }
   Val operator[](int i) const { return v[i]; }
   friend bool operator==(const Tuple& a, const Tuple& b) {
-    return ((a.v[0] ^ b.v[0]) | (a.v[1] ^ b.v[1]) | (a.v[2] ^ b.v[2]) | (a.v[3] ^ b.v[3])) == 0;
+    return ((a.v[0] ^ b.v[0]) | (a.v[1] ^ b.v[1]) | (a.v[2] ^ b.v[2]) |
+            (a.v[3] ^ b.v[3])) == 0;
   }
 };
 
@@ -84,14 +85,16 @@ class IdTable {
   bool Erase(uint64_t h, Eq&& eq) {
     uint32_t* found = FindSlot(h, eq);
     if (!found) return false;
-    size_t hole = static_cast<size_t>(reinterpret_cast<Slot*>(found) - slots_.data());
+    size_t hole =
+        static_cast<size_t>(reinterpret_cast<Slot*>(found) - slots_.data());
     size_t j = hole;
     while (true) {
       j = (j + 1) & mask_;
       Slot& s = slots_[j];
       if (s.id == kEmpty) break;
       size_t home = s.tag & mask_;
-      bool in_range = hole <= j ? (hole < home && home <= j) : (hole < home || home <= j);
+      bool in_range =
+          hole <= j ? (hole < home && home <= j) : (hole < home || home <= j);
       if (!in_range) {
         slots_[hole] = s;
         hole = j;
@@ -169,7 +172,8 @@ class TupleStore {
 
   bool Insert(const Tuple& t) {
     uint64_t h = TupleHash{}(t);
-    if (ids_.Find(h, [&](uint32_t id) { return tuples_[id] == t; }) != kNil) return false;
+    if (ids_.Find(h, [&](uint32_t id) { return tuples_[id] == t; }) != kNil)
+      return false;
     uint32_t id;
     if (!free_.empty()) {
       id = free_.back();
@@ -186,7 +190,8 @@ class TupleStore {
     for (Index& ix : indexes_) {
       Tuple key = Project(t, ix.mask);
       uint64_t kh = TupleHash{}(key);
-      uint32_t* head = ix.heads.FindSlot(kh, [&](uint32_t o) { return Project(tuples_[o], ix.mask) == key; });
+      uint32_t* head = ix.heads.FindSlot(
+          kh, [&](uint32_t o) { return Project(tuples_[o], ix.mask) == key; });
       Link& l = ix.links[id];
       l.prev = kNil;
       if (!head) {
@@ -214,7 +219,9 @@ class TupleStore {
       } else {
         Tuple key = Project(t, ix.mask);
         uint64_t kh = TupleHash{}(key);
-        auto is_key = [&](uint32_t o) { return Project(tuples_[o], ix.mask) == key; };
+        auto is_key = [&](uint32_t o) {
+          return Project(tuples_[o], ix.mask) == key;
+        };
         if (l.next == kNil) {
           ix.heads.Erase(kh, is_key);
         } else {
@@ -261,7 +268,9 @@ class TupleStore {
     for (const Index& ix : indexes_) {
       if (ix.mask != mask) continue;
       Tuple k = Project(key, mask);
-      uint32_t head = ix.heads.Find(TupleHash{}(k), [&](uint32_t o) { return Project(tuples_[o], mask) == k; });
+      uint32_t head = ix.heads.Find(TupleHash{}(k), [&](uint32_t o) {
+        return Project(tuples_[o], mask) == k;
+      });
       for (uint32_t id = head; id != kNil; id = ix.links[id].next) {
         if (f(tuples_[id])) return true;
       }
@@ -289,7 +298,8 @@ class TupleStore {
     uint32_t next, prev;
   };
   uint32_t FindId(const Tuple& t) const {
-    return ids_.Find(TupleHash{}(t), [&](uint32_t id) { return tuples_[id] == t; });
+    return ids_.Find(TupleHash{}(t),
+                     [&](uint32_t id) { return tuples_[id] == t; });
   }
 
   struct Index {

@@ -38,10 +38,18 @@ struct GTerm {
   std::string s;
   double d = 0;
 };
-GTerm Var(std::string n) { return {GTerm::kVar, std::move(n), 0}; }
-GTerm Sym(std::string n) { return {GTerm::kSym, std::move(n), 0}; }
-GTerm Num(double d) { return {GTerm::kNum, "", d}; }
-GTerm Anon() { return {GTerm::kAnon, "", 0}; }
+GTerm Var(std::string n) {
+  return {GTerm::kVar, std::move(n), 0};
+}
+GTerm Sym(std::string n) {
+  return {GTerm::kSym, std::move(n), 0};
+}
+GTerm Num(double d) {
+  return {GTerm::kNum, "", d};
+}
+GTerm Anon() {
+  return {GTerm::kAnon, "", 0};
+}
 
 struct GAtom {
   std::string pred;
@@ -76,9 +84,12 @@ struct GRule {
 
 std::string TermText(const GTerm& t) {
   switch (t.k) {
-    case GTerm::kVar: return t.s;
-    case GTerm::kSym: return "\"" + t.s + "\"";
-    case GTerm::kAnon: return "_";
+    case GTerm::kVar:
+      return t.s;
+    case GTerm::kSym:
+      return "\"" + t.s + "\"";
+    case GTerm::kAnon:
+      return "_";
     case GTerm::kNum: {
       std::ostringstream o;
       o << t.d;
@@ -89,24 +100,34 @@ std::string TermText(const GTerm& t) {
 }
 std::string AtomText(const GAtom& a) {
   std::string s = a.pred + "(";
-  for (size_t i = 0; i < a.args.size(); ++i) s += (i ? ", " : "") + TermText(a.args[i]);
+  for (size_t i = 0; i < a.args.size(); ++i)
+    s += (i ? ", " : "") + TermText(a.args[i]);
   return s + ")";
 }
-std::string CmpText(const GCmp& c) { return TermText(c.l) + " " + c.op + " " + TermText(c.r); }
+std::string CmpText(const GCmp& c) {
+  return TermText(c.l) + " " + c.op + " " + TermText(c.r);
+}
 std::string RuleText_(const GRule& r) {
   std::string s = AtomText(r.head) + " :- ";
   for (size_t i = 0; i < r.body.size(); ++i) {
     if (i) s += ", ";
     const GLit& l = r.body[i];
     switch (l.k) {
-      case GLit::kPos: s += AtomText(l.atom); break;
-      case GLit::kNeg: s += "not " + AtomText(l.atom); break;
-      case GLit::kCmp: s += CmpText(l.cmp); break;
+      case GLit::kPos:
+        s += AtomText(l.atom);
+        break;
+      case GLit::kNeg:
+        s += "not " + AtomText(l.atom);
+        break;
+      case GLit::kCmp:
+        s += CmpText(l.cmp);
+        break;
       case GLit::kAgg: {
         const GAgg& a = l.agg;
         std::string in = a.kind + "(";
         if (!a.vvar.empty()) in += a.vvar + ", ";
-        for (size_t k = 0; k < a.members.size(); ++k) in += (k ? ", " : "") + a.members[k];
+        for (size_t k = 0; k < a.members.size(); ++k)
+          in += (k ? ", " : "") + a.members[k];
         in += " : ";
         bool first = true;
         for (const GAtom& at : a.atoms) {
@@ -132,8 +153,10 @@ std::string RuleText_(const GRule& r) {
 
 struct World {
   std::map<std::string, std::string> taxonomy = {
-      {"A", ""}, {"B", "A"}, {"C", "A"}, {"D", "B"}, {"E", ""}, {"P0", "B"}, {"P1", "A"}};
-  std::vector<std::string> model_classes = {"A", "B", "C", "D", "E", "P0", "P1"};
+      {"A", ""}, {"B", "A"},  {"C", "A"}, {"D", "B"},
+      {"E", ""}, {"P0", "B"}, {"P1", "A"}};
+  std::vector<std::string> model_classes = {"A", "B",  "C", "D",
+                                            "E", "P0", "P1"};
   std::vector<std::string> rels = {"r", "s", "t"};
   // Derived predicates: name -> (arity, layer).
   std::map<std::string, std::pair<int, int>> derived = {
@@ -172,13 +195,16 @@ class Generator {
     for (const auto& [name, al] : w_.derived) {
       int n = 1 + Pick(2);
       if (al.first == 2 && Coin(0.3)) {
-        // Transitive closure: H(x, y) :- B(x, y).  H(x, y) :- B2(x, z), H(z, y).
+        // Transitive closure: H(x, y) :- B(x, y).  H(x, y) :- B2(x, z), H(z,
+        // y).
         GRule base, step;
         base.layer = step.layer = al.second;
         base.head = {name, {Var("x"), Var("y")}};
-        base.body.push_back(Pos(BinaryPred(al.second, false), {Var("x"), Var("y")}));
+        base.body.push_back(
+            Pos(BinaryPred(al.second, false), {Var("x"), Var("y")}));
         step.head = base.head;
-        step.body.push_back(Pos(BinaryPred(al.second, false), {Var("x"), Var("z")}));
+        step.body.push_back(
+            Pos(BinaryPred(al.second, false), {Var("x"), Var("z")}));
         step.body.push_back(Pos(name, {Var("z"), Var("y")}));
         if (Coin(0.3)) {
           GLit c;
@@ -191,16 +217,21 @@ class Generator {
         f->recursion++;
         continue;
       }
-      for (int i = 0; i < n; ++i) rules.push_back(Rule(name, al.first, al.second, f));
+      for (int i = 0; i < n; ++i)
+        rules.push_back(Rule(name, al.first, al.second, f));
     }
     return rules;
   }
 
  private:
   int Pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
-  bool Coin(double p) { return std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
+  bool Coin(double p) {
+    return std::uniform_real_distribution<double>(0, 1)(rng_) < p;
+  }
   template <class T>
-  const T& OneOf(const std::vector<T>& v) { return v[Pick(static_cast<int>(v.size()))]; }
+  const T& OneOf(const std::vector<T>& v) {
+    return v[Pick(static_cast<int>(v.size()))];
+  }
 
   static GLit Pos(std::string pred, std::vector<GTerm> args) {
     GLit l;
@@ -214,7 +245,8 @@ class Generator {
   std::string BinaryPred(int layer, bool strict) {
     std::vector<std::string> c = w_.rels;
     for (const auto& [d, al] : w_.derived) {
-      if (al.first == 2 && (strict ? al.second < layer : al.second <= layer)) c.push_back(d);
+      if (al.first == 2 && (strict ? al.second < layer : al.second <= layer))
+        c.push_back(d);
     }
     return OneOf(c);
   }
@@ -225,7 +257,8 @@ class Generator {
       if (strict ? l < layer : l <= layer) c.push_back(k);
     }
     for (const auto& [d, al] : w_.derived) {
-      if (al.first == 1 && !w_.taxonomy.count(d) && (strict ? al.second < layer : al.second <= layer)) {
+      if (al.first == 1 && !w_.taxonomy.count(d) &&
+          (strict ? al.second < layer : al.second <= layer)) {
         c.push_back(d);
       }
     }
@@ -293,10 +326,12 @@ class Generator {
       if (kind == 0 && ent.size() >= 2) {
         c.cmp = {Var(ent[0]), Coin(0.5) ? "!=" : "=", Var(ent[1])};
       } else if (kind == 1) {
-        c.cmp = {Var(OneOf(ent)), Coin(0.7) ? "!=" : "=", Sym("i" + std::to_string(Pick(4)))};
+        c.cmp = {Var(OneOf(ent)), Coin(0.7) ? "!=" : "=",
+                 Sym("i" + std::to_string(Pick(4)))};
         f->constant++;
       } else if (!val.empty()) {
-        static const std::vector<std::string> ops = {"<", "<=", ">", ">=", "=", "!="};
+        static const std::vector<std::string> ops = {"<",  "<=", ">",
+                                                     ">=", "=",  "!="};
         if (val.size() >= 2 && Coin(0.4)) {
           c.cmp = {Var(val[0]), OneOf(ops), Var(val[1])};
         } else if (Coin(0.2)) {
@@ -342,19 +377,23 @@ class Generator {
       if (kind != 0 && !IsRel(p)) {
         p = OneOf(w_.rels);  // min/max need a value
       }
-      GAtom at{p, Coin(0.5) ? std::vector<GTerm>{Var(g), Var(z)} : std::vector<GTerm>{Var(z), Var(g)}};
+      GAtom at{p, Coin(0.5) ? std::vector<GTerm>{Var(g), Var(z)}
+                            : std::vector<GTerm>{Var(z), Var(g)}};
       bool with_value = IsRel(p) && (kind != 0 || Coin(0.4));
       if (with_value) at.args.push_back(Var(w));
       a.atoms.push_back(at);
       if (ent.size() >= 2 && Coin(0.25)) {
-        // A second group variable: the members joined to another bound variable.
+        // A second group variable: the members joined to another bound
+        // variable.
         std::string g2 = OneOf(ent);
         while (g2 == g) g2 = OneOf(ent);
         a.atoms.push_back({BinaryPred(layer, true), {Var(z), Var(g2)}});
         f->two_groups++;
       }
       if (Coin(0.3)) a.atoms.push_back({ClassPred(layer, true), {Var(z)}});
-      if (with_value && Coin(0.3)) a.cmps.push_back({Var(w), Coin(0.5) ? "<" : ">=", Num((1 + Pick(9)) / 10.0)});
+      if (with_value && Coin(0.3))
+        a.cmps.push_back(
+            {Var(w), Coin(0.5) ? "<" : ">=", Num((1 + Pick(9)) / 10.0)});
       a.members = {z};
       GLit follow;
       bool has_follow = false;
@@ -365,11 +404,13 @@ class Generator {
           a.result = "n";
           f->count_bind++;
           follow.k = GLit::kCmp;
-          static const std::vector<std::string> ops = {"<", "<=", ">", ">=", "=", "!="};
+          static const std::vector<std::string> ops = {"<",  "<=", ">",
+                                                       ">=", "=",  "!="};
           follow.cmp = {Var("n"), OneOf(ops), Num(Pick(4))};
           has_follow = true;
         } else {
-          static const std::vector<std::string> ops = {">=", ">", "<", "<=", "="};
+          static const std::vector<std::string> ops = {">=", ">", "<",
+                                                       "<=", "="};
           a.op = OneOf(ops);
           a.thr = Num(Pick(4));
         }
@@ -380,7 +421,8 @@ class Generator {
         if (Coin(0.5)) {
           a.result = "m";
           follow.k = GLit::kCmp;
-          static const std::vector<std::string> ops = {"<", "<=", ">", ">=", "=", "!="};
+          static const std::vector<std::string> ops = {"<",  "<=", ">",
+                                                       ">=", "=",  "!="};
           if (!val.empty() && Coin(0.6)) {
             follow.cmp = {Var(OneOf(val)), OneOf(ops), Var("m")};
           } else {
@@ -390,7 +432,8 @@ class Generator {
         } else {
           static const std::vector<std::string> ops = {"<", "<=", ">", ">="};
           a.op = OneOf(ops);
-          a.thr = !val.empty() && Coin(0.5) ? Var(OneOf(val)) : Num((1 + Pick(9)) / 10.0);
+          a.thr = !val.empty() && Coin(0.5) ? Var(OneOf(val))
+                                            : Num((1 + Pick(9)) / 10.0);
         }
       }
       r.body.push_back(l);
@@ -409,7 +452,8 @@ using Fact = std::pair<std::string, std::string>;
 
 class Naive {
  public:
-  Naive(const World& w, const std::vector<GRule>& rules) : w_(w), rules_(rules) {
+  Naive(const World& w, const std::vector<GRule>& rules)
+      : w_(w), rules_(rules) {
     // Names that only rules mention (a head constant can make a fact about
     // a name no instance or base fact has).
     auto add = [&](const GAtom& a) {
@@ -449,7 +493,8 @@ class Naive {
           std::vector<Fact> out;
           Env env;
           Solve(r, Order(r), 0, &env, &out);
-          for (const Fact& f : out) changed |= derived[r.head.pred].insert(f).second;
+          for (const Fact& f : out)
+            changed |= derived[r.head.pred].insert(f).second;
         }
       }
     }
@@ -459,7 +504,8 @@ class Naive {
     auto it = instances.find(x);
     if (it != instances.end() && w_.IsSub(it->second, c)) return true;
     for (const auto& [d, al] : w_.derived) {
-      if (al.first == 1 && w_.IsSub(d, c) && derived.at(d).count({x, ""})) return true;
+      if (al.first == 1 && w_.IsSub(d, c) && derived.at(d).count({x, ""}))
+        return true;
     }
     return false;
   }
@@ -469,10 +515,12 @@ class Naive {
 
   static bool Less(const V& a, const V& b, bool* ok) {
     *ok = true;
-    if (std::holds_alternative<double>(a) && std::holds_alternative<double>(b)) {
+    if (std::holds_alternative<double>(a) &&
+        std::holds_alternative<double>(b)) {
       return std::get<double>(a) < std::get<double>(b);
     }
-    if (std::holds_alternative<std::string>(a) && std::holds_alternative<std::string>(b)) {
+    if (std::holds_alternative<std::string>(a) &&
+        std::holds_alternative<std::string>(b)) {
       return std::get<std::string>(a) < std::get<std::string>(b);
     }
     *ok = false;
@@ -492,10 +540,14 @@ class Naive {
   }
   static V TermValue(const GTerm& t, const Env& env) {
     switch (t.k) {
-      case GTerm::kVar: return env.at(t.s);
-      case GTerm::kSym: return t.s;
-      case GTerm::kNum: return t.d;
-      case GTerm::kAnon: return std::monostate{};
+      case GTerm::kVar:
+        return env.at(t.s);
+      case GTerm::kSym:
+        return t.s;
+      case GTerm::kNum:
+        return t.d;
+      case GTerm::kAnon:
+        return std::monostate{};
     }
     return std::monostate{};
   }
@@ -503,9 +555,12 @@ class Naive {
   // Positives first, then aggregates, then the filters.
   static std::vector<const GLit*> Order(const GRule& r) {
     std::vector<const GLit*> o;
-    for (const GLit& l : r.body) if (l.k == GLit::kPos) o.push_back(&l);
-    for (const GLit& l : r.body) if (l.k == GLit::kAgg) o.push_back(&l);
-    for (const GLit& l : r.body) if (l.k == GLit::kCmp || l.k == GLit::kNeg) o.push_back(&l);
+    for (const GLit& l : r.body)
+      if (l.k == GLit::kPos) o.push_back(&l);
+    for (const GLit& l : r.body)
+      if (l.k == GLit::kAgg) o.push_back(&l);
+    for (const GLit& l : r.body)
+      if (l.k == GLit::kCmp || l.k == GLit::kNeg) o.push_back(&l);
     return o;
   }
 
@@ -519,7 +574,8 @@ class Naive {
   }
 
   // Enumerates the tuples of an atom's predicate as value vectors.
-  void Tuples(const GAtom& a, const std::function<void(const std::vector<V>&)>& f) const {
+  void Tuples(const GAtom& a,
+              const std::function<void(const std::vector<V>&)>& f) const {
     if (IsClassPred(a.pred)) {
       for (const std::string& x : universe_) {
         if (ClassHolds(a.pred, x)) f({x});
@@ -569,12 +625,13 @@ class Naive {
     return any;
   }
 
-  void Solve(const GRule& r, const std::vector<const GLit*>& order, size_t i, Env* env,
-             std::vector<Fact>* out) {
+  void Solve(const GRule& r, const std::vector<const GLit*>& order, size_t i,
+             Env* env, std::vector<Fact>* out) {
     if (i == order.size()) {
       Fact f;
       f.first = std::get<std::string>(TermValue(r.head.args[0], *env));
-      if (r.head.args.size() == 2) f.second = std::get<std::string>(TermValue(r.head.args[1], *env));
+      if (r.head.args.size() == 2)
+        f.second = std::get<std::string>(TermValue(r.head.args[1], *env));
       out->push_back(f);
       return;
     }
@@ -598,14 +655,16 @@ class Naive {
         std::function<void(size_t)> body = [&](size_t k) {
           if (k == a.atoms.size()) {
             for (const GCmp& c : a.cmps) {
-              if (!Cmp(TermValue(c.l, *env), c.op, TermValue(c.r, *env))) return;
+              if (!Cmp(TermValue(c.l, *env), c.op, TermValue(c.r, *env)))
+                return;
             }
             std::vector<V> m;
             for (const std::string& z : a.members) m.push_back(env->at(z));
             members.insert(m);
             if (!a.vvar.empty()) {
               const V& v = env->at(a.vvar);
-              if (std::holds_alternative<double>(v)) values.push_back(std::get<double>(v));
+              if (std::holds_alternative<double>(v))
+                values.push_back(std::get<double>(v));
             }
             return;
           }
@@ -617,8 +676,9 @@ class Naive {
           result = static_cast<double>(members.size());
         } else {
           if (values.empty()) return;
-          result = a.kind == "min" ? *std::min_element(values.begin(), values.end())
-                                   : *std::max_element(values.begin(), values.end());
+          result = a.kind == "min"
+                       ? *std::min_element(values.begin(), values.end())
+                       : *std::max_element(values.begin(), values.end());
         }
         if (!a.result.empty()) {
           Env saved = *env;
@@ -640,8 +700,9 @@ class Naive {
 
 // ------------------------------------------------------------------ run --
 
-std::vector<DerivedChange> Diff(const std::map<std::string, std::set<Fact>>& before,
-                                const std::map<std::string, std::set<Fact>>& after) {
+std::vector<DerivedChange> Diff(
+    const std::map<std::string, std::set<Fact>>& before,
+    const std::map<std::string, std::set<Fact>>& after) {
   std::vector<DerivedChange> out;
   for (const auto& [pred, facts] : after) {
     const auto& old = before.count(pred) ? before.at(pred) : std::set<Fact>{};
@@ -652,22 +713,26 @@ std::vector<DerivedChange> Diff(const std::map<std::string, std::set<Fact>>& bef
       if (!facts.count(f)) out.push_back({'-', pred, f.first, f.second});
     }
   }
-  std::sort(out.begin(), out.end(), [](const DerivedChange& a, const DerivedChange& b) {
-    return std::tie(a.op, a.rel, a.subject, a.object) < std::tie(b.op, b.rel, b.subject, b.object);
-  });
+  std::sort(out.begin(), out.end(),
+            [](const DerivedChange& a, const DerivedChange& b) {
+              return std::tie(a.op, a.rel, a.subject, a.object) <
+                     std::tie(b.op, b.rel, b.subject, b.object);
+            });
   return out;
 }
 
 std::string Show(const std::vector<DerivedChange>& v) {
   std::string s;
   for (const auto& c : v) {
-    s += std::string(1, c.op) + c.rel + "(" + c.subject + (c.object.empty() ? "" : ", " + c.object) + ") ";
+    s += std::string(1, c.op) + c.rel + "(" + c.subject +
+         (c.object.empty() ? "" : ", " + c.object) + ") ";
   }
   return s;
 }
 
 struct Totals {
-  long batches = 0, added = 0, removed = 0, value_changes = 0, instance_ops = 0, explained = 0;
+  long batches = 0, added = 0, removed = 0, value_changes = 0, instance_ops = 0,
+       explained = 0;
   int recursive_programs = 0;
 };
 
@@ -681,14 +746,19 @@ V RandomValue(std::mt19937& rng, const std::string& rel) {
   return d(rng) / 10.0;
 }
 
-void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* totals, Features* f) {
+void RunSeed(uint32_t seed, int programs, int batches_per_program,
+             Totals* totals, Features* f) {
   std::mt19937 rng(seed);
   World w;
   Schema schema;
   schema.taxonomy = w.taxonomy;
   schema.relations = w.rels;
-  auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
-  auto coin = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
+  auto pick = [&](int n) {
+    return std::uniform_int_distribution<int>(0, n - 1)(rng);
+  };
+  auto coin = [&](double p) {
+    return std::uniform_real_distribution<double>(0, 1)(rng) < p;
+  };
   std::vector<std::string> names;
   for (int i = 0; i < 9; ++i) names.push_back("i" + std::to_string(i));
   names.push_back("L0");  // a fact party that is not an instance
@@ -698,10 +768,12 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
     std::vector<RuleText> texts;
     std::string listing;
     for (size_t i = 0; i < rules.size(); ++i) {
-      texts.push_back({RuleText_(rules[i]), "gen rules[" + std::to_string(i) + "]"});
+      texts.push_back(
+          {RuleText_(rules[i]), "gen rules[" + std::to_string(i) + "]"});
       listing += texts.back().text + "\n";
     }
-    SCOPED_TRACE("seed " + std::to_string(seed) + " program " + std::to_string(prog) + ":\n" + listing);
+    SCOPED_TRACE("seed " + std::to_string(seed) + " program " +
+                 std::to_string(prog) + ":\n" + listing);
     Program program = Compile(texts, schema);
     for (int s = 0; s < static_cast<int>(program.strata().size()); ++s) {
       if (program.stratum_is_recursive(s)) {
@@ -716,7 +788,8 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
     // Initial world: some instances and facts.
     for (const std::string& n : names) {
       if (n[0] == 'i' && coin(0.75)) {
-        std::string c = w.model_classes[pick(static_cast<int>(w.model_classes.size()))];
+        std::string c =
+            w.model_classes[pick(static_cast<int>(w.model_classes.size()))];
         ev.AddInstance(n, c);
         naive.instances[n] = c;
       }
@@ -734,8 +807,10 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
     for (int batch = 0; batch <= batches_per_program; ++batch) {
       std::string log;
       auto show_v = [](const V& v) {
-        if (std::holds_alternative<double>(v)) return std::to_string(std::get<double>(v));
-        if (std::holds_alternative<std::string>(v)) return std::get<std::string>(v);
+        if (std::holds_alternative<double>(v))
+          return std::to_string(std::get<double>(v));
+        if (std::holds_alternative<std::string>(v))
+          return std::get<std::string>(v);
         return std::string("none");
       };
       if (batch > 0) {
@@ -752,28 +827,39 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
             facts[{a, b}] = v;
             log += "add " + rel + "(" + a + "," + b + ")=" + show_v(v) + "; ";
           } else if (kind < 60) {
-            auto it = std::next(facts.begin(), pick(static_cast<int>(facts.size())));
-            ev.Apply({BaseChange::kRemove, rel, it->first.first, it->first.second, {}});
-            log += "remove " + rel + "(" + it->first.first + "," + it->first.second + "); ";
+            auto it =
+                std::next(facts.begin(), pick(static_cast<int>(facts.size())));
+            ev.Apply({BaseChange::kRemove,
+                      rel,
+                      it->first.first,
+                      it->first.second,
+                      {}});
+            log += "remove " + rel + "(" + it->first.first + "," +
+                   it->first.second + "); ";
             facts.erase(it);
           } else if (kind < 85) {
-            auto it = std::next(facts.begin(), pick(static_cast<int>(facts.size())));
+            auto it =
+                std::next(facts.begin(), pick(static_cast<int>(facts.size())));
             V v = RandomValue(rng, rel);
-            ev.Apply({BaseChange::kChange, rel, it->first.first, it->first.second, v});
+            ev.Apply({BaseChange::kChange, rel, it->first.first,
+                      it->first.second, v});
             it->second = v;
-            log += "change " + rel + "(" + it->first.first + "," + it->first.second + ")=" + show_v(v) + "; ";
+            log += "change " + rel + "(" + it->first.first + "," +
+                   it->first.second + ")=" + show_v(v) + "; ";
             totals->value_changes++;
           } else if (kind < 93) {
             std::string n = names[pick(9)];
             if (naive.instances.count(n)) continue;
-            std::string c = w.model_classes[pick(static_cast<int>(w.model_classes.size()))];
+            std::string c =
+                w.model_classes[pick(static_cast<int>(w.model_classes.size()))];
             ev.AddInstance(n, c);
             naive.instances[n] = c;
             log += "instance " + n + ":" + c + "; ";
             totals->instance_ops++;
           } else {
             if (naive.instances.empty()) continue;
-            auto it = std::next(naive.instances.begin(), pick(static_cast<int>(naive.instances.size())));
+            auto it = std::next(naive.instances.begin(),
+                                pick(static_cast<int>(naive.instances.size())));
             std::string n = it->first;
             ev.RemoveInstance(n);
             naive.instances.erase(it);
@@ -782,7 +868,11 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
             for (auto& [r, fs] : naive.base) {
               for (auto fi = fs.begin(); fi != fs.end();) {
                 if (fi->first.first == n || fi->first.second == n) {
-                  ev.Apply({BaseChange::kRemove, r, fi->first.first, fi->first.second, {}});
+                  ev.Apply({BaseChange::kRemove,
+                            r,
+                            fi->first.first,
+                            fi->first.second,
+                            {}});
                   fi = fs.erase(fi);
                 } else {
                   ++fi;
@@ -815,12 +905,14 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
           bool unary = w.derived.at(pred).first == 1;
           for (const Fact& fact : facts) {
             Explanation e = ev.Explain(pred, fact.first, fact.second);
-            ASSERT_TRUE(e.holds) << pred << "(" << fact.first << ", " << fact.second << ")\n"
-                                 << e.ToText();
+            ASSERT_TRUE(e.holds)
+                << pred << "(" << fact.first << ", " << fact.second << ")\n"
+                << e.ToText();
             totals->explained++;
           }
           std::string a = names[pick(static_cast<int>(names.size()))];
-          std::string b = unary ? "" : names[pick(static_cast<int>(names.size()))];
+          std::string b =
+              unary ? "" : names[pick(static_cast<int>(names.size()))];
           if (!facts.count({a, b}) && !(unary && naive.ClassHolds(pred, a))) {
             Explanation e = ev.Explain(pred, a, b);
             ASSERT_FALSE(e.holds) << e.ToText();
@@ -828,7 +920,8 @@ void RunSeed(uint32_t seed, int programs, int batches_per_program, Totals* total
           }
         }
       }
-      for (const auto& c : got) (c.op == '+' ? totals->added : totals->removed)++;
+      for (const auto& c : got)
+        (c.op == '+' ? totals->added : totals->removed)++;
       prev = naive.derived;
       totals->batches++;
     }
@@ -840,21 +933,27 @@ TEST(RulesDifferential, EvaluatorEqualsNaiveAfterEveryBatch) {
   Features f;
   // SEMAP_RULES_SEEDS=n runs n seeds instead of the fixed five (the long run).
   uint32_t seeds = 5;
-  if (const char* env = std::getenv("SEMAP_RULES_SEEDS")) seeds = static_cast<uint32_t>(std::atoi(env));
-  uint32_t first = 1;  // SEMAP_RULES_FIRST_SEED=k starts there (to replay one seed)
-  if (const char* env = std::getenv("SEMAP_RULES_FIRST_SEED")) first = static_cast<uint32_t>(std::atoi(env));
+  if (const char* env = std::getenv("SEMAP_RULES_SEEDS"))
+    seeds = static_cast<uint32_t>(std::atoi(env));
+  uint32_t first =
+      1;  // SEMAP_RULES_FIRST_SEED=k starts there (to replay one seed)
+  if (const char* env = std::getenv("SEMAP_RULES_FIRST_SEED"))
+    first = static_cast<uint32_t>(std::atoi(env));
   for (uint32_t seed = first; seed < first + seeds; ++seed) {
     RunSeed(seed, 25, 45, &totals, &f);
     if (HasFatalFailure()) return;
   }
-  std::printf("batches %ld, derived +%ld -%ld, value changes %ld, instance ops %ld, "
-              "recursive programs %d\n",
-              totals.batches, totals.added, totals.removed, totals.value_changes,
-              totals.instance_ops, totals.recursive_programs);
-  std::printf("features: recursion %d negation %d count %d (bind %d) min %d max %d "
-              "value cmp %d constants %d anon-neg %d class atoms %d two-group aggregates %d\n",
-              f.recursion, f.negation, f.count, f.count_bind, f.min, f.max, f.value_cmp,
-              f.constant, f.anon_neg, f.class_atom, f.two_groups);
+  std::printf(
+      "batches %ld, derived +%ld -%ld, value changes %ld, instance ops %ld, "
+      "recursive programs %d\n",
+      totals.batches, totals.added, totals.removed, totals.value_changes,
+      totals.instance_ops, totals.recursive_programs);
+  std::printf(
+      "features: recursion %d negation %d count %d (bind %d) min %d max %d "
+      "value cmp %d constants %d anon-neg %d class atoms %d two-group "
+      "aggregates %d\n",
+      f.recursion, f.negation, f.count, f.count_bind, f.min, f.max, f.value_cmp,
+      f.constant, f.anon_neg, f.class_atom, f.two_groups);
   EXPECT_GE(totals.batches, 5000);
   EXPECT_GT(totals.explained, 1000);
   EXPECT_GT(totals.added, 1000);

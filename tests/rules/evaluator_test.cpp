@@ -20,18 +20,29 @@
 namespace semap::rules {
 
 void PrintTo(const DerivedChange& c, std::ostream* os) {
-  *os << c.op << c.rel << "(" << c.subject << (c.object.empty() ? "" : ", " + c.object) << ")";
+  *os << c.op << c.rel << "(" << c.subject
+      << (c.object.empty() ? "" : ", " + c.object) << ")";
 }
 
 namespace {
 
 Schema OfficeSchema() {
   Schema s;
-  s.taxonomy = {{"Object", ""},      {"Furniture", "Object"}, {"Table", "Furniture"},
-                {"DeskTable", "Table"}, {"OfficeDesk", "DeskTable"}, {"Seat", "Furniture"},
-                {"Chair", "Seat"},    {"Device", "Object"},   {"PC", "Device"},
-                {"Monitor", "Device"}, {"Person", "Object"},   {"Mug", "Object"},
-                {"Room", ""},         {"Office", "Room"},     {"ComputerLab", "Room"}};
+  s.taxonomy = {{"Object", ""},
+                {"Furniture", "Object"},
+                {"Table", "Furniture"},
+                {"DeskTable", "Table"},
+                {"OfficeDesk", "DeskTable"},
+                {"Seat", "Furniture"},
+                {"Chair", "Seat"},
+                {"Device", "Object"},
+                {"PC", "Device"},
+                {"Monitor", "Device"},
+                {"Person", "Object"},
+                {"Mug", "Object"},
+                {"Room", ""},
+                {"Office", "Room"},
+                {"ComputerLab", "Room"}};
   s.relations = {"object_in_room",   "object_on_table", "chair_near_table",
                  "monitor_on_table", "person_on",       "object_near"};
   return s;
@@ -39,31 +50,37 @@ Schema OfficeSchema() {
 
 std::vector<RuleText> OfficeRules() {
   std::vector<std::string> texts = {
-      "Office(r)        :- Room(r), object_in_room(d, r), DeskTable(d), not ComputerLab(r).",
-      "ComputerLab(r)   :- Room(r), count(p : object_in_room(p, r), PC(p)) >= 3.",
-      "Workplace(d)     :- DeskTable(d), chair_near_table(c, d), monitor_on_table(m, d).",
+      "Office(r)        :- Room(r), object_in_room(d, r), DeskTable(d), not "
+      "ComputerLab(r).",
+      "ComputerLab(r)   :- Room(r), count(p : object_in_room(p, r), PC(p)) >= "
+      "3.",
+      "Workplace(d)     :- DeskTable(d), chair_near_table(c, d), "
+      "monitor_on_table(m, d).",
       "near_pair(a, b)  :- object_near(a, b, v), v < 0.5, a != b.",
-      "in_room(x, r)    :- object_on_table(x, t), in_room(t, r).          % recursion",
+      "in_room(x, r)    :- object_on_table(x, t), in_room(t, r).          % "
+      "recursion",
       "in_room(x, r)    :- object_in_room(x, r).",
       "free_desk(d, r)  :- in_room(d, r), DeskTable(d), not occupied(d).",
       "occupied(d)      :- chair_near_table(c, d), person_on(p, c).",
   };
   std::vector<RuleText> out;
   for (size_t i = 0; i < texts.size(); ++i) {
-    out.push_back({texts[i], "office.yaml:" + std::to_string(100 + i) + " rules[" +
-                                 std::to_string(i) + "]"});
+    out.push_back({texts[i], "office.yaml:" + std::to_string(100 + i) +
+                                 " rules[" + std::to_string(i) + "]"});
   }
   return out;
 }
 
 BaseChange Add(std::string rel, std::string s, std::string o, Value v = {}) {
-  return {BaseChange::kAdd, std::move(rel), std::move(s), std::move(o), std::move(v)};
+  return {BaseChange::kAdd, std::move(rel), std::move(s), std::move(o),
+          std::move(v)};
 }
 BaseChange Remove(std::string rel, std::string s, std::string o) {
   return {BaseChange::kRemove, std::move(rel), std::move(s), std::move(o), {}};
 }
 BaseChange Change(std::string rel, std::string s, std::string o, Value v) {
-  return {BaseChange::kChange, std::move(rel), std::move(s), std::move(o), std::move(v)};
+  return {BaseChange::kChange, std::move(rel), std::move(s), std::move(o),
+          std::move(v)};
 }
 
 std::vector<RuleText> Rules(std::vector<std::string> texts) {
@@ -93,7 +110,8 @@ class OfficeTest : public ::testing::Test {
     ev_.AddInstance("monitor_1", "Monitor");
     ev_.AddInstance("mug_1", "Mug");
     ev_.AddInstance("alice", "Person");
-    for (int i = 0; i < 3; ++i) ev_.AddInstance("pc_" + std::to_string(i), "PC");
+    for (int i = 0; i < 3; ++i)
+      ev_.AddInstance("pc_" + std::to_string(i), "PC");
     ev_.Apply(Add("object_in_room", "desk_1", "room_1"));
     ev_.Apply(Add("object_in_room", "desk_2", "room_2"));
     ev_.Apply(Add("object_in_room", "pc_0", "room_2"));
@@ -121,28 +139,33 @@ TEST_F(OfficeTest, InitialModel) {
   EXPECT_TRUE(ev_.Holds("in_room", "monitor_1", "room_1"));
   EXPECT_TRUE(ev_.Holds("free_desk", "desk_1", "room_1"));
   EXPECT_TRUE(ev_.Holds("free_desk", "desk_2", "room_2"));
-  std::vector<std::pair<std::string, std::string>> offices = {{"room_1", ""}, {"room_2", ""}};
+  std::vector<std::pair<std::string, std::string>> offices = {{"room_1", ""},
+                                                              {"room_2", ""}};
   EXPECT_EQ(ev_.Facts("Office"), offices);
   // Initial commit reports everything as added, sorted.
   ASSERT_FALSE(initial_.empty());
   for (const auto& c : initial_) EXPECT_EQ(c.op, '+');
-  EXPECT_TRUE(std::is_sorted(initial_.begin(), initial_.end(), [](const auto& a, const auto& b) {
-    return std::tie(a.op, a.rel, a.subject, a.object) < std::tie(b.op, b.rel, b.subject, b.object);
-  }));
+  EXPECT_TRUE(std::is_sorted(
+      initial_.begin(), initial_.end(), [](const auto& a, const auto& b) {
+        return std::tie(a.op, a.rel, a.subject, a.object) <
+               std::tie(b.op, b.rel, b.subject, b.object);
+      }));
 }
 
 TEST_F(OfficeTest, CountThresholdAndNegationFlip) {
   ev_.AddInstance("pc_x", "PC");
   ev_.Apply(Add("object_in_room", "pc_x", "room_2"));
   Changes c = ev_.Commit();
-  EXPECT_EQ(c, (Changes{Plus("ComputerLab", "room_2"), Plus("in_room", "pc_x", "room_2"),
+  EXPECT_EQ(c, (Changes{Plus("ComputerLab", "room_2"),
+                        Plus("in_room", "pc_x", "room_2"),
                         Minus("Office", "room_2")}));
   EXPECT_TRUE(ev_.IsA("room_2", "ComputerLab"));
   EXPECT_TRUE(ev_.IsA("room_2", "Room"));
   ev_.Apply(Remove("object_in_room", "pc_x", "room_2"));
   c = ev_.Commit();
-  EXPECT_EQ(c, (Changes{Plus("Office", "room_2"), Minus("ComputerLab", "room_2"),
-                        Minus("in_room", "pc_x", "room_2")}));
+  EXPECT_EQ(c,
+            (Changes{Plus("Office", "room_2"), Minus("ComputerLab", "room_2"),
+                     Minus("in_room", "pc_x", "room_2")}));
 }
 
 TEST_F(OfficeTest, RecursionAddsAndRemovesTransitively) {
@@ -151,10 +174,12 @@ TEST_F(OfficeTest, RecursionAddsAndRemovesTransitively) {
   EXPECT_EQ(c, (Changes{Plus("in_room", "pc_2", "room_1")}));
   ev_.Apply(Remove("object_in_room", "desk_1", "room_1"));
   c = ev_.Commit();
-  EXPECT_EQ(c, (Changes{Minus("Office", "room_1"), Minus("free_desk", "desk_1", "room_1"),
+  EXPECT_EQ(c, (Changes{Minus("Office", "room_1"),
+                        Minus("free_desk", "desk_1", "room_1"),
                         Minus("in_room", "desk_1", "room_1"),
                         Minus("in_room", "monitor_1", "room_1"),
-                        Minus("in_room", "mug_1", "room_1"), Minus("in_room", "pc_2", "room_1")}));
+                        Minus("in_room", "mug_1", "room_1"),
+                        Minus("in_room", "pc_2", "room_1")}));
 }
 
 TEST_F(OfficeTest, NegationThroughDerivedPredicate) {
@@ -187,7 +212,8 @@ TEST_F(OfficeTest, ChangesThatCancelWithinABatchAreNotReported) {
 TEST_F(OfficeTest, InstanceRemovalWithItsFacts) {
   ev_.RemoveInstance("desk_2");
   ev_.Apply(Remove("object_in_room", "desk_2", "room_2"));
-  EXPECT_EQ(ev_.Commit(), (Changes{Minus("Office", "room_2"), Minus("free_desk", "desk_2", "room_2"),
+  EXPECT_EQ(ev_.Commit(), (Changes{Minus("Office", "room_2"),
+                                   Minus("free_desk", "desk_2", "room_2"),
                                    Minus("in_room", "desk_2", "room_2")}));
   EXPECT_THROW(ev_.RemoveInstance("desk_2"), Error);
 }
@@ -197,7 +223,8 @@ TEST_F(OfficeTest, MembersAndIsAIncludeDerivedClassesAndTaxonomy) {
   EXPECT_TRUE(ev_.IsA("desk_1", "Furniture"));
   EXPECT_FALSE(ev_.IsA("desk_1", "Room"));
   EXPECT_TRUE(ev_.IsA("room_1", "Office"));
-  EXPECT_EQ(ev_.Members("Office"), (std::vector<std::string>{"room_1", "room_2"}));
+  EXPECT_EQ(ev_.Members("Office"),
+            (std::vector<std::string>{"room_1", "room_2"}));
   EXPECT_EQ(ev_.Members("Workplace"), (std::vector<std::string>{"desk_1"}));
 }
 
@@ -208,15 +235,19 @@ TEST_F(OfficeTest, ExplainDerivedFact) {
   EXPECT_EQ(e.rule_location, "office.yaml:106 rules[6]");
   ASSERT_EQ(e.children.size(), 3u);
   EXPECT_EQ(e.children[0].kind, Explanation::Kind::kDerived);  // in_room
-  EXPECT_EQ(e.children[1].text,
-            "desk_1 is a DeskTable (model class OfficeDesk, OfficeDesk: DeskTable)");
+  EXPECT_EQ(
+      e.children[1].text,
+      "desk_1 is a DeskTable (model class OfficeDesk, OfficeDesk: DeskTable)");
   EXPECT_EQ(e.children[2].kind, Explanation::Kind::kNegation);
   EXPECT_EQ(e.children[2].text, "no occupied(desk_1)");
   std::string text = e.ToText();
-  EXPECT_NE(text.find("object_in_room(desk_1, room_1)"), std::string::npos) << text;
+  EXPECT_NE(text.find("object_in_room(desk_1, room_1)"), std::string::npos)
+      << text;
   std::string json = e.ToJson();
   EXPECT_NE(json.find("\"bindings\""), std::string::npos);
-  EXPECT_NE(json.find("\"location\":\"office.yaml:106 rules[6]\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"location\":\"office.yaml:106 rules[6]\""),
+            std::string::npos)
+      << json;
 
   Explanation near = ev_.Explain("near_pair", "mug_1", "monitor_1");
   ASSERT_TRUE(near.holds);
@@ -241,15 +272,17 @@ TEST_F(OfficeTest, ExplainRecursiveAndAggregate) {
   ASSERT_EQ(lab.children.size(), 2u);
   EXPECT_EQ(lab.children[1].kind, Explanation::Kind::kAggregate);
   EXPECT_EQ(std::get<double>(lab.children[1].value), 3.0);
-  EXPECT_EQ(lab.children[1].members, (std::vector<std::string>{"pc_0", "pc_1", "pc_x"}));
+  EXPECT_EQ(lab.children[1].members,
+            (std::vector<std::string>{"pc_0", "pc_1", "pc_x"}));
 }
 
 TEST_F(OfficeTest, ExplainFactThatDoesNotHold) {
   Explanation e = ev_.Explain("Workplace", "desk_2");
   EXPECT_FALSE(e.holds);
   ASSERT_EQ(e.children.size(), 1u);
-  EXPECT_NE(e.children[0].text.find("no binding survives `chair_near_table(c, d)`"),
-            std::string::npos)
+  EXPECT_NE(
+      e.children[0].text.find("no binding survives `chair_near_table(c, d)`"),
+      std::string::npos)
       << e.children[0].text;
   Explanation b = ev_.Explain("object_in_room", "mug_1", "room_2");
   EXPECT_FALSE(b.holds);
@@ -263,15 +296,17 @@ TEST(Evaluator, DerivedClassPropagatesToTaxonomyParents) {
   s.taxonomy = {{"Room", ""}, {"Office", "Room"}, {"Thing", ""}};
   s.relations = {"in"};
   // Office is derived without a Room(...) guard, so Room atoms see it.
-  Evaluator ev(Compile(Rules({"Office(r) :- in(d, r), Thing(d).",
-                              "big(r, r) :- Room(r), in(a, r), in(b, r), a != b."}),
-                       s));
+  Evaluator ev(
+      Compile(Rules({"Office(r) :- in(d, r), Thing(d).",
+                     "big(r, r) :- Room(r), in(a, r), in(b, r), a != b."}),
+              s));
   ev.AddInstance("space", "Thing");  // not a Room by model
   ev.AddInstance("t1", "Thing");
   ev.AddInstance("t2", "Thing");
   ev.Apply(Add("in", "t1", "space"));
   ev.Apply(Add("in", "t2", "space"));
-  EXPECT_EQ(ev.Commit(), (Changes{Plus("Office", "space"), Plus("big", "space", "space")}));
+  EXPECT_EQ(ev.Commit(),
+            (Changes{Plus("Office", "space"), Plus("big", "space", "space")}));
   EXPECT_TRUE(ev.IsA("space", "Room"));
   ev.Apply(Remove("in", "t1", "space"));
   EXPECT_EQ(ev.Commit(), (Changes{Minus("big", "space", "space")}));
@@ -285,23 +320,27 @@ TEST(Evaluator, MinMaxConstantsAndAnonymous) {
   s.taxonomy = {{"Obj", ""}};
   s.relations = {"dist", "on"};
   Evaluator ev(Compile(
-      Rules({"nearest(a, b) :- dist(a, b, v), m = min(w, z : dist(a, z, w)), v = m.",
+      Rules({"nearest(a, b) :- dist(a, b, v), m = min(w, z : dist(a, z, w)), v "
+             "= m.",
              "farthest(a, b) :- dist(a, b, v), max(w, z : dist(a, z, w)) <= v.",
              "Loose(x) :- Obj(x), not on(x, _).",
              "on_table(x) :- on(x, \"table\").",
-             "Crowded(x) :- Obj(x), n = count(y : dist(x, y, w), w < 1), n >= 2."}),
+             "Crowded(x) :- Obj(x), n = count(y : dist(x, y, w), w < 1), n >= "
+             "2."}),
       s));
   for (std::string n : {"a", "b", "c", "table"}) ev.AddInstance(n, "Obj");
   ev.Apply(Add("dist", "a", "b", 0.5));
   ev.Apply(Add("dist", "a", "c", 0.9));
   ev.Apply(Add("on", "b", "table"));
-  EXPECT_EQ(ev.Commit(),
-            (Changes{Plus("Crowded", "a"), Plus("Loose", "a"), Plus("Loose", "c"),
-                     Plus("Loose", "table"), Plus("farthest", "a", "c"),
-                     Plus("nearest", "a", "b"), Plus("on_table", "b")}));
+  EXPECT_EQ(
+      ev.Commit(),
+      (Changes{Plus("Crowded", "a"), Plus("Loose", "a"), Plus("Loose", "c"),
+               Plus("Loose", "table"), Plus("farthest", "a", "c"),
+               Plus("nearest", "a", "b"), Plus("on_table", "b")}));
   ev.Apply(Change("dist", "a", "c", 0.1));
-  EXPECT_EQ(ev.Commit(), (Changes{Plus("farthest", "a", "b"), Plus("nearest", "a", "c"),
-                                  Minus("farthest", "a", "c"), Minus("nearest", "a", "b")}));
+  EXPECT_EQ(ev.Commit(),
+            (Changes{Plus("farthest", "a", "b"), Plus("nearest", "a", "c"),
+                     Minus("farthest", "a", "c"), Minus("nearest", "a", "b")}));
   ev.Apply(Change("dist", "a", "b", 1.5));
   EXPECT_EQ(ev.Commit(), (Changes{Minus("Crowded", "a")}));
   ev.Apply(Add("on", "a", "b"));
@@ -314,11 +353,13 @@ TEST(Evaluator, TwoAggregatesInOneRule) {
   s.relations = {"in", "dist"};
   // Two mugs and something else in a room, and a room whose farthest thing
   // is closer than 2 m to the door.
-  Evaluator ev(Compile(Rules({"MugRoom(r) :- Room(r), n = count(x : in(x, r), Mug(x)), "
-                              "m = count(y : in(y, r)), n >= 2, n < m.",
-                              "tidy(r, d) :- Room(r), dist(d, r), max(v, x : in(x, r), dist(d, x, v)) < 2, "
-                              "count(x : in(x, r)) >= 1."}),
-                       s));
+  Evaluator ev(
+      Compile(Rules({"MugRoom(r) :- Room(r), n = count(x : in(x, r), Mug(x)), "
+                     "m = count(y : in(y, r)), n >= 2, n < m.",
+                     "tidy(r, d) :- Room(r), dist(d, r), max(v, x : in(x, r), "
+                     "dist(d, x, v)) < 2, "
+                     "count(x : in(x, r)) >= 1."}),
+              s));
   ev.AddInstance("r", "Room");
   ev.AddInstance("door", "Obj");
   ev.AddInstance("m1", "Mug");
@@ -331,7 +372,8 @@ TEST(Evaluator, TwoAggregatesInOneRule) {
   ev.AddInstance("m2", "Mug");
   ev.Apply(Add("in", "m2", "r"));
   ev.Apply(Add("dist", "door", "m2", 2.5));
-  EXPECT_EQ(ev.Commit(), (Changes{Plus("MugRoom", "r"), Minus("tidy", "r", "door")}));
+  EXPECT_EQ(ev.Commit(),
+            (Changes{Plus("MugRoom", "r"), Minus("tidy", "r", "door")}));
   ev.Apply(Change("dist", "door", "m2", 1.0));
   EXPECT_EQ(ev.Commit(), (Changes{Plus("tidy", "r", "door")}));
 }
@@ -353,7 +395,8 @@ TEST(Evaluator, CountWithZeroGroupBindsZero) {
   Schema s;
   s.taxonomy = {{"Room", ""}, {"Obj", ""}};
   s.relations = {"in"};
-  Evaluator ev(Compile(Rules({"Empty(r) :- Room(r), n = count(x : in(x, r)), n = 0."}), s));
+  Evaluator ev(Compile(
+      Rules({"Empty(r) :- Room(r), n = count(x : in(x, r)), n = 0."}), s));
   ev.AddInstance("r1", "Room");
   ev.AddInstance("o", "Obj");
   EXPECT_EQ(ev.Commit(), (Changes{Plus("Empty", "r1")}));
@@ -399,7 +442,8 @@ TEST(Evaluator, LabelsCompareAsStrings) {
   Schema s;
   s.taxonomy = {{"Obj", ""}};
   s.relations = {"rcc"};
-  Evaluator ev(Compile(Rules({"touching(a, b) :- rcc(a, b, l), l = \"EC\"."}), s));
+  Evaluator ev(
+      Compile(Rules({"touching(a, b) :- rcc(a, b, l), l = \"EC\"."}), s));
   ev.Apply(Add("rcc", "a", "b", std::string("EC")));
   ev.Apply(Add("rcc", "a", "c", std::string("DC")));
   EXPECT_EQ(ev.Commit(), (Changes{Plus("touching", "a", "b")}));
