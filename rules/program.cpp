@@ -1470,14 +1470,13 @@ bool Program::IsDerived(const std::string& pred) const {
   return compiled_->derived.count(pred) > 0;
 }
 
-bool Program::DependsOn(const std::string& pred, const std::string& on,
-                        bool* through_negation) const {
-  if (through_negation) *through_negation = false;
+std::map<std::string, bool> Program::Dependencies(
+    const std::string& pred) const {
   const auto& deps = compiled_->deps;
-  // States (predicate, passed a negation); breadth first.
+  // States (predicate, passed a negation or an aggregate); depth first.
+  std::map<std::string, bool> out;
   std::set<std::pair<std::string, bool>> seen;
   std::vector<std::pair<std::string, bool>> work{{pred, false}};
-  bool found = false;
   while (!work.empty()) {
     auto [p, neg] = work.back();
     work.pop_back();
@@ -1485,14 +1484,19 @@ bool Program::DependsOn(const std::string& pred, const std::string& on,
     if (it == deps.end()) continue;
     for (const auto& [q, qneg] : it->second) {
       std::pair<std::string, bool> next{q, neg || qneg};
-      if (q == on) {
-        found = true;
-        if (next.second && through_negation) *through_negation = true;
-      }
+      out[q] = out[q] || next.second;
       if (seen.insert(next).second) work.push_back(next);
     }
   }
-  return found;
+  return out;
+}
+
+bool Program::DependsOn(const std::string& pred, const std::string& on,
+                        bool* through_negation) const {
+  std::map<std::string, bool> all = Dependencies(pred);
+  auto it = all.find(on);
+  if (through_negation) *through_negation = it != all.end() && it->second;
+  return it != all.end();
 }
 
 const Schema& Program::schema() const {

@@ -86,6 +86,14 @@ class Program {
   bool DependsOn(const std::string& pred, const std::string& on,
                  bool* through_negation = nullptr) const;
 
+  /**
+   * Every predicate `pred` depends on, transitively (base relations,
+   * classes, derived predicates), each mapped to whether some dependency
+   * path to it passes a negated atom or an aggregate. Empty for a predicate
+   * that no rule derives.
+   */
+  std::map<std::string, bool> Dependencies(const std::string& pred) const;
+
   /** The schema the program was compiled against. */
   const Schema& schema() const;
 

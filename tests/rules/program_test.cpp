@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -259,6 +260,14 @@ TEST(Compile, DesignExamplesStratifyWithTheOfficeTaxonomy) {
   EXPECT_FALSE(p.DependsOn("near_pair", "on", &neg));
   EXPECT_TRUE(p.DependsOn("in_room", "on", &neg));
   EXPECT_FALSE(neg);
+  std::map<std::string, bool> deps = p.Dependencies("Office");
+  EXPECT_EQ(deps, (std::map<std::string, bool>{
+                      {"ComputerLab", true},
+                      {"DeskTable", false},
+                      {"PC", true},
+                      {"Room", true},  // also through not ComputerLab(r)
+                      {"object_in_room", true}}));
+  EXPECT_TRUE(p.Dependencies("Room").empty());
 }
 
 // Mangled rules (characters dropped, duplicated or replaced) either compile
