@@ -21,8 +21,7 @@ struct CompiledProgram;
 struct Schema {
   /** class -> parent class ("" for a root). */
   std::map<std::string, std::string> taxonomy;
-  /** Base binary relations (maintained spec names); their facts carry values.
-   */
+  /** Base binary relations (spec names); their facts carry values. */
   std::vector<std::string> relations;
 };
 
