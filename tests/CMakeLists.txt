@@ -83,7 +83,7 @@ semap_test(NAME semap_incremental_tests
 semap_test(NAME semap_rules_tests PARTS common PREFIX rules.
   SOURCES rules/program_test.cpp rules/evaluator_test.cpp
     rules/differential_test.cpp
-  LIBS semap_rules)
+  LIBS semap_rules nlohmann_json::nlohmann_json)
 
 # The semap program (tests/apps/, label `cli`).
 if(TARGET semap)

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <tuple>
@@ -244,6 +245,13 @@ TEST_F(OfficeTest, ExplainDerivedFact) {
   EXPECT_NE(text.find("object_in_room(desk_1, room_1)"), std::string::npos)
       << text;
   std::string json = e.ToJson();
+  nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j["kind"], "derived");
+  EXPECT_EQ(j["rule"]["index"], 6);
+  EXPECT_EQ(j["bindings"]["d"], "desk_1");
+  ASSERT_EQ(j["children"].size(), 3u);
+  EXPECT_EQ(j["children"][2]["kind"], "negation");
+  EXPECT_EQ(j["children"][0]["children"][0]["kind"], "relation");
   EXPECT_NE(json.find("\"bindings\""), std::string::npos);
   EXPECT_NE(json.find("\"location\":\"office.yaml:106 rules[6]\""),
             std::string::npos)
