@@ -16,11 +16,16 @@
 //                            of the desk and of everything stacked on it
 //                            (recursion), Office and free_desk flip;
 //   BM_InitialEvaluation     AddInstance + Apply of every fact + Commit.
-// Each batch benchmark times every iteration (steady clock around
-// Apply + Commit) and reports p50_us and p99_us, plus the baseline measured
+// Each batch benchmark times every iteration (steady clock and the thread's
+// CPU clock around Apply + Commit) and reports p50_us and p99_us (wall) and
+// p50_cpu_us and p99_cpu_us, plus the baseline measured
 // in the same run: the same evaluator re-run from scratch on the same facts
-// (scratch_us, the better of two runs, destruction not included), and the
-// ratio x_vs_scratch = scratch_us / p50_us.
+// (scratch_us / scratch_cpu_us, the better of two runs, destruction not
+// included), and the ratios x_vs_scratch = scratch_us / p50_us and
+// x_vs_scratch_cpu = scratch_cpu_us / p50_cpu_us.
+#include <benchmark/benchmark.h>
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,8 +33,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "rules/evaluator.h"
 #include "rules/program.h"
@@ -39,14 +42,35 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The calling thread's CPU time in microseconds: the figure that holds on a
+// machine shared with other work.
+double CpuMicros() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 +
+         static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
 Schema OfficeSchema() {
   Schema s;
-  s.taxonomy = {{"Object", ""},       {"Furniture", "Object"}, {"Table", "Furniture"},
-                {"DeskTable", "Table"}, {"OfficeDesk", "DeskTable"}, {"Seat", "Furniture"},
-                {"Chair", "Seat"},     {"OfficeChair", "Chair"}, {"Device", "Object"},
-                {"PC", "Device"},      {"Monitor", "Device"},   {"Container", "Object"},
-                {"Mug", "Container"},  {"Person", "Object"},    {"Room", ""},
-                {"Office", "Room"},    {"ComputerLab", "Room"}, {"Corridor", "Room"}};
+  s.taxonomy = {{"Object", ""},
+                {"Furniture", "Object"},
+                {"Table", "Furniture"},
+                {"DeskTable", "Table"},
+                {"OfficeDesk", "DeskTable"},
+                {"Seat", "Furniture"},
+                {"Chair", "Seat"},
+                {"OfficeChair", "Chair"},
+                {"Device", "Object"},
+                {"PC", "Device"},
+                {"Monitor", "Device"},
+                {"Container", "Object"},
+                {"Mug", "Container"},
+                {"Person", "Object"},
+                {"Room", ""},
+                {"Office", "Room"},
+                {"ComputerLab", "Room"},
+                {"Corridor", "Room"}};
   s.relations = {"object_in_room",   "object_on_table", "chair_near_table",
                  "monitor_on_table", "person_on",       "object_near"};
   return s;
@@ -54,19 +78,24 @@ Schema OfficeSchema() {
 
 std::vector<RuleText> OfficeRules() {
   std::vector<std::string> t = {
-      "Office(r) :- Room(r), object_in_room(d, r), DeskTable(d), not ComputerLab(r).",
+      "Office(r) :- Room(r), object_in_room(d, r), DeskTable(d), not "
+      "ComputerLab(r).",
       "ComputerLab(r) :- Room(r), count(p : object_in_room(p, r), PC(p)) >= 3.",
-      "Workplace(d) :- DeskTable(d), chair_near_table(c, d), monitor_on_table(m, d).",
+      "Workplace(d) :- DeskTable(d), chair_near_table(c, d), "
+      "monitor_on_table(m, d).",
       "near_pair(a, b) :- object_near(a, b, v), v < 0.5, a != b.",
       "in_room(x, r) :- object_on_table(x, t), in_room(t, r).",
       "in_room(x, r) :- object_in_room(x, r).",
       "free_desk(d, r) :- in_room(d, r), DeskTable(d), not occupied(d).",
       "occupied(d) :- chair_near_table(c, d), person_on(p, c).",
-      "mug_near_chair(m, c) :- object_near(m, c, v), Mug(m), Chair(c), v < 1.0.",
-      "nearest_chair(m, c) :- object_near(m, c, v), Mug(m), n = min(w, z : object_near(m, z, w), Chair(z)), v = n.",
+      "mug_near_chair(m, c) :- object_near(m, c, v), Mug(m), Chair(c), v < "
+      "1.0.",
+      "nearest_chair(m, c) :- object_near(m, c, v), Mug(m), n = min(w, z : "
+      "object_near(m, z, w), Chair(z)), v = n.",
   };
   std::vector<RuleText> out;
-  for (size_t i = 0; i < t.size(); ++i) out.push_back({t[i], "bench rules[" + std::to_string(i) + "]"});
+  for (size_t i = 0; i < t.size(); ++i)
+    out.push_back({t[i], "bench rules[" + std::to_string(i) + "]"});
   return out;
 }
 
@@ -83,8 +112,11 @@ struct Office {
 Office MakeOffice(int n) {
   Office o;
   int rooms = std::max(2, n / 50);
-  auto add = [&](const std::string& name, const std::string& cls) { o.instances.push_back({name, cls}); };
-  auto fact = [&](const char* rel, const std::string& a, const std::string& b, Value v = {}) {
+  auto add = [&](const std::string& name, const std::string& cls) {
+    o.instances.push_back({name, cls});
+  };
+  auto fact = [&](const char* rel, const std::string& a, const std::string& b,
+                  Value v = {}) {
     o.facts.push_back({BaseChange::kAdd, rel, a, b, v});
   };
   int id = 0;
@@ -94,7 +126,8 @@ Office MakeOffice(int n) {
     int per = n / rooms;
     std::vector<std::string> desks, chairs, monitors;
     for (int k = 0; k < 5; ++k) {
-      std::string d = "desk_" + std::to_string(id), c = "chair_" + std::to_string(id),
+      std::string d = "desk_" + std::to_string(id),
+                  c = "chair_" + std::to_string(id),
                   m = "monitor_" + std::to_string(id);
       ++id;
       add(d, "OfficeDesk");
@@ -155,19 +188,25 @@ Evaluator Load(const Program& p, const Office& o) {
   return ev;
 }
 
-double ScratchMicros(const Program& p, const Office& o) {
+struct Times {
+  double wall_us, cpu_us;
+};
+
+Times ScratchMicros(const Program& p, const Office& o) {
+  double c0 = CpuMicros();
   auto t0 = Clock::now();
   auto ev = std::make_unique<Evaluator>(Load(p, o));
   auto t1 = Clock::now();
+  double c1 = CpuMicros();
   benchmark::DoNotOptimize(ev);
-  return std::chrono::duration<double, std::micro>(t1 - t0).count();
+  return {std::chrono::duration<double, std::micro>(t1 - t0).count(), c1 - c0};
 }
 
 struct Fixture {
   Program program;
   Office office;
   std::unique_ptr<Evaluator> ev;
-  double scratch_us = 0;
+  double scratch_us = 0, scratch_cpu_us = 0;
 };
 
 Fixture& Get(int n) {
@@ -175,64 +214,97 @@ Fixture& Get(int n) {
   auto& f = cache[n];
   if (!f) {
     Program p = Compile(OfficeRules(), OfficeSchema());
-    f = std::make_unique<Fixture>(Fixture{p, MakeOffice(n), nullptr, 0});
+    f = std::make_unique<Fixture>(Fixture{p, MakeOffice(n), nullptr, 0, 0});
     f->ev = std::make_unique<Evaluator>(Load(f->program, f->office));
     // The baseline: the best of two from-scratch evaluations.
-    f->scratch_us = std::min(ScratchMicros(f->program, f->office),
-                             ScratchMicros(f->program, f->office));
+    Times a = ScratchMicros(f->program, f->office),
+          b = ScratchMicros(f->program, f->office);
+    f->scratch_us = std::min(a.wall_us, b.wall_us);
+    f->scratch_cpu_us = std::min(a.cpu_us, b.cpu_us);
   }
   return *f;
 }
 
 // Runs `step(i)` (one Apply batch) + Commit per iteration, timing each.
 template <class Step>
-void RunBatches(benchmark::State& state, Fixture& f, Step step, size_t expect_changes) {
-  std::vector<double> us;
+void RunBatches(benchmark::State& state, Fixture& f, Step step,
+                size_t expect_changes) {
+  std::vector<double> us, cpu;
   size_t changes = 0, i = 0;
   for (auto _ : state) {
+    double c0 = CpuMicros();
     auto t0 = Clock::now();
     step(i++);
     std::vector<DerivedChange> c = f.ev->Commit();
     auto t1 = Clock::now();
+    double c1 = CpuMicros();
     changes += c.size();
     benchmark::DoNotOptimize(c);
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    cpu.push_back(c1 - c0);
   }
-  std::sort(us.begin(), us.end());
-  double p50 = us[us.size() / 2], p99 = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  auto pct = [](std::vector<double>& v, size_t q) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, v.size() * q / 100)];
+  };
+  double p50 = pct(us, 50), p99 = pct(us, 99), p50_cpu = pct(cpu, 50),
+         p99_cpu = pct(cpu, 99);
   state.counters["p50_us"] = p50;
   state.counters["p99_us"] = p99;
+  state.counters["p50_cpu_us"] = p50_cpu;
+  state.counters["p99_cpu_us"] = p99_cpu;
   state.counters["scratch_us"] = f.scratch_us;
+  state.counters["scratch_cpu_us"] = f.scratch_cpu_us;
   state.counters["x_vs_scratch"] = f.scratch_us / p50;
-  state.counters["changes_per_batch"] = static_cast<double>(changes) / static_cast<double>(i);
-  if (changes != expect_changes * i) state.SkipWithError("unexpected number of derived changes");
+  state.counters["x_vs_scratch_cpu"] = f.scratch_cpu_us / p50_cpu;
+  state.counters["changes_per_batch"] =
+      static_cast<double>(changes) / static_cast<double>(i);
+  if (changes != expect_changes * i)
+    state.SkipWithError("unexpected number of derived changes");
 }
 
 void BM_ValueNoDerivedChange(benchmark::State& state) {
   Fixture& f = Get(static_cast<int>(state.range(0)));
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug, f.office.far_chair,
-                 i % 2 == 0 ? 2.1 : 2.0});
-  }, 0);
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug,
+                     f.office.far_chair, i % 2 == 0 ? 2.1 : 2.0});
+      },
+      0);
 }
 
 void BM_ValueOneDerivedChange(benchmark::State& state) {
   Fixture& f = Get(static_cast<int>(state.range(0)));
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug, f.office.far_chair,
-                 i % 2 == 0 ? 0.8 : 2.0});
-  }, 1);
-  f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug, f.office.far_chair, 2.0});
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug,
+                     f.office.far_chair, i % 2 == 0 ? 0.8 : 2.0});
+      },
+      1);
+  f.ev->Apply({BaseChange::kChange, "object_near", f.office.mug,
+               f.office.far_chair, 2.0});
   f.ev->Commit();
 }
 
 void BM_PersonSitsDown(benchmark::State& state) {
   Fixture& f = Get(static_cast<int>(state.range(0)));
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({i % 2 == 0 ? BaseChange::kAdd : BaseChange::kRemove, "person_on", f.office.person,
-                 f.office.desk_chair, {}});
-  }, 2);
-  f.ev->Apply({BaseChange::kRemove, "person_on", f.office.person, f.office.desk_chair, {}});
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({i % 2 == 0 ? BaseChange::kAdd : BaseChange::kRemove,
+                     "person_on",
+                     f.office.person,
+                     f.office.desk_chair,
+                     {}});
+      },
+      2);
+  f.ev->Apply({BaseChange::kRemove,
+               "person_on",
+               f.office.person,
+               f.office.desk_chair,
+               {}});
   f.ev->Commit();
 }
 
@@ -241,16 +313,28 @@ void BM_MugLeavesRoom(benchmark::State& state) {
   size_t changes = 0;
   {
     // Count the changes of one removal once, so RunBatches can check them.
-    f.ev->Apply({BaseChange::kRemove, "object_in_room", f.office.desk, f.office.room, {}});
+    f.ev->Apply({BaseChange::kRemove,
+                 "object_in_room",
+                 f.office.desk,
+                 f.office.room,
+                 {}});
     changes = f.ev->Commit().size();
-    f.ev->Apply({BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
+    f.ev->Apply(
+        {BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
     f.ev->Commit();
   }
-  RunBatches(state, f, [&](size_t i) {
-    f.ev->Apply({i % 2 == 0 ? BaseChange::kRemove : BaseChange::kAdd, "object_in_room",
-                 f.office.desk, f.office.room, {}});
-  }, changes);
-  f.ev->Apply({BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
+  RunBatches(
+      state, f,
+      [&](size_t i) {
+        f.ev->Apply({i % 2 == 0 ? BaseChange::kRemove : BaseChange::kAdd,
+                     "object_in_room",
+                     f.office.desk,
+                     f.office.room,
+                     {}});
+      },
+      changes);
+  f.ev->Apply(
+      {BaseChange::kAdd, "object_in_room", f.office.desk, f.office.room, {}});
   f.ev->Commit();
 }
 
@@ -259,8 +343,13 @@ void BM_InitialEvaluation(benchmark::State& state) {
   Program p = Compile(OfficeRules(), OfficeSchema());
   Office o = MakeOffice(n);
   size_t facts = 0;
+  double cpu_us = 0;
+  int runs = 0;
   for (auto _ : state) {
+    double c0 = CpuMicros();
     auto ev = std::make_unique<Evaluator>(Load(p, o));
+    cpu_us += CpuMicros() - c0;
+    ++runs;
     facts = ev->num_base_facts();
     benchmark::DoNotOptimize(ev);
     state.PauseTiming();  // destruction is not part of the evaluation
@@ -268,14 +357,27 @@ void BM_InitialEvaluation(benchmark::State& state) {
     state.ResumeTiming();
   }
   state.counters["base_facts"] = static_cast<double>(facts);
+  state.counters["cpu_ms"] = cpu_us / 1000.0 / runs;
   state.counters["instances"] = static_cast<double>(o.instances.size());
 }
 
-BENCHMARK(BM_ValueNoDerivedChange)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
-BENCHMARK(BM_ValueOneDerivedChange)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
+BENCHMARK(BM_ValueNoDerivedChange)
+    ->ArgName("n")
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000);
+BENCHMARK(BM_ValueOneDerivedChange)
+    ->ArgName("n")
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000);
 BENCHMARK(BM_PersonSitsDown)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
 BENCHMARK(BM_MugLeavesRoom)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000);
-BENCHMARK(BM_InitialEvaluation)->ArgName("n")->Arg(1000)->Arg(10000)->Arg(100000)
+BENCHMARK(BM_InitialEvaluation)
+    ->ArgName("n")
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

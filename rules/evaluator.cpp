@@ -55,7 +55,9 @@ struct Rel {
   bool dirty = false;
   bool fresh = true;
   const TupleStore& Added() const { return fresh ? cur : added; }
-  bool Changed() const { return fresh ? !cur.empty() : !added.empty() || !removed.empty(); }
+  bool Changed() const {
+    return fresh ? !cur.empty() : !added.empty() || !removed.empty();
+  }
 };
 
 struct AggGroup {
@@ -76,7 +78,9 @@ struct Trigger {
   int lit;
 };
 
-uint64_t PairKey(uint32_t s, uint32_t o) { return (static_cast<uint64_t>(s) << 32) | o; }
+uint64_t PairKey(uint32_t s, uint32_t o) {
+  return (static_cast<uint64_t>(s) << 32) | o;
+}
 
 }  // namespace
 
@@ -106,8 +110,10 @@ class Evaluator::Impl {
     base_facts_.resize(p_.schema.relations.size());
     base2_of_.assign(p_.schema.relations.size(), -1);
     base3_of_.assign(p_.schema.relations.size(), -1);
-    for (const auto& [name, rel] : p_.base2) base2_of_[base_index_.at(name)] = rel;
-    for (const auto& [name, rel] : p_.base3) base3_of_[base_index_.at(name)] = rel;
+    for (const auto& [name, rel] : p_.base2)
+      base2_of_[base_index_.at(name)] = rel;
+    for (const auto& [name, rel] : p_.base3)
+      base3_of_[base_index_.at(name)] = rel;
     int nc = static_cast<int>(p_.components.size());
     pos_lower_.resize(nc);
     neg_lower_.resize(nc);
@@ -230,7 +236,8 @@ class Evaluator::Impl {
       }
       return internal::NumVal(d);
     }
-    if (std::holds_alternative<std::string>(v)) return Intern(std::get<std::string>(v));
+    if (std::holds_alternative<std::string>(v))
+      return Intern(std::get<std::string>(v));
     return kNone;
   }
 
@@ -293,11 +300,16 @@ class Evaluator::Impl {
       return false;
     }
     switch (op) {
-      case CmpOp::kLt: return c < 0;
-      case CmpOp::kLe: return c <= 0;
-      case CmpOp::kGt: return c > 0;
-      case CmpOp::kGe: return c >= 0;
-      default: return false;
+      case CmpOp::kLt:
+        return c < 0;
+      case CmpOp::kLe:
+        return c <= 0;
+      case CmpOp::kGt:
+        return c > 0;
+      case CmpOp::kGe:
+        return c >= 0;
+      default:
+        return false;
     }
   }
 
@@ -309,12 +321,14 @@ class Evaluator::Impl {
     const Aggregate& agg = p_.aggs[a];
     auto it = aggs_[a].groups.find(g);
     if (agg.kind == AggKind::kCount) {
-      return internal::NumVal(it == aggs_[a].groups.end() ? 0.0
-                                                          : static_cast<double>(it->second.count));
+      return internal::NumVal(it == aggs_[a].groups.end()
+                                  ? 0.0
+                                  : static_cast<double>(it->second.count));
     }
     if (it == aggs_[a].groups.end() || it->second.values.empty()) return kNone;
-    return internal::NumVal(agg.kind == AggKind::kMin ? it->second.values.begin()->first
-                                                      : it->second.values.rbegin()->first);
+    return internal::NumVal(agg.kind == AggKind::kMin
+                                ? it->second.values.begin()->first
+                                : it->second.values.rbegin()->first);
   }
 
   Tuple GroupKey(const Aggregate& agg, const Val* vars) const {
@@ -324,7 +338,8 @@ class Evaluator::Impl {
   }
 
   template <class Emit>
-  bool Run(const IRule& r, const Plan& p, size_t i, Val* vars, Mode mode, Emit& emit) const {
+  bool Run(const IRule& r, const Plan& p, size_t i, Val* vars, Mode mode,
+           Emit& emit) const {
     if (i == p.steps.size()) return emit(vars);
     const Step& s = p.steps[i];
     const Literal& l = r.body[s.lit];
@@ -363,12 +378,14 @@ class Evaluator::Impl {
           if (a.op == ArgOp::kConst) key[static_cast<int>(k)] = a.value;
           if (a.op == ArgOp::kCheck) key[static_cast<int>(k)] = vars[a.var];
         }
-        bool any = rels_[l.rel].cur.ForEach(s.mask, key, [](const Tuple&) { return true; });
+        bool any = rels_[l.rel].cur.ForEach(s.mask, key,
+                                            [](const Tuple&) { return true; });
         if (any) return false;
         return Run(r, p, i + 1, vars, mode, emit);
       }
       case LitKind::kCmp:
-        if (!Compare(OperandValue(l.lhs, vars), l.op, OperandValue(l.rhs, vars), *this)) {
+        if (!Compare(OperandValue(l.lhs, vars), l.op, OperandValue(l.rhs, vars),
+                     *this)) {
           return false;
         }
         return Run(r, p, i + 1, vars, mode, emit);
@@ -382,7 +399,8 @@ class Evaluator::Impl {
           const auto& st = aggs_[l.agg];
           if (!st.old.empty()) {
             auto it = st.old.find(g);
-            if (it != st.old.end() && it->second != values[0]) values[n++] = it->second;
+            if (it != st.old.end() && it->second != values[0])
+              values[n++] = it->second;
           }
         }
         for (int k = 0; k < n; ++k) {
@@ -394,7 +412,8 @@ class Evaluator::Impl {
             } else if (vars[agg.result_var] != v) {
               continue;
             }
-          } else if (!Compare(v, agg.op, OperandValue(agg.threshold, vars), *this)) {
+          } else if (!Compare(v, agg.op, OperandValue(agg.threshold, vars),
+                              *this)) {
             continue;
           }
           if (Run(r, p, i + 1, vars, mode, emit)) return true;
@@ -405,9 +424,11 @@ class Evaluator::Impl {
     return false;
   }
 
-  // Unifies the trigger literal (step 0 of `p`) with tuple `t` and runs the rest.
+  // Unifies the trigger literal (step 0 of `p`) with tuple `t` and runs the
+  // rest.
   template <class Emit>
-  bool RunTrigger(const IRule& r, const Plan& p, const Tuple& t, Mode mode, Emit& emit) const {
+  bool RunTrigger(const IRule& r, const Plan& p, const Tuple& t, Mode mode,
+                  Emit& emit) const {
     Val vars[kMaxVars];
     const Step& s = p.steps[0];
     const Literal& l = r.body[s.lit];
@@ -422,12 +443,15 @@ class Evaluator::Impl {
           case ArgOp::kConst:
             if (x != a.value) return false;
             break;
-          case ArgOp::kBind: vars[a.var] = x; break;
+          case ArgOp::kBind:
+            vars[a.var] = x;
+            break;
           case ArgOp::kCheckLocal:
           case ArgOp::kCheck:
             if (vars[a.var] != x) return false;
             break;
-          case ArgOp::kAnon: break;
+          case ArgOp::kAnon:
+            break;
         }
       }
     }
@@ -505,8 +529,9 @@ class Evaluator::Impl {
       }
       found.clear();
     };
-    auto for_triggers = [&](const std::vector<Trigger>& triggers, bool from_removed, Mode mode,
-                            auto&& on_fact, auto&& flush) {
+    auto for_triggers = [&](const std::vector<Trigger>& triggers,
+                            bool from_removed, Mode mode, auto&& on_fact,
+                            auto&& flush) {
       for (const Trigger& tr : triggers) {
         const Rel& in = rels_[tr.rel_or_agg];
         if (!in.dirty) continue;
@@ -533,7 +558,8 @@ class Evaluator::Impl {
           on_fact(r.head_rel, HeadTuple(r, vars));
           return false;
         };
-        for (const Tuple& g : st.changed) RunTrigger(r, r.trigger_plans[tr.lit], g, mode, emit);
+        for (const Tuple& g : st.changed)
+          RunTrigger(r, r.trigger_plans[tr.lit], g, mode, emit);
         flush();
       }
     };
@@ -632,7 +658,8 @@ class Evaluator::Impl {
       Val vars[kMaxVars];
       auto emit = [&](const Val* vs) {
         Tuple h = HeadTuple(r, vs);
-        if (!rels_[r.head_rel].cur.Contains(h)) pending.push_back({r.head_rel, h});
+        if (!rels_[r.head_rel].cur.Contains(h))
+          pending.push_back({r.head_rel, h});
         return false;
       };
       Run(r, r.full_plan, 0, vars, Mode::kNew, emit);
@@ -646,7 +673,8 @@ class Evaluator::Impl {
           const IRule& r = p_.rules[tr.rule];
           auto emit = [&](const Val* vs) {
             Tuple h = HeadTuple(r, vs);
-            if (!rels_[r.head_rel].cur.Contains(h)) pending.push_back({r.head_rel, h});
+            if (!rels_[r.head_rel].cur.Contains(h))
+              pending.push_back({r.head_rel, h});
             return false;
           };
           RunTrigger(r, r.trigger_plans[tr.lit], t, Mode::kNew, emit);
@@ -745,10 +773,11 @@ class Evaluator::Impl {
       aggs_[a].dirty = false;
     }
     touched_aggs_.clear();
-    std::sort(out.begin(), out.end(), [](const DerivedChange& x, const DerivedChange& y) {
-      return std::tie(x.op, x.rel, x.subject, x.object) <
-             std::tie(y.op, y.rel, y.subject, y.object);
-    });
+    std::sort(out.begin(), out.end(),
+              [](const DerivedChange& x, const DerivedChange& y) {
+                return std::tie(x.op, x.rel, x.subject, x.object) <
+                       std::tie(y.op, y.rel, y.subject, y.object);
+              });
     return out;
   }
 
@@ -761,7 +790,8 @@ class Evaluator::Impl {
     Tuple t;
     t[0] = *x;
     for (const auto& [name, rel] : p_.derived) {
-      if (p_.rels[rel].arity == 1 && p_.IsSubclass(name, cls) && rels_[rel].cur.Contains(t)) {
+      if (p_.rels[rel].arity == 1 && p_.IsSubclass(name, cls) &&
+          rels_[rel].cur.Contains(t)) {
         return true;
       }
     }
@@ -785,7 +815,8 @@ class Evaluator::Impl {
     return it->second;
   }
 
-  bool Holds(const std::string& pred, const std::string& s, const std::string& o) const {
+  bool Holds(const std::string& pred, const std::string& s,
+             const std::string& o) const {
     if (IsClassName(pred)) return IsA(s, pred);
     auto d = p_.derived.find(pred);
     if (d != p_.derived.end()) {
@@ -799,7 +830,8 @@ class Evaluator::Impl {
     return BaseValue(pred, s, o).has_value();
   }
 
-  std::vector<std::pair<std::string, std::string>> Facts(const std::string& pred) const {
+  std::vector<std::pair<std::string, std::string>> Facts(
+      const std::string& pred) const {
     std::vector<std::pair<std::string, std::string>> out;
     auto d = p_.derived.find(pred);
     if (d == p_.derived.end()) return out;
@@ -836,15 +868,36 @@ class Evaluator::Impl {
   Explanation Explain(const std::string& pred, const std::string& s,
                       const std::string& o) const;
 
-  // Explanation helpers (evaluator_explain.cpp).
-  Explanation ExplainDerived(int rel, const Tuple& t, std::vector<std::pair<int, Tuple>>* path,
-                             int depth) const;
-  Explanation ExplainClass(const std::string& cls, Val x,
-                           std::vector<std::pair<int, Tuple>>* path, int depth) const;
+  // Explanations: a well-founded derivation for each fact, found by ranking
+  // the facts its possible derivations need (a least fixpoint over that
+  // closure), so a recursive fact never explains itself.
+  using FactKey = std::pair<int, Tuple>;
+  struct FactLess {
+    bool operator()(const FactKey& a, const FactKey& b) const {
+      if (a.first != b.first) return a.first < b.first;
+      return a.second.v < b.second.v;
+    }
+  };
+  struct Candidate {
+    int rule = -1;
+    std::vector<Val> vars;
+    std::vector<std::vector<FactKey>> deps;  // per literal: any one suffices
+  };
+  struct Proof {
+    std::map<FactKey, std::vector<Candidate>, FactLess> candidates;
+    std::map<FactKey, std::pair<int, int>, FactLess>
+        rank;  // fact -> (rank, candidate)
+    bool truncated = false;
+  };
+  std::vector<FactKey> Alternatives(const Literal& l, const Val* vars) const;
+  void Prove(const FactKey& target, Proof* proof) const;
+  const FactKey* Best(const std::vector<FactKey>& alternatives,
+                      const Proof& proof) const;
+  Explanation ExplainFact(const FactKey& f, const Proof& proof,
+                          int depth) const;
+  Explanation ExplainClass(const std::string& cls, Val x) const;
   Explanation ExplainBase(const std::string& rel, Val s, Val o) const;
-  bool ExplainBinding(const IRule& r, const Val* vars, std::vector<std::pair<int, Tuple>>* path,
-                      int depth, Explanation* out) const;
-  std::string AtomText(const Literal& l, const Val* vars, const IRule& r) const;
+  std::string AtomText(const Literal& l, const Val* vars) const;
 
   Program program_;
   const CompiledProgram& p_;
@@ -864,25 +917,18 @@ class Evaluator::Impl {
 
 // ---------------------------------------------------------------- explain --
 
-std::string Evaluator::Impl::AtomText(const Literal& l, const Val* vars, const IRule& r) const {
-  (void)r;
-  std::string out;
+std::string Evaluator::Impl::AtomText(const Literal& l, const Val* vars) const {
   const auto& info = p_.rels[l.rel];
-  std::string name = info.kind == RelKind::kIsa || info.kind == RelKind::kClassBase ? info.base
-                                                                                      : info.base.empty() ? info.name : info.base;
-  out = name + "(";
+  std::string out = (info.base.empty() ? info.name : info.base) + "(";
   for (size_t k = 0; k < l.terms.size(); ++k) {
     if (k) out += ", ";
-    if (l.anon[k]) {
-      out += "_";
-    } else {
-      out += Show(OperandValue(l.terms[k], vars));
-    }
+    out += l.anon[k] ? std::string("_") : Show(OperandValue(l.terms[k], vars));
   }
   return out + ")";
 }
 
-Explanation Evaluator::Impl::ExplainBase(const std::string& rel, Val s, Val o) const {
+Explanation Evaluator::Impl::ExplainBase(const std::string& rel, Val s,
+                                         Val o) const {
   Explanation e;
   e.kind = Explanation::Kind::kBase;
   e.pred = rel;
@@ -897,9 +943,247 @@ Explanation Evaluator::Impl::ExplainBase(const std::string& rel, Val s, Val o) c
   return e;
 }
 
-Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x,
-                                          std::vector<std::pair<int, Tuple>>* path,
-                                          int depth) const {
+// The facts any one of which makes a positive literal hold under `vars`;
+// empty when it holds without derived facts (relation facts, model class).
+std::vector<Evaluator::Impl::FactKey> Evaluator::Impl::Alternatives(
+    const Literal& l, const Val* vars) const {
+  std::vector<FactKey> out;
+  const auto& info = p_.rels[l.rel];
+  Tuple t;
+  uint8_t mask = 0;
+  for (size_t k = 0; k < l.terms.size(); ++k) {
+    if (l.anon[k]) continue;
+    t[static_cast<int>(k)] = OperandValue(l.terms[k], vars);
+    mask |= static_cast<uint8_t>(1u << k);
+  }
+  if (info.kind == RelKind::kIsa) {
+    auto it = instances_.find(t[0]);
+    if (it != instances_.end() && p_.IsSubclass(it->second, info.base))
+      return out;
+    for (const auto& [name, rel] : p_.derived) {
+      if (p_.rels[rel].arity == 1 && p_.IsSubclass(name, info.base) &&
+          rels_[rel].cur.Contains(t)) {
+        out.push_back({rel, t});
+      }
+    }
+  } else if (info.kind == RelKind::kDerived) {
+    rels_[l.rel].cur.ForEach(mask, t, [&](const Tuple& m) {
+      out.push_back({l.rel, m});
+      return false;
+    });
+  }
+  return out;
+}
+
+void Evaluator::Impl::Prove(const FactKey& target, Proof* proof) const {
+  constexpr size_t kMaxFacts = 200000;
+  std::vector<FactKey> queue{target};
+  proof->candidates[target];
+  for (size_t q = 0; q < queue.size(); ++q) {
+    FactKey f = queue[q];
+    std::vector<Candidate> cands;
+    for (int ri : p_.rels[f.first].head_rules) {
+      const IRule& r = p_.rules[ri];
+      Val vars[kMaxVars];
+      if (!BindHead(r, f.second, vars)) continue;
+      auto collect = [&](const Val* vs) {
+        Candidate c;
+        c.rule = ri;
+        c.vars.assign(vs, vs + r.num_vars);
+        for (const Literal& l : r.body) {
+          c.deps.push_back(l.kind == LitKind::kPos ? Alternatives(l, vs)
+                                                   : std::vector<FactKey>{});
+        }
+        cands.push_back(std::move(c));
+        return false;
+      };
+      Run(r, r.head_plan, 0, vars, Mode::kNew, collect);
+    }
+    for (const Candidate& c : cands) {
+      for (const auto& alts : c.deps) {
+        for (const FactKey& g : alts) {
+          if (proof->candidates.count(g)) continue;
+          if (proof->candidates.size() >= kMaxFacts) {
+            proof->truncated = true;
+            continue;
+          }
+          proof->candidates[g];
+          queue.push_back(g);
+        }
+      }
+    }
+    proof->candidates[f] = std::move(cands);
+  }
+  // Least fixpoint: a fact gets rank k once one of its candidates has every
+  // literal satisfied by facts of rank < k.
+  for (int round = 1;; ++round) {
+    std::vector<std::pair<FactKey, int>> now;
+    for (const auto& [f, cands] : proof->candidates) {
+      if (proof->rank.count(f)) continue;
+      for (size_t ci = 0; ci < cands.size(); ++ci) {
+        bool ok = true;
+        for (const auto& alts : cands[ci].deps) {
+          if (alts.empty()) continue;
+          bool any = false;
+          for (const FactKey& g : alts) {
+            auto it = proof->rank.find(g);
+            if (it != proof->rank.end() && it->second.first < round) {
+              any = true;
+              break;
+            }
+          }
+          if (!any) {
+            ok = false;
+            break;
+          }
+        }
+        if (ok) {
+          now.push_back({f, static_cast<int>(ci)});
+          break;
+        }
+      }
+    }
+    if (now.empty()) break;
+    for (auto& [f, ci] : now) proof->rank[f] = {round, ci};
+  }
+}
+
+const Evaluator::Impl::FactKey* Evaluator::Impl::Best(
+    const std::vector<FactKey>& alternatives, const Proof& proof) const {
+  const FactKey* best = nullptr;
+  int best_rank = 0;
+  for (const FactKey& g : alternatives) {
+    auto it = proof.rank.find(g);
+    if (it == proof.rank.end()) continue;
+    if (!best || it->second.first < best_rank) {
+      best = &g;
+      best_rank = it->second.first;
+    }
+  }
+  return best;
+}
+
+Explanation Evaluator::Impl::ExplainFact(const FactKey& f, const Proof& proof,
+                                         int depth) const {
+  const auto& info = p_.rels[f.first];
+  const Tuple& t = f.second;
+  Explanation e;
+  e.kind = Explanation::Kind::kDerived;
+  e.pred = info.name;
+  e.subject = Show(t[0]);
+  if (info.arity == 2) e.object = Show(t[1]);
+  std::string fact =
+      e.pred + "(" + e.subject + (info.arity == 2 ? ", " + e.object : "") + ")";
+  auto rk = proof.rank.find(f);
+  if (rk == proof.rank.end()) {
+    e.holds = false;
+    e.text = fact + (proof.truncated ? ": derivation too large to explain"
+                                     : ": not derived");
+    return e;
+  }
+  const Candidate& c = proof.candidates.at(f)[rk->second.second];
+  const IRule& r = p_.rules[c.rule];
+  const Val* vars = c.vars.data();
+  e.holds = true;
+  e.rule_index = r.user_rule;
+  if (r.user_rule >= 0) {
+    e.rule_text = p_.texts[r.user_rule].text;
+    e.rule_location = p_.texts[r.user_rule].location;
+  }
+  e.text = fact + " by rule " + std::to_string(r.user_rule) + " (" +
+           e.rule_location + ")";
+  for (int v = 0; v < r.num_vars; ++v)
+    e.bindings.push_back({r.var_names[v], Show(vars[v])});
+  for (size_t li = 0; li < r.body.size(); ++li) {
+    const Literal& l = r.body[li];
+    Explanation ch;
+    switch (l.kind) {
+      case LitKind::kPos: {
+        const auto& bi = p_.rels[l.rel];
+        Tuple a;
+        for (size_t k = 0; k < l.terms.size(); ++k) {
+          a[static_cast<int>(k)] =
+              l.anon[k] ? kNone : OperandValue(l.terms[k], vars);
+        }
+        if (bi.kind == RelKind::kBase2 || bi.kind == RelKind::kBase3) {
+          if (l.anon[0] || l.anon[1]) {  // `rel(x, _)`: show one matching fact
+            uint8_t mask = 0;
+            for (size_t k = 0; k < l.anon.size(); ++k) {
+              if (!l.anon[k]) mask |= static_cast<uint8_t>(1u << k);
+            }
+            rels_[l.rel].cur.ForEach(mask, a, [&](const Tuple& m) {
+              a = m;
+              return true;
+            });
+          }
+          ch = ExplainBase(bi.base, a[0], a[1]);
+        } else if (bi.kind == RelKind::kClassBase) {
+          ch = ExplainClass(bi.base, a[0]);
+        } else if (bi.kind == RelKind::kIsa) {
+          const auto& alts = c.deps[li];
+          const FactKey* g = alts.empty() ? nullptr : Best(alts, proof);
+          if (!g) {
+            ch = ExplainClass(bi.base, a[0]);
+          } else {
+            const std::string& d = p_.rels[g->first].name;
+            ch.kind = Explanation::Kind::kClass;
+            ch.holds = true;
+            ch.pred = bi.base;
+            ch.subject = Show(a[0]);
+            ch.text = ch.subject + " is a " + bi.base + " (derived " + d +
+                      (d == bi.base ? "" : ", " + d + " is-a " + bi.base) + ")";
+            ch.children.push_back(depth < 256
+                                      ? ExplainFact(*g, proof, depth + 1)
+                                      : Explanation{});
+          }
+        } else {
+          const FactKey* g = Best(c.deps[li], proof);
+          ch = g && depth < 256 ? ExplainFact(*g, proof, depth + 1)
+                                : Explanation{};
+        }
+        break;
+      }
+      case LitKind::kNeg:
+        ch.kind = Explanation::Kind::kNegation;
+        ch.holds = true;
+        ch.text = "no " + AtomText(l, vars);
+        break;
+      case LitKind::kCmp:
+        ch.kind = Explanation::Kind::kComparison;
+        ch.holds = true;
+        ch.text = Show(OperandValue(l.lhs, vars)) + " " +
+                  internal::ToString(l.op) + " " +
+                  Show(OperandValue(l.rhs, vars));
+        break;
+      case LitKind::kAgg: {
+        const Aggregate& agg = p_.aggs[l.agg];
+        Tuple g = GroupKey(agg, vars);
+        Val v = AggValue(l.agg, g);
+        ch.kind = Explanation::Kind::kAggregate;
+        ch.holds = true;
+        ch.value = ToValue(v);
+        ch.text = agg.text + ": " + Show(v);
+        uint8_t mask = static_cast<uint8_t>((1u << agg.num_group) - 1);
+        rels_[agg.sol_rel].cur.ForEach(mask, g, [&](const Tuple& m) {
+          std::string s;
+          for (size_t k = 0; k < agg.member_cols.size(); ++k) {
+            if (k) s += ", ";
+            s += Show(m[agg.member_cols[k]]);
+          }
+          if (agg.value_col >= 0) s += " (" + Show(m[agg.value_col]) + ")";
+          ch.members.push_back(s);
+          return false;
+        });
+        std::sort(ch.members.begin(), ch.members.end());
+        break;
+      }
+    }
+    e.children.push_back(std::move(ch));
+  }
+  return e;
+}
+
+Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x) const {
   Explanation e;
   e.kind = Explanation::Kind::kClass;
   e.pred = cls;
@@ -911,26 +1195,26 @@ Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x,
     std::string cur = it->second;
     while (cur != cls) {
       const std::string& parent = p_.schema.taxonomy.at(cur);
-      if (!chain.empty()) chain += ", ";
-      chain += cur + ": " + parent;
+      chain += ", " + cur + ": " + parent;
       cur = parent;
     }
     e.text = e.subject + " is a " + cls + " (model class " + it->second +
-             (chain.empty() ? "" : ", " + chain) + ")";
+             chain + ")";
     return e;
   }
   Tuple t;
   t[0] = x;
   for (const auto& [name, rel] : p_.derived) {
-    if (p_.rels[rel].arity != 1 || !p_.IsSubclass(name, cls)) continue;
-    if (!rels_[rel].cur.Contains(t)) continue;
-    bool on_path = std::find(path->begin(), path->end(), std::make_pair(rel, t)) != path->end();
-    if (on_path) continue;
-    Explanation sub = ExplainDerived(rel, t, path, depth + 1);
-    if (!sub.holds) continue;
+    if (p_.rels[rel].arity != 1 || !p_.IsSubclass(name, cls) ||
+        !rels_[rel].cur.Contains(t)) {
+      continue;
+    }
+    Proof proof;
+    Prove({rel, t}, &proof);
     e.holds = true;
-    e.text = e.subject + " is a " + cls + " (derived " + name + (name == cls ? "" : ", " + name + " is-a " + cls) + ")";
-    e.children.push_back(std::move(sub));
+    e.text = e.subject + " is a " + cls + " (derived " + name +
+             (name == cls ? "" : ", " + name + " is-a " + cls) + ")";
+    e.children.push_back(ExplainFact({rel, t}, proof, 0));
     return e;
   }
   e.holds = false;
@@ -938,138 +1222,9 @@ Explanation Evaluator::Impl::ExplainClass(const std::string& cls, Val x,
   return e;
 }
 
-// Fills `out` with one child per body literal for a complete binding; false
-// when a derived child has no well-founded explanation off the current path.
-bool Evaluator::Impl::ExplainBinding(const IRule& r, const Val* vars,
-                                     std::vector<std::pair<int, Tuple>>* path, int depth,
-                                     Explanation* out) const {
-  for (const Literal& l : r.body) {
-    Explanation c;
-    switch (l.kind) {
-      case LitKind::kPos: {
-        const auto& info = p_.rels[l.rel];
-        Tuple t;
-        for (size_t k = 0; k < l.terms.size(); ++k) {
-          t[static_cast<int>(k)] = l.anon[k] ? kNone : OperandValue(l.terms[k], vars);
-        }
-        if (info.kind == RelKind::kBase2 || info.kind == RelKind::kBase3) {
-          c = ExplainBase(info.base, t[0], t[1]);
-        } else if (info.kind == RelKind::kIsa || info.kind == RelKind::kClassBase) {
-          c = ExplainClass(info.base, t[0], path, depth);
-        } else {
-          bool has_anon = false;
-          for (bool a : l.anon) has_anon |= a;
-          if (has_anon) {
-            // Pick a matching fact for the anonymous positions.
-            uint8_t mask = 0;
-            for (size_t k = 0; k < l.anon.size(); ++k) {
-              if (!l.anon[k]) mask |= static_cast<uint8_t>(1u << k);
-            }
-            rels_[l.rel].cur.ForEach(mask, t, [&](const Tuple& m) {
-              t = m;
-              return true;
-            });
-          }
-          if (std::find(path->begin(), path->end(), std::make_pair(l.rel, t)) != path->end()) {
-            return false;
-          }
-          c = ExplainDerived(l.rel, t, path, depth + 1);
-        }
-        if (!c.holds) return false;
-        break;
-      }
-      case LitKind::kNeg:
-        c.kind = Explanation::Kind::kNegation;
-        c.holds = true;
-        c.text = "no " + AtomText(l, vars, r);
-        break;
-      case LitKind::kCmp:
-        c.kind = Explanation::Kind::kComparison;
-        c.holds = true;
-        c.text = Show(OperandValue(l.lhs, vars)) + " " + internal::ToString(l.op) + " " +
-                 Show(OperandValue(l.rhs, vars));
-        break;
-      case LitKind::kAgg: {
-        const Aggregate& agg = p_.aggs[l.agg];
-        Tuple g = GroupKey(agg, vars);
-        Val v = AggValue(l.agg, g);
-        c.kind = Explanation::Kind::kAggregate;
-        c.holds = true;
-        c.value = ToValue(v);
-        c.text = agg.text + ": " + Show(v);
-        uint8_t mask = static_cast<uint8_t>((1u << agg.num_group) - 1);
-        rels_[agg.sol_rel].cur.ForEach(mask, g, [&](const Tuple& t) {
-          std::string m;
-          for (size_t k = 0; k < agg.member_cols.size(); ++k) {
-            if (k) m += ", ";
-            m += Show(t[agg.member_cols[k]]);
-          }
-          if (agg.value_col >= 0) m += " (" + Show(t[agg.value_col]) + ")";
-          c.members.push_back(m);
-          return false;
-        });
-        std::sort(c.members.begin(), c.members.end());
-        break;
-      }
-    }
-    out->children.push_back(std::move(c));
-  }
-  return true;
-}
-
-Explanation Evaluator::Impl::ExplainDerived(int rel, const Tuple& t,
-                                            std::vector<std::pair<int, Tuple>>* path,
-                                            int depth) const {
-  const auto& info = p_.rels[rel];
-  Explanation e;
-  e.kind = Explanation::Kind::kDerived;
-  e.pred = info.name;
-  e.subject = Show(t[0]);
-  if (info.arity == 2) e.object = Show(t[1]);
-  std::string fact = e.pred + "(" + e.subject + (info.arity == 2 ? ", " + e.object : "") + ")";
-  if (depth > 64 || !rels_[rel].cur.Contains(t)) {
-    e.holds = false;
-    e.text = fact + ": not derived";
-    return e;
-  }
-  path->push_back({rel, t});
-  for (int ri : info.head_rules) {
-    const IRule& r = p_.rules[ri];
-    Val vars[kMaxVars];
-    if (!BindHead(r, t, vars)) continue;
-    Explanation found;
-    auto try_binding = [&](const Val* vs) {
-      Explanation cand;
-      if (!ExplainBinding(r, vs, path, depth, &cand)) return false;
-      cand.bindings.clear();
-      for (int v = 0; v < r.num_vars; ++v) {
-        cand.bindings.push_back({r.var_names[v], Show(vs[v])});
-      }
-      found = std::move(cand);
-      return true;
-    };
-    if (!Run(r, r.head_plan, 0, vars, Mode::kNew, try_binding)) continue;
-    e.holds = true;
-    e.children = std::move(found.children);
-    e.bindings = std::move(found.bindings);
-    e.rule_index = r.user_rule;
-    if (r.user_rule >= 0) {
-      e.rule_text = p_.texts[r.user_rule].text;
-      e.rule_location = p_.texts[r.user_rule].location;
-    }
-    e.text = fact + " by rule " + std::to_string(r.user_rule) + " (" + e.rule_location + ")";
-    path->pop_back();
-    return e;
-  }
-  path->pop_back();
-  e.holds = false;
-  e.text = fact + ": no well-founded derivation found";
-  return e;
-}
-
-Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string& s,
+Explanation Evaluator::Impl::Explain(const std::string& pred,
+                                     const std::string& s,
                                      const std::string& o) const {
-  std::vector<std::pair<int, Tuple>> path;
   auto d = p_.derived.find(pred);
   auto sv = Find(s);
   auto ov = o.empty() ? std::optional<Val>(kNone) : Find(o);
@@ -1083,7 +1238,7 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
         e.text = s + " is not a " + pred;
         return e;
       }
-      return ExplainClass(pred, *sv, &path, 0);
+      return ExplainClass(pred, *sv);
     }
     if (base_index_.count(pred) && sv && ov) return ExplainBase(pred, *sv, *ov);
     Explanation e;
@@ -1092,7 +1247,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
     e.subject = s;
     e.object = o;
     e.text = pred + "(" + s + (o.empty() ? "" : ", " + o) + "): " +
-             (base_index_.count(pred) ? "no such relation fact" : "unknown predicate");
+             (base_index_.count(pred) ? "no such relation fact"
+                                      : "unknown predicate");
     return e;
   }
   int rel = d->second;
@@ -1101,13 +1257,15 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
     Tuple x;
     x[0] = *sv;
     // A derived class that holds by the model class (or a subclass) only.
-    if (!rels_[rel].cur.Contains(x)) return ExplainClass(pred, *sv, &path, 0);
+    if (!rels_[rel].cur.Contains(x)) return ExplainClass(pred, *sv);
   }
   Tuple t;
   if (sv) t[0] = *sv;
   if (info.arity == 2 && ov) t[1] = *ov;
   if (sv && (info.arity == 1 || ov) && rels_[rel].cur.Contains(t)) {
-    return ExplainDerived(rel, t, &path, 0);
+    Proof proof;
+    Prove({rel, t}, &proof);
+    return ExplainFact({rel, t}, proof, 0);
   }
   // Not derived: per rule, the first literal (left to right under the head's
   // bindings) for which no binding survives.
@@ -1148,7 +1306,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
       std::vector<Val> vars;
       std::vector<bool> bound;
     };
-    std::vector<Partial> cur{{std::vector<Val>(vars, vars + r.num_vars), head_bound}};
+    std::vector<Partial> cur{
+        {std::vector<Val>(vars, vars + r.num_vars), head_bound}};
     std::vector<int> waiting;
     int failed = -1;
     auto ready = [&](const Literal& l, const std::vector<bool>& b) {
@@ -1174,7 +1333,15 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
       std::vector<Partial> next;
       for (Partial& pb : cur) {
         if (l.kind == LitKind::kPos) {
-          rels_[l.rel].cur.ForAll([&](const Tuple& tu) {
+          Tuple key;
+          uint8_t mask = 0;
+          for (size_t k = 0; k < l.terms.size(); ++k) {
+            const Operand& op = l.terms[k];
+            if (l.anon[k] || (op.is_var && !pb.bound[op.var])) continue;
+            key[static_cast<int>(k)] = op.is_var ? pb.vars[op.var] : op.value;
+            mask |= static_cast<uint8_t>(1u << k);
+          }
+          rels_[l.rel].cur.ForEach(mask, key, [&](const Tuple& tu) {
             Partial q = pb;
             for (size_t k = 0; k < l.terms.size(); ++k) {
               if (l.anon[k]) continue;
@@ -1199,7 +1366,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
           std::copy(pb.vars.begin(), pb.vars.end(), vs);
           bool pass = false;
           if (l.kind == LitKind::kCmp) {
-            pass = Compare(OperandValue(l.lhs, vs), l.op, OperandValue(l.rhs, vs), *this);
+            pass = Compare(OperandValue(l.lhs, vs), l.op,
+                           OperandValue(l.rhs, vs), *this);
           } else if (l.kind == LitKind::kNeg) {
             Tuple key;
             uint8_t mask = 0;
@@ -1208,7 +1376,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
               key[static_cast<int>(k)] = OperandValue(l.terms[k], vs);
               mask |= static_cast<uint8_t>(1u << k);
             }
-            pass = !rels_[l.rel].cur.ForEach(mask, key, [](const Tuple&) { return true; });
+            pass = !rels_[l.rel].cur.ForEach(mask, key,
+                                             [](const Tuple&) { return true; });
           } else {
             const Aggregate& a = p_.aggs[l.agg];
             Val v = AggValue(l.agg, GroupKey(a, vs));
@@ -1253,7 +1422,8 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
     const auto& ast = p_.ast[r.user_rule];
     if (failed >= 0) {
       c.text = "rule " + std::to_string(r.user_rule) + " (" + c.rule_location +
-               "): no binding survives `" + ast.body[r.body[failed].user_literal].text + "`";
+               "): no binding survives `" +
+               ast.body[r.body[failed].user_literal].text + "`";
     } else {
       c.text = "rule " + std::to_string(r.user_rule) + " (" + c.rule_location +
                "): every literal has bindings, but not all together";
@@ -1265,18 +1435,27 @@ Explanation Evaluator::Impl::Explain(const std::string& pred, const std::string&
 
 // --------------------------------------------------------------- Evaluator --
 
-Evaluator::Evaluator(Program program) : impl_(std::make_unique<Impl>(std::move(program))) {}
+Evaluator::Evaluator(Program program)
+    : impl_(std::make_unique<Impl>(std::move(program))) {}
 Evaluator::Evaluator(Evaluator&&) noexcept = default;
 Evaluator& Evaluator::operator=(Evaluator&&) noexcept = default;
 Evaluator::~Evaluator() = default;
 
-void Evaluator::AddInstance(const std::string& name, const std::string& base_class) {
+void Evaluator::AddInstance(const std::string& name,
+                            const std::string& base_class) {
   impl_->AddInstance(name, base_class);
 }
-void Evaluator::RemoveInstance(const std::string& name) { impl_->RemoveInstance(name); }
-void Evaluator::Apply(const BaseChange& change) { impl_->Apply(change); }
-std::vector<DerivedChange> Evaluator::Commit() { return impl_->Commit(); }
-bool Evaluator::Holds(const std::string& pred, const std::string& s, const std::string& o) const {
+void Evaluator::RemoveInstance(const std::string& name) {
+  impl_->RemoveInstance(name);
+}
+void Evaluator::Apply(const BaseChange& change) {
+  impl_->Apply(change);
+}
+std::vector<DerivedChange> Evaluator::Commit() {
+  return impl_->Commit();
+}
+bool Evaluator::Holds(const std::string& pred, const std::string& s,
+                      const std::string& o) const {
   return impl_->Holds(pred, s, o);
 }
 bool Evaluator::IsA(const std::string& instance, const std::string& cls) const {
@@ -1293,7 +1472,11 @@ Explanation Evaluator::Explain(const std::string& pred, const std::string& s,
                                const std::string& o) const {
   return impl_->Explain(pred, s, o);
 }
-const Program& Evaluator::program() const { return impl_->program_; }
-size_t Evaluator::num_base_facts() const { return impl_->num_base_facts(); }
+const Program& Evaluator::program() const {
+  return impl_->program_;
+}
+size_t Evaluator::num_base_facts() const {
+  return impl_->num_base_facts();
+}
 
 }  // namespace semap::rules
