@@ -37,6 +37,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(incremental)
+include(rules/rdf.cmake)
 if(SEMAP_BUILD_DDS)
   add_subdirectory(dds)
 endif()

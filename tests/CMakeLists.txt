@@ -74,6 +74,11 @@ semap_test(NAME semap_incremental_tests
     incremental/differential_test.cpp
   LIBS semap_incremental nlohmann_json::nlohmann_json)
 
+# The RDF writer of rules/ (rules/rdf_export.h).
+semap_test(NAME semap_rdf_tests
+  SOURCES rules/rdf_export_test.cpp
+  LIBS semap_rdf)
+
 # The semap program (tests/apps/, label `cli`).
 if(TARGET semap)
   add_subdirectory(apps)
