@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// The `semap` command line: subcommands check, ground, query and replay. Exit status
-// 0 on success, 2 for bad input or a usage error (one message on stderr).
+// The `semap` command line: subcommands check, ground, query, replay and
+// export. Exit status 0 on success, 2 for bad input or a usage error (one
+// message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <new>
 
 #include "apps/semap/check_command.h"
+#include "apps/semap/export_command.h"
 #include "apps/semap/ground_command.h"
 #include "apps/semap/query_command.h"
 #include "apps/semap/replay_command.h"
@@ -21,6 +23,7 @@ int main(int argc, char** argv) {
     semap::apps::AddGroundCommand(app);
     semap::apps::AddQueryCommand(app);
     semap::apps::AddReplayCommand(app);
+    semap::apps::AddExportCommand(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -111,3 +111,22 @@ if(Python3_Interpreter_FOUND)
     cli_test(NAME cli_${case} CASE ${case} LABELS office)
   endforeach()
 endif()
+
+# `semap export` against rdflib (an independent RDF parser) and `semap query`
+# on the office scene. Debian's python3-rdflib is installed for the system
+# interpreter (scripts/setup.sh), so this test calls that one; it is skipped
+# (exit 77) only when that interpreter cannot import rdflib.
+set(SEMAP_RDF_PYTHON /usr/bin/python3 CACHE FILEPATH
+    "Python interpreter with rdflib for the RDF export test")
+set(rdf_work ${cli_work}/cli_rdf_export)
+file(MAKE_DIRECTORY ${rdf_work})
+if(EXISTS ${SEMAP_RDF_PYTHON})
+  add_test(NAME cli_rdf_export
+    COMMAND ${SEMAP_RDF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/rdf_export_test.py
+      $<TARGET_FILE:semap> ${PROJECT_SOURCE_DIR} ${rdf_work})
+else()
+  add_test(NAME cli_rdf_export
+    COMMAND sh -c "echo 'cli_rdf_export: SKIPPED: ${SEMAP_RDF_PYTHON} not found; scripts/setup.sh installs python3-rdflib'; exit 77")
+endif()
+set_tests_properties(cli_rdf_export PROPERTIES LABELS "cli;office;rdf"
+  SKIP_RETURN_CODE 77 TIMEOUT 600)

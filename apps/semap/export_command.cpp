@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: Apache-2.0
+// `semap export`: loads the scene, grounds its relation specs in the
+// incremental engine, applies the update stream when one is given (every
+// batch must be accepted), and writes the RDF graph of rules/rdf_export.h to
+// stdout or to --out. Nothing is written unless the whole export succeeded;
+// every failure is one line on stderr and exit status 2.
+#include "apps/semap/export_command.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "apps/semap/check_command.h"
+#include "core/common/error.h"
+#include "incremental/engine.h"
+#include "incremental/update_batch.h"
+#include "rules/rdf_export.h"
+
+namespace semap::apps {
+namespace {
+
+struct ExportArgs {
+  std::string scene;
+  std::string updates;
+  std::string format = "turtle";
+  std::string out;
+  std::string base;
+  InputOptions input;
+};
+
+rules::RdfFormat ParseFormat(const std::string& name) {
+  if (name == "turtle" || name == "ttl") return rules::RdfFormat::kTurtle;
+  if (name == "ntriples" || name == "nt") return rules::RdfFormat::kNTriples;
+  throw Error(ErrorCode::kBadValue, "--format",
+              "unknown RDF format \"" + name + "\" (turtle or ntriples)");
+}
+
+std::string ReadUpdates(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw Error(ErrorCode::kFileNotFound, path, "cannot open the update file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The first error of a rejected stream or batch, with how many followed.
+Error FirstError(const std::vector<ErrorInfo>& errors,
+                 const std::string& path) {
+  ErrorInfo info = errors.front();
+  info.location = path + ": " + info.location;
+  if (errors.size() > 1) {
+    info.message += " (and " + std::to_string(errors.size() - 1) +
+                    " more errors)";
+  }
+  return Error(std::move(info));
+}
+
+void WriteOutput(const std::string& text, const std::string& path) {
+  if (path.empty() || path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      throw Error(ErrorCode::kFileNotFound, "standard output",
+                  "cannot write the RDF document");
+    }
+    return;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    throw Error(ErrorCode::kFileNotFound, path,
+                "cannot open the output file for writing");
+  }
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) {
+    throw Error(ErrorCode::kFileNotFound, path, "cannot write the output file");
+  }
+}
+
+int RunExport(const ExportArgs& args) {
+  Progress progress("export");
+  return RunReportingErrors("export", args.scene, &progress, [&] {
+    const rules::RdfFormat format = ParseFormat(args.format);
+    rules::RdfOptions options;
+    options.base =
+        args.base.empty() ? rules::DefaultRdfBase(args.scene) : args.base;
+    if (const auto why = rules::CheckRdfBase(options.base)) {
+      throw Error(ErrorCode::kBadValue, "--base", *why);
+    }
+    // Read the stream before the (slower) scene, so a bad stream fails fast.
+    std::vector<incremental::UpdateBatch> batches;
+    if (!args.updates.empty()) {
+      auto parsed = incremental::ParseUpdateStream(ReadUpdates(args.updates));
+      if (!parsed) throw FirstError(parsed.errors(), args.updates);
+      batches = std::move(*parsed);
+    }
+    LoadedInput input = LoadInput(args.scene, args.input, &progress);
+    progress.Phase("grounding");
+    incremental::Engine engine(std::move(input.world), input.scene.relations);
+    for (size_t i = 0; i < batches.size(); ++i) {
+      progress.Phase("updates");
+      progress.Count(i, batches.size());
+      auto result = engine.Apply(batches[i]);
+      if (!result) throw FirstError(result.errors(), args.updates);
+    }
+    progress.Phase("writing RDF");
+    std::ostringstream text;
+    // The rules engine's derived facts join here once scenes carry rules.
+    rules::WriteRdf(engine, {}, format, text, options);
+    progress.Clear();
+    WriteOutput(text.str(), args.out);
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+void AddExportCommand(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "export",
+      "Write the semantic map (taxonomy, instances, facts) as RDF (docs/rdf.md), "
+      "optionally after an update stream");
+  cmd->add_option("SCENE", args->scene, "Scene file (or URDF)")->required();
+  cmd->add_option("UPDATES", args->updates,
+                  "Update stream (JSON Lines) applied before the export");
+  cmd->add_option("--format", args->format, "turtle (default) or ntriples")
+      ->type_name("FORMAT");
+  cmd->add_option("--out", args->out, "Output file (default: standard output)")
+      ->type_name("FILE");
+  cmd->add_option("--base", args->base,
+                  "Base IRI of the scene's instances, classes and relations "
+                  "(default https://semap.dev/scene/<scene file stem>)")
+      ->type_name("IRI");
+  AddInputOptions(*cmd, &args->input);
+  cmd->callback([args] {
+    const int status = RunExport(*args);
+    if (status != kExitOk) throw CLI::RuntimeError(status);
+  });
+}
+
+}  // namespace semap::apps
