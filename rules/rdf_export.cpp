@@ -211,7 +211,8 @@ class TripleWriter {
   // (serd itself abbreviates only plain alphanumeric local names), else as
   // an IRI. `storage` keeps the prefixed name alive for the call.
   SerdNode Node(const Term& t, std::string* storage) const {
-    if (t.kind == Term::Kind::kIri) {
+    // serd writes rdf:type as `a` only when given the IRI.
+    if (t.kind == Term::Kind::kIri && t.text != Rdf("type")) {
       for (const auto& [name, ns] : prefixes_) {
         if (t.text.size() > ns.size() &&
             t.text.compare(0, ns.size(), ns) == 0 &&
