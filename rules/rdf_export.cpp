@@ -15,7 +15,6 @@
 #include <cstdarg>
 #include <cstdint>
 #include <cstdio>
-#include <map>
 #include <set>
 #include <string>
 #include <string_view>
@@ -24,9 +23,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "core/common/error.h"
+#include "core/common/pose.h"
 #include "core/spatial/test_catalogue.h"
 
 namespace semap::rules {
@@ -38,12 +36,24 @@ constexpr const char* kOwl = "http://www.w3.org/2002/07/owl#";
 constexpr const char* kXsd = "http://www.w3.org/2001/XMLSchema#";
 constexpr const char* kGeo = "http://www.opengis.net/ont/geosparql#";
 
-std::string Rdf(const char* local) { return std::string(kRdf) + local; }
-std::string Rdfs(const char* local) { return std::string(kRdfs) + local; }
-std::string Owl(const char* local) { return std::string(kOwl) + local; }
-std::string Xsd(const char* local) { return std::string(kXsd) + local; }
-std::string Geo(const std::string& local) { return kGeo + local; }
-std::string Semap(const std::string& local) { return kSemapNamespace + local; }
+std::string Rdf(const char* local) {
+  return std::string(kRdf) + local;
+}
+std::string Rdfs(const char* local) {
+  return std::string(kRdfs) + local;
+}
+std::string Owl(const char* local) {
+  return std::string(kOwl) + local;
+}
+std::string Xsd(const char* local) {
+  return std::string(kXsd) + local;
+}
+std::string Geo(const std::string& local) {
+  return kGeo + local;
+}
+std::string Semap(const std::string& local) {
+  return kSemapNamespace + local;
+}
 
 // One RDF term.
 struct Term {
@@ -53,7 +63,9 @@ struct Term {
   std::string datatype;  // literals: datatype IRI, empty for xsd:string
 };
 
-Term Iri(std::string iri) { return {Term::Kind::kIri, std::move(iri), {}}; }
+Term Iri(std::string iri) {
+  return {Term::Kind::kIri, std::move(iri), {}};
+}
 Term Blank(std::string label) {
   return {Term::Kind::kBlank, std::move(label), {}};
 }
@@ -116,9 +128,8 @@ SerdStatus KeepError(void* handle, const SerdError* error) {
   return SERD_SUCCESS;
 }
 
-// Streams triples through one SerdWriter. Repeated triples (the same
-// GeoSPARQL pair from two specs, a derived class a model already has) are
-// written once, so the N-Triples line count is the graph's size.
+// Streams triples through one SerdWriter. Triples that two sources may give
+// go through WriteOnce, so the N-Triples line count is the graph's size.
 class TripleWriter {
  public:
   TripleWriter(const TripleWriter&) = delete;
@@ -132,11 +143,11 @@ class TripleWriter {
     env_ = serd_env_new(nullptr);
     const bool turtle = format == RdfFormat::kTurtle;
     const auto style =
-        turtle ? static_cast<SerdStyle>(SERD_STYLE_ABBREVIATED |
-                                        SERD_STYLE_CURIED)
-               : SERD_STYLE_ASCII;
-    writer_ = serd_writer_new(turtle ? SERD_TURTLE : SERD_NTRIPLES, style,
-                              env_, nullptr, StreamSink, out_);
+        turtle
+            ? static_cast<SerdStyle>(SERD_STYLE_ABBREVIATED | SERD_STYLE_CURIED)
+            : SERD_STYLE_ASCII;
+    writer_ = serd_writer_new(turtle ? SERD_TURTLE : SERD_NTRIPLES, style, env_,
+                              nullptr, StreamSink, out_);
     serd_writer_set_error_sink(writer_, KeepError, &serd_message_);
     for (const auto& [name, iri] : prefixes) {
       const SerdNode n = Node(SERD_LITERAL, name);
@@ -159,15 +170,8 @@ class TripleWriter {
     serd_env_free(env_);
   }
 
+  // Writes a triple that cannot repeat (one source gives it).
   void Write(const Term& s, const std::string& p, const Term& o) {
-    if (s.kind != Term::Kind::kBlank) {
-      std::string key;
-      key.reserve(s.text.size() + p.size() + o.text.size() + o.datatype.size() + 4);
-      key.append(s.text).append(1, '\0').append(p).append(1, '\0');
-      key.append(1, static_cast<char>('0' + static_cast<int>(o.kind)));
-      key.append(o.text).append(1, '\0').append(o.datatype);
-      if (!seen_.insert(std::move(key)).second) return;
-    }
     const SerdNode sn = Node(s, &curie_[0]);
     const Term predicate = Iri(p);  // outlives the node pointing into it
     const SerdNode pn = Node(predicate, &curie_[1]);
@@ -178,6 +182,17 @@ class TripleWriter {
                                       nullptr),
           "<" + s.text + "> <" + p + "> " + o.text);
     ++count_;
+  }
+
+  // Writes a triple that two sources may give (the same GeoSPARQL pair from
+  // two specs, a derived class the model already has) once. Only these are
+  // remembered, so memory grows with the facts, not with the whole graph.
+  void WriteOnce(const Term& s, const std::string& p, const Term& o) {
+    std::string key;
+    key.reserve(s.text.size() + p.size() + o.text.size() + 3);
+    key.append(s.text).append(1, '\0').append(p).append(1, '\0');
+    key.append(o.text);
+    if (seen_.insert(std::move(key)).second) Write(s, p, o);
   }
 
   void Finish() {
@@ -259,7 +274,7 @@ class TripleWriter {
   std::string serd_message_;
   std::vector<std::pair<std::string, std::string>> prefixes_;  // Turtle only
   std::string curie_[3];  // prefixed names of the statement being written
-  std::unordered_set<std::string> seen_;
+  std::unordered_set<std::string> seen_;  // triples written by WriteOnce
   size_t count_ = 0;
 };
 
@@ -272,8 +287,9 @@ std::string CamelCase(const std::string& snake) {
       upper = true;
       continue;
     }
-    out += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c)))
-                 : c;
+    out += upper
+               ? static_cast<char>(std::toupper(static_cast<unsigned char>(c)))
+               : c;
     upper = false;
   }
   return out;
@@ -410,7 +426,8 @@ void WriteInstances(TripleWriter& w, const Namespaces& ns, const World& world) {
     const Model& model = world.model(inst.model());
     const Term node = Iri(ns.instance + RdfLocalName(name));
     if (!model.class_name.empty()) {
-      w.Write(node, Rdf("type"), Iri(ns.cls + RdfLocalName(model.class_name)));
+      w.WriteOnce(node, Rdf("type"),
+                  Iri(ns.cls + RdfLocalName(model.class_name)));
     }
     w.Write(node, Rdf("type"), Iri(Semap("Instance")));
     w.Write(node, Semap("name"), Text(name));
@@ -438,7 +455,8 @@ void WriteInstances(TripleWriter& w, const Namespaces& ns, const World& world) {
 
 void WriteFacts(TripleWriter& w, const Namespaces& ns,
                 const incremental::Engine& engine,
-                const std::vector<std::string>& spec_names, size_t* fact_nodes) {
+                const std::vector<std::string>& spec_names,
+                size_t* fact_nodes) {
   const World& world = engine.world();
   for (const std::string& name : spec_names) {
     const RelationSpec* spec = engine.FindSpec(name);
@@ -450,12 +468,14 @@ void WriteFacts(TripleWriter& w, const Namespaces& ns,
     parties.reserve(facts.size());
     // The pairs first, so that Turtle groups each subject's objects ...
     for (const PairFact& fact : facts) {
-      const Term s = Iri(ns.instance + RdfLocalName(PartyName(world, fact.subject)));
-      const Term o = Iri(ns.instance + RdfLocalName(PartyName(world, fact.object)));
+      const Term s =
+          Iri(ns.instance + RdfLocalName(PartyName(world, fact.subject)));
+      const Term o =
+          Iri(ns.instance + RdfLocalName(PartyName(world, fact.object)));
       w.Write(s, rel, o);
-      w.Write(s, test_prop, o);
+      w.WriteOnce(s, test_prop, o);
       if (const auto label_prop = LabelProperty(*spec, fact.label)) {
-        w.Write(s, *label_prop, o);
+        w.WriteOnce(s, *label_prop, o);
       }
       parties.emplace_back(s, o);
     }
@@ -529,13 +549,16 @@ std::optional<std::string> CheckRdfBase(const std::string& base) {
   }
   for (size_t i = 0; i < base.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(base[i]);
-    if (c <= 0x20 || c == 0x7f || std::string_view("<>\"{}|\\^`").find(c) !=
-                                      std::string_view::npos) {
-      return "base IRI \"" + base + "\" has a character not allowed in an "
-             "IRI at offset " + std::to_string(i);
+    if (c <= 0x20 || c == 0x7f ||
+        std::string_view("<>\"{}|\\^`").find(c) != std::string_view::npos) {
+      return "base IRI \"" + base +
+             "\" has a character not allowed in an "
+             "IRI at offset " +
+             std::to_string(i);
     }
     if (c == '#' && i + 1 != base.size()) {
-      return "base IRI \"" + base + "\" has a fragment (only a trailing # "
+      return "base IRI \"" + base +
+             "\" has a fragment (only a trailing # "
              "is allowed)";
     }
   }
@@ -600,10 +623,10 @@ void WriteRdf(const incremental::Engine& engine,
   for (const DerivedFact& f : sorted_derived) {
     const Term s = Iri(ns.instance + RdfLocalName(f.subject));
     if (f.object.empty()) {
-      w.Write(s, Rdf("type"), Iri(ns.cls + RdfLocalName(f.rel)));
+      w.WriteOnce(s, Rdf("type"), Iri(ns.cls + RdfLocalName(f.rel)));
     } else {
-      w.Write(s, ns.rel + RdfLocalName(f.rel),
-              Iri(ns.instance + RdfLocalName(f.object)));
+      w.WriteOnce(s, ns.rel + RdfLocalName(f.rel),
+                  Iri(ns.instance + RdfLocalName(f.object)));
     }
   }
   w.Finish();

@@ -56,8 +56,8 @@ Error FirstError(const std::vector<ErrorInfo>& errors,
   ErrorInfo info = errors.front();
   info.location = path + ": " + info.location;
   if (errors.size() > 1) {
-    info.message += " (and " + std::to_string(errors.size() - 1) +
-                    " more errors)";
+    info.message +=
+        " (and " + std::to_string(errors.size() - 1) + " more errors)";
   }
   return Error(std::move(info));
 }
@@ -123,10 +123,10 @@ int RunExport(const ExportArgs& args) {
 
 void AddExportCommand(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "export",
-      "Write the semantic map (taxonomy, instances, facts) as RDF (docs/rdf.md), "
-      "optionally after an update stream");
+  CLI::App* cmd = app.add_subcommand("export",
+                                     "Write the semantic map (taxonomy, "
+                                     "instances, facts) as RDF (docs/rdf.md), "
+                                     "optionally after an update stream");
   cmd->add_option("SCENE", args->scene, "Scene file (or URDF)")->required();
   cmd->add_option("UPDATES", args->updates,
                   "Update stream (JSON Lines) applied before the export");

@@ -140,7 +140,9 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-std::string I(const std::string& local) { return "<" + std::string(kNs) + local + ">"; }
+std::string I(const std::string& local) {
+  return "<" + std::string(kNs) + local + ">";
+}
 std::string S(const std::string& local) {
   return "<https://semap.dev/ns#" + local + ">";
 }
@@ -150,7 +152,8 @@ std::string Rel(const std::string& name) {
 std::string Cls(const std::string& name) {
   return "<https://example.org/lab/class#" + name + ">";
 }
-constexpr const char* kType = "<http://www.w3.org/1999/02/22-rdf-syntax-ns#type>";
+constexpr const char* kType =
+    "<http://www.w3.org/1999/02/22-rdf-syntax-ns#type>";
 std::string Geo(const std::string& local) {
   return "<http://www.opengis.net/ont/geosparql#" + local + ">";
 }
@@ -174,7 +177,8 @@ TEST(RdfBase, DefaultFromSceneFileAndChecks) {
   EXPECT_FALSE(CheckRdfBase("https://example.org/lab"));
   EXPECT_FALSE(CheckRdfBase("urn:semap:lab#"));
   ASSERT_TRUE(CheckRdfBase("example.org/lab"));
-  EXPECT_THAT(*CheckRdfBase("example.org/lab"), HasSubstr("not an absolute IRI"));
+  EXPECT_THAT(*CheckRdfBase("example.org/lab"),
+              HasSubstr("not an absolute IRI"));
   EXPECT_THAT(*CheckRdfBase("http://a b"), HasSubstr("offset 8"));
   EXPECT_THAT(*CheckRdfBase("http://a#b"), HasSubstr("fragment"));
 }
@@ -197,29 +201,39 @@ TEST(WriteRdf, RejectsBadBaseAndWritesNothing) {
 TEST(WriteRdf, InstancesHaveClassModelNameAndWorldPose) {
   const std::string nt = Export(MakeEngine(), RdfFormat::kNTriples);
   EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + kType + " " + Cls("Mug") + " ."));
-  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + kType + " " + S("Instance") + " ."));
+  EXPECT_THAT(nt,
+              HasSubstr(I("mug1") + " " + kType + " " + S("Instance") + " ."));
   EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + S("model") + " \"mug\" ."));
   EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + S("parentFrame") + " \"map\" ."));
-  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + S("z") +
-                            " \"0.7505\"^^<http://www.w3.org/2001/XMLSchema#double> ."));
-  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + S("qw") +
-                            " \"1\"^^<http://www.w3.org/2001/XMLSchema#double> ."));
-  EXPECT_THAT(nt, HasSubstr(Cls("Mug") + " <http://www.w3.org/2000/01/rdf-schema#subClassOf> " +
-                            Cls("Container") + " ."));
+  EXPECT_THAT(
+      nt,
+      HasSubstr(I("mug1") + " " + S("z") +
+                " \"0.7505\"^^<http://www.w3.org/2001/XMLSchema#double> ."));
+  EXPECT_THAT(nt,
+              HasSubstr(I("mug1") + " " + S("qw") +
+                        " \"1\"^^<http://www.w3.org/2001/XMLSchema#double> ."));
+  EXPECT_THAT(nt,
+              HasSubstr(Cls("Mug") +
+                        " <http://www.w3.org/2000/01/rdf-schema#subClassOf> " +
+                        Cls("Container") + " ."));
   EXPECT_THAT(nt, HasSubstr(Cls("Room") + " " + kType +
                             " <http://www.w3.org/2002/07/owl#Class> ."));
-  EXPECT_THAT(nt, Not(HasSubstr(Cls("Room") + " <http://www.w3.org/2000/01/rdf-schema#subClassOf>")));
+  EXPECT_THAT(
+      nt, Not(HasSubstr(Cls("Room") +
+                        " <http://www.w3.org/2000/01/rdf-schema#subClassOf>")));
 }
 
 TEST(WriteRdf, LinkPartiesAreInstanceSlashLinkPercentEncoded) {
   const std::string nt = Export(MakeEngine(), RdfFormat::kNTriples);
   const std::string drawer = I("cab%2Fdrawer");
   EXPECT_THAT(nt, HasSubstr(drawer + " " + kType + " " + S("Link") + " ."));
-  EXPECT_THAT(nt, HasSubstr(drawer + " " + S("linkOf") + " " + I("cab") + " ."));
+  EXPECT_THAT(nt,
+              HasSubstr(drawer + " " + S("linkOf") + " " + I("cab") + " ."));
   EXPECT_THAT(nt, HasSubstr(drawer + " " + S("name") + " \"cab/drawer\" ."));
   // The root link's frame is the instance frame, named after the instance.
   EXPECT_THAT(nt, HasSubstr(drawer + " " + S("parentFrame") + " \"cab\" ."));
-  EXPECT_THAT(nt, HasSubstr(I("cab%2Fcarcass") + " " + S("parentFrame") + " \"map\" ."));
+  EXPECT_THAT(nt, HasSubstr(I("cab%2Fcarcass") + " " + S("parentFrame") +
+                            " \"map\" ."));
   // The per-link spec relates link parties: the drawer (z 0.3..0.5) meets
   // the table top (z 0..0.75).
   EXPECT_THAT(nt, HasSubstr(drawer + " " + Rel("cabinet_touches_table") + " " +
@@ -232,8 +246,8 @@ TEST(WriteRdf, NamesAreEscapedInIrisAndLiterals) {
   const incremental::Engine engine = MakeEngine();
   const std::string nt = Export(engine, RdfFormat::kNTriples);
   const std::string iri = I("mug%20%22two%22%2F%C3%BC");
-  EXPECT_THAT(nt, HasSubstr(iri + " " + S("name") +
-                            " \"mug \\\"two\\\"/\\u00FC\" ."));
+  EXPECT_THAT(
+      nt, HasSubstr(iri + " " + S("name") + " \"mug \\\"two\\\"/\\u00FC\" ."));
   // Turtle keeps UTF-8 in literals and writes percent-encoded names as
   // full IRIs, plain ones as prefixed names.
   const std::string ttl = Export(engine, RdfFormat::kTurtle);
@@ -251,25 +265,33 @@ TEST(WriteRdf, NamesAreEscapedInIrisAndLiterals) {
 TEST(WriteRdf, FactsGetSpecAndTestPropertiesAndValueNodes) {
   const incremental::Engine engine = MakeEngine();
   const std::string nt = Export(engine, RdfFormat::kNTriples);
-  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + Rel("mug_on_table") + " " + I("table1") + " ."));
-  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + S("on") + " " + I("table1") + " ."));
-  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + Geo("sfWithin") + " " + I("room1") + " ."));
-  EXPECT_THAT(nt, HasSubstr(Rel("object_in_room") +
-                            " <http://www.w3.org/2000/01/rdf-schema#subPropertyOf> " +
-                            Geo("sfWithin") + " ."));
-  EXPECT_THAT(nt, HasSubstr(Rel("mug_on_table") +
-                            " <http://www.w3.org/2000/01/rdf-schema#subPropertyOf> " +
-                            S("on") + " ."));
+  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + Rel("mug_on_table") + " " +
+                            I("table1") + " ."));
+  EXPECT_THAT(nt,
+              HasSubstr(I("mug1") + " " + S("on") + " " + I("table1") + " ."));
+  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + Geo("sfWithin") + " " +
+                            I("room1") + " ."));
+  EXPECT_THAT(
+      nt, HasSubstr(Rel("object_in_room") +
+                    " <http://www.w3.org/2000/01/rdf-schema#subPropertyOf> " +
+                    Geo("sfWithin") + " ."));
+  EXPECT_THAT(
+      nt, HasSubstr(Rel("mug_on_table") +
+                    " <http://www.w3.org/2000/01/rdf-schema#subPropertyOf> " +
+                    S("on") + " ."));
   // The table's footprint strictly contains the mug's: ntppi.
-  EXPECT_THAT(nt, HasSubstr(I("table1") + " " + Geo("rcc8ntppi") + " " + I("mug1") + " ."));
+  EXPECT_THAT(nt, HasSubstr(I("table1") + " " + Geo("rcc8ntppi") + " " +
+                            I("mug1") + " ."));
 
   // The value node of mug1 on table1 reads back as the engine's value.
   const std::vector<PairFact> facts = engine.Facts("mug_on_table");
   ASSERT_EQ(facts.size(), 1u);
   ASSERT_TRUE(facts[0].value);
-  const std::regex subject_line("(_:fact[0-9]+) " + S("subject") + " " +
-                                std::regex_replace(I("mug1"), std::regex("[.^$|()\\[\\]{}*+?\\\\]"), "\\$&") +
-                                " \\.");
+  const std::regex subject_line(
+      "(_:fact[0-9]+) " + S("subject") + " " +
+      std::regex_replace(I("mug1"), std::regex("[.^$|()\\[\\]{}*+?\\\\]"),
+                         "\\$&") +
+      " \\.");
   std::set<std::string> nodes;
   for (const std::string& line : Lines(nt)) {
     std::smatch m;
@@ -277,7 +299,8 @@ TEST(WriteRdf, FactsGetSpecAndTestPropertiesAndValueNodes) {
   }
   bool found = false;
   for (const std::string& node : nodes) {
-    const std::string rel_line = node + " " + S("relation") + " " + Rel("mug_on_table") + " .";
+    const std::string rel_line =
+        node + " " + S("relation") + " " + Rel("mug_on_table") + " .";
     if (nt.find(rel_line) == std::string::npos) continue;
     const std::string prefix = node + " " + S("value") + " \"";
     const size_t at = nt.find(prefix);
@@ -285,7 +308,8 @@ TEST(WriteRdf, FactsGetSpecAndTestPropertiesAndValueNodes) {
     const double v = std::strtod(nt.c_str() + at + prefix.size(), nullptr);
     EXPECT_EQ(v, *facts[0].value);
     EXPECT_THAT(nt, HasSubstr(node + " " + S("test") + " \"on\" ."));
-    EXPECT_THAT(nt, HasSubstr(node + " " + S("subjectGeometry") + " \"aabb3d\" ."));
+    EXPECT_THAT(nt,
+                HasSubstr(node + " " + S("subjectGeometry") + " \"aabb3d\" ."));
     found = true;
   }
   EXPECT_TRUE(found) << nt;
@@ -293,17 +317,21 @@ TEST(WriteRdf, FactsGetSpecAndTestPropertiesAndValueNodes) {
 
 TEST(WriteRdf, DerivedFactsBecomeTypesAndRelations) {
   const incremental::Engine engine = MakeEngine();
-  const std::string nt =
-      Export(engine, RdfFormat::kNTriples,
-             {{"near_pair", "mug1", "cab"}, {"Workplace", "table1", ""},
-              {"Mug", "mug1", ""}});
-  EXPECT_THAT(nt, HasSubstr(I("table1") + " " + kType + " " + Cls("Workplace") + " ."));
+  const std::string nt = Export(engine, RdfFormat::kNTriples,
+                                {{"near_pair", "mug1", "cab"},
+                                 {"Workplace", "table1", ""},
+                                 {"Mug", "mug1", ""}});
+  EXPECT_THAT(
+      nt, HasSubstr(I("table1") + " " + kType + " " + Cls("Workplace") + " ."));
   EXPECT_THAT(nt, HasSubstr(Cls("Workplace") + " " + kType +
                             " <http://www.w3.org/2002/07/owl#Class> ."));
-  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + Rel("near_pair") + " " + I("cab") + " ."));
-  EXPECT_THAT(nt, HasSubstr(Rel("near_pair") + " " + kType + " " + S("DerivedRelation") + " ."));
+  EXPECT_THAT(nt, HasSubstr(I("mug1") + " " + Rel("near_pair") + " " +
+                            I("cab") + " ."));
+  EXPECT_THAT(nt, HasSubstr(Rel("near_pair") + " " + kType + " " +
+                            S("DerivedRelation") + " ."));
   // A derived class the model already has is one triple, not two.
-  const std::string mug_type = I("mug1") + " " + kType + " " + Cls("Mug") + " .";
+  const std::string mug_type =
+      I("mug1") + " " + kType + " " + Cls("Mug") + " .";
   EXPECT_EQ(nt.find(mug_type), nt.rfind(mug_type));
 
   std::ostringstream out;
@@ -321,19 +349,24 @@ TEST(WriteRdf, IsDeterministic) {
   const incremental::Engine b = MakeEngine();
   for (RdfFormat format : {RdfFormat::kTurtle, RdfFormat::kNTriples}) {
     SCOPED_TRACE(ToString(format));
-    const std::string first = Export(a, format, {{"x", "mug1", "cab"}, {"Y", "cab", ""}});
-    EXPECT_EQ(first, Export(a, format, {{"Y", "cab", ""}, {"x", "mug1", "cab"}}));
-    EXPECT_EQ(first, Export(b, format, {{"x", "mug1", "cab"}, {"Y", "cab", ""}}));
+    const std::string first =
+        Export(a, format, {{"x", "mug1", "cab"}, {"Y", "cab", ""}});
+    EXPECT_EQ(first,
+              Export(a, format, {{"Y", "cab", ""}, {"x", "mug1", "cab"}}));
+    EXPECT_EQ(first,
+              Export(b, format, {{"x", "mug1", "cab"}, {"Y", "cab", ""}}));
   }
 }
 
 TEST(WriteRdf, NTriplesHasOneDistinctTriplePerLine) {
   const incremental::Engine engine = MakeEngine();
-  const std::vector<std::string> lines = Lines(Export(engine, RdfFormat::kNTriples));
+  const std::vector<std::string> lines =
+      Lines(Export(engine, RdfFormat::kNTriples));
   const std::set<std::string> distinct(lines.begin(), lines.end());
   EXPECT_EQ(distinct.size(), lines.size());
   for (const std::string& line : lines) {
-    EXPECT_TRUE(line.size() > 2 && line.compare(line.size() - 2, 2, " .") == 0) << line;
+    EXPECT_TRUE(line.size() > 2 && line.compare(line.size() - 2, 2, " .") == 0)
+        << line;
   }
   // Counted by hand for kScene:
   //   classes: 7 x (owl:Class, rdfs:Class, label) + 4 subClassOf      = 25
