@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// The `semap` command line: subcommands check, ground, query, replay and why. Exit status
-// 0 on success, 2 for bad input or a usage error (one message on stderr).
+// The `semap` command line: subcommands check, ground, query, replay, why and
+// export. Exit status 0 on success, 2 for bad input or a usage error (one message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <new>
 
 #include "apps/semap/check_command.h"
+#include "apps/semap/export_command.h"
 #include "apps/semap/ground_command.h"
 #include "apps/semap/query_command.h"
 #include "apps/semap/replay_command.h"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
     semap::apps::AddQueryCommand(app);
     semap::apps::AddReplayCommand(app);
     semap::apps::AddWhyCommand(app);
+    semap::apps::AddExportCommand(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
