@@ -463,7 +463,7 @@ void WriteFacts(TripleWriter& w, const Namespaces& ns,
     SEMAP_DEMAND(spec != nullptr);
     const std::string rel = ns.rel + RdfLocalName(name);
     const std::string test_prop = TestProperty(*spec);
-    const std::vector<PairFact> facts = engine.Facts(name);
+    const std::vector<PairFact> facts = engine.Facts(name).value();
     std::vector<std::pair<Term, Term>> parties;
     parties.reserve(facts.size());
     // The pairs first, so that Turtle groups each subject's objects ...

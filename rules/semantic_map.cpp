@@ -52,6 +52,11 @@ std::string SpecText(const RelationSpec& spec) {
 void AnnotateSpatial(const Engine& engine, Explanation& e) {
   if (e.kind == Explanation::Kind::kBase) {
     if (const RelationSpec* spec = engine.FindSpec(e.pred)) {
+      const std::string generic = " (relation fact)";
+      const size_t at = e.text.rfind(generic);
+      if (at != std::string::npos && at + generic.size() == e.text.size()) {
+        e.text.erase(at);
+      }
       e.text += " (" + SpecText(*spec) + ")";
     }
   }
@@ -143,8 +148,8 @@ FactName ParseFactName(const std::string& text) {
 
 class SemanticMap::Impl {
  public:
-  explicit Impl(const SceneDescription& scene)
-      : engine_(BuildWorld(scene), scene.relations) {
+  Impl(World world, const SceneDescription& scene)
+      : engine_(std::move(world), scene.relations) {
     std::optional<Program> program = CompileSceneRules(scene);
     if (!program) return;
     evaluator_.emplace(std::move(*program));
@@ -220,7 +225,7 @@ class SemanticMap::Impl {
     const bool is_class = engine_.world().taxonomy().Contains(f.pred);
     const bool is_derived = evaluator_ && evaluator_->program().IsDerived(f.pred);
     if (!is_spec && !is_class && !is_derived) {
-      throw Error(ErrorCode::kBadValue, "fact",
+      throw Error(ErrorCode::kUnknownRelation, "fact",
                   "no relation, class or derived predicate named \"" + f.pred +
                       "\"");
     }
@@ -279,7 +284,9 @@ class SemanticMap::Impl {
 };
 
 SemanticMap::SemanticMap(const SceneDescription& scene)
-    : impl_(std::make_unique<Impl>(scene)) {}
+    : impl_(std::make_unique<Impl>(BuildWorld(scene), scene)) {}
+SemanticMap::SemanticMap(World world, const SceneDescription& scene)
+    : impl_(std::make_unique<Impl>(std::move(world), scene)) {}
 SemanticMap::SemanticMap(SemanticMap&&) noexcept = default;
 SemanticMap& SemanticMap::operator=(SemanticMap&&) noexcept = default;
 SemanticMap::~SemanticMap() = default;

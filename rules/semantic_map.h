@@ -62,6 +62,9 @@ class SemanticMap {
   /** Builds the world, grounds the specs, compiles and evaluates the rules.
    * @throws Error (scene, spec and rule errors). */
   explicit SemanticMap(const SceneDescription& scene);
+  /** The same on a world already built from `scene` (whose instances may
+   * have been released); the specs, rules and taxonomy are the scene's. */
+  SemanticMap(World world, const SceneDescription& scene);
 
   SemanticMap(const SemanticMap&) = delete;
   SemanticMap& operator=(const SemanticMap&) = delete;
@@ -88,8 +91,8 @@ class SemanticMap {
   /**
    * Why `fact` holds (or that it does not): the rule derivation down to the
    * spatial facts, each with its test, geometry kinds and value.
-   * @throws Error kParse (fact text), kUnknownRelation (a predicate that is
-   *   neither a spec, a derived predicate nor a class).
+   * @throws Error kUnknownRelation (a predicate that is neither a spec, a
+   *   derived predicate nor a class).
    */
   Explanation Why(const FactName& fact) const;
 

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "apps/semap/check_command.h"
+#include "apps/semap/replay_command.h"
+#include "rules/semantic_map.h"
 #include "core/common/error.h"
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
@@ -38,16 +40,6 @@ rules::RdfFormat ParseFormat(const std::string& name) {
   if (name == "ntriples" || name == "nt") return rules::RdfFormat::kNTriples;
   throw Error(ErrorCode::kBadValue, "--format",
               "unknown RDF format \"" + name + "\" (turtle or ntriples)");
-}
-
-std::string ReadUpdates(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw Error(ErrorCode::kFileNotFound, path, "cannot open the update file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 // The first error of a rejected stream or batch, with how many followed.
@@ -96,23 +88,26 @@ int RunExport(const ExportArgs& args) {
     // Read the stream before the (slower) scene, so a bad stream fails fast.
     std::vector<incremental::UpdateBatch> batches;
     if (!args.updates.empty()) {
-      auto parsed = incremental::ParseUpdateStream(ReadUpdates(args.updates));
+      auto parsed = ReadUpdateStream(args.updates);
       if (!parsed) throw FirstError(parsed.errors(), args.updates);
       batches = std::move(*parsed);
     }
     LoadedInput input = LoadInput(args.scene, args.input, &progress);
     progress.Phase("grounding");
-    incremental::Engine engine(std::move(input.world), input.scene.relations);
+    rules::SemanticMap map(std::move(input.world), input.scene);
     for (size_t i = 0; i < batches.size(); ++i) {
       progress.Phase("updates");
       progress.Count(i, batches.size());
-      auto result = engine.Apply(batches[i]);
+      auto result = map.Apply(batches[i]);
       if (!result) throw FirstError(result.errors(), args.updates);
     }
     progress.Phase("writing RDF");
+    std::vector<rules::DerivedFact> derived;
+    for (const ChangeLine& l : map.DerivedFacts()) {
+      derived.push_back({l.rel, l.subject, l.object});
+    }
     std::ostringstream text;
-    // The rules engine's derived facts join here once scenes carry rules.
-    rules::WriteRdf(engine, {}, format, text, options);
+    rules::WriteRdf(map.engine(), derived, format, text, options);
     progress.Clear();
     WriteOutput(text.str(), args.out);
     return kExitOk;

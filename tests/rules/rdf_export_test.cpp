@@ -284,7 +284,7 @@ TEST(WriteRdf, FactsGetSpecAndTestPropertiesAndValueNodes) {
                             I("mug1") + " ."));
 
   // The value node of mug1 on table1 reads back as the engine's value.
-  const std::vector<PairFact> facts = engine.Facts("mug_on_table");
+  const std::vector<PairFact> facts = engine.Facts("mug_on_table").value();
   ASSERT_EQ(facts.size(), 1u);
   ASSERT_TRUE(facts[0].value);
   const std::regex subject_line(
@@ -378,7 +378,7 @@ TEST(WriteRdf, NTriplesHasOneDistinctTriplePerLine) {
   //   facts, see below.
   size_t facts = 0, values = 0;
   for (const std::string& name : engine.spec_names()) {
-    for (const PairFact& f : engine.Facts(name)) {
+    for (const PairFact& f : engine.Facts(name).value()) {
       // Spec and test property, plus geo:rcc8xx for rcc8.
       facts += name == "table_rcc8" ? 3 : 2;
       // Fact node: type, relation, subject, object, value or label, test,
