@@ -92,6 +92,11 @@ semap_test(NAME semap_rules_tests PARTS common PREFIX rules.
     rules/differential_test.cpp
   LIBS semap_rules nlohmann_json::nlohmann_json)
 
+# The spatial engine and the rules together (rules/semantic_map.h).
+semap_test(NAME semap_semantic_map_tests PREFIX rules.
+  SOURCES rules/semantic_map_test.cpp
+  LIBS semap_semantic_map)
+
 # The RDF writer of rules/ (rules/rdf_export.h).
 semap_test(NAME semap_rdf_tests
   SOURCES rules/rdf_export_test.cpp
