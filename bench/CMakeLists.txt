@@ -74,3 +74,16 @@ if(BUILD_TESTING)
     COMMAND semap_rules_bench --benchmark_min_time=0.01
             --benchmark_filter=n:1000$)
 endif()
+
+# What the rules add to a batch on the office scene: SemanticMap beside the
+# bare Engine on the same moves, and the rules re-evaluated from scratch.
+add_executable(semap_semantic_map_bench semantic_map_bench.cpp)
+target_link_libraries(semap_semantic_map_bench PRIVATE semap::semantic_map
+  benchmark::benchmark)
+target_compile_definitions(semap_semantic_map_bench PRIVATE
+  SEMAP_OFFICE_YAML="${PROJECT_SOURCE_DIR}/examples/office/office.yaml")
+semap_warnings(semap_semantic_map_bench)
+if(BUILD_TESTING)
+  add_test(NAME semantic_map_bench_smoke
+    COMMAND semap_semantic_map_bench --benchmark_filter=BM_MugNudged)
+endif()

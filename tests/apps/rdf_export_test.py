@@ -260,8 +260,18 @@ for line in replay.splitlines():
     else:
         state[key] = r.get("value")
 final = set(state)
+# Spatial facts come from the specs; the rest the scene's rules derive
+# (unary: a class, as rdf:type; binary: a rel: property).
+spec_names = {sp["name"] for sp in scene["relations"]}
+derived_initial = {k for k in initial if k[0] not in spec_names}
+derived_final = {k for k in final if k[0] not in spec_names}
+initial = {k for k in initial if k[0] in spec_names}
+final = {k for k in final if k[0] in spec_names}
 check(initial == {(n, s, o) for n, f in facts_by_spec.items() for s, o in f},
       "replay's seq 0 differs from semap query")
+check(any(k[2] is None for k in derived_initial) and
+      any(k[2] is not None for k in derived_initial),
+      "the office rules derive no unary or no binary fact")
 check(initial != final, "the update stream changes no fact")
 after_text = export(STREAM, "--format", "turtle")
 check(after_text == export(STREAM), "two exports after the stream differ")
@@ -277,12 +287,15 @@ def fact_triples(graph):
             if s in parties and o in parties and p != SEM.linkOf}
 
 
-def expected_fact_triples(facts, graph):
+def expected_fact_triples(facts, derived, graph):
     out = set()
     for rel, s, o in facts:
         si, oi = NS["inst"][quote(s)], NS["inst"][quote(o)]
         out.add((si, NS["rel"][rel], oi))
         out.add((si, props[rel], oi))
+    for rel, s, o in derived:
+        if o is not None:
+            out.add((NS["inst"][quote(s)], NS["rel"][rel], NS["inst"][quote(o)]))
     for s, p, o in graph:
         if str(p).startswith(str(GEO) + "rcc8") or \
                 str(p).startswith(str(SEM) + "rcc5"):
@@ -297,9 +310,9 @@ def quote(name):
 
 
 before_facts, after_facts = fact_triples(g), fact_triples(after)
-check(before_facts == expected_fact_triples(initial, g),
+check(before_facts == expected_fact_triples(initial, derived_initial, g),
       "fact triples of the first export differ from the grounding")
-check(after_facts == expected_fact_triples(final, after),
+check(after_facts == expected_fact_triples(final, derived_final, after),
       "fact triples after the stream differ from replay's final state")
 added = {(str(p).split("#")[1], str(after.value(s, SEM.name)),
           str(after.value(o, SEM.name)))
@@ -309,10 +322,22 @@ removed = {(str(p).split("#")[1], str(g.value(s, SEM.name)),
             str(g.value(o, SEM.name)))
            for s, p, o in before_facts - after_facts
            if str(p).startswith(str(NS["rel"]))}
-check(added == final - initial, f"added facts {sorted(added)[:5]} vs replay "
-      f"{sorted(final - initial)[:5]}")
-check(removed == initial - final, f"removed facts {sorted(removed)[:5]} vs "
-      f"replay {sorted(initial - final)[:5]}")
+binary_initial = initial | {k for k in derived_initial if k[2] is not None}
+binary_final = final | {k for k in derived_final if k[2] is not None}
+check(added == binary_final - binary_initial, f"added facts {sorted(added)[:5]} "
+      f"vs replay {sorted(binary_final - binary_initial)[:5]}")
+check(removed == binary_initial - binary_final, f"removed facts "
+      f"{sorted(removed)[:5]} vs replay {sorted(binary_initial - binary_final)[:5]}")
+# Derived classes: rdf:type of exactly the derived members (beside the
+# model class), before and after the stream.
+for graph, derived in ((g, derived_initial), (after, derived_final)):
+    for rel in {k[0] for k in derived if k[2] is None}:
+        got = {str(graph.value(x, SEM.name))
+               for x in graph.subjects(rdflib.RDF.type, NS["cls"][rel])}
+        want = {k[1] for k in derived if k[0] == rel and k[2] is None}
+        want |= {n for n, c in instance_class.items() if is_a(c, rel)}
+        check(got == want, f"rdf:type {rel}: {sorted(got)[:4]} vs derived "
+              f"and model classes {sorted(want)[:4]}")
 print(f"after the stream: +{len(added)} -{len(removed)} facts, as replay says")
 # Outside the facts, only the poses of what moved change.
 moved = {"mug_fig11", "cabinet_1", "robot_box"}

@@ -3,7 +3,7 @@
 # namespace through scripts/netns.sh (needs root for unshare -n).
 add_executable(semap-dds-reference reference_replay.cpp)
 target_include_directories(semap-dds-reference PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(semap-dds-reference PRIVATE semap_incremental semap_core)
+target_link_libraries(semap-dds-reference PRIVATE semap_semantic_map semap_incremental semap_core)
 semap_warnings(semap-dds-reference)
 
 # dds/convert.cpp in process: samples built as structs, no participant and

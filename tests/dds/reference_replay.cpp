@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // semap-dds-reference: the in-process reference for the DDS tests. Applies
-// an update stream to an Engine exactly as semapd does without coalescing
+// an update stream to a SemanticMap (spatial and derived facts) exactly as
+// semapd does without coalescing
 // (one batch per update line) and prints the change stream (seq 0 = the
 // initial grounding), or with --facts the fact set that folding that change
 // stream gives (what the RelationFact topic holds), as `+` lines, seq 0.
@@ -14,8 +15,8 @@
 #include "core/common/error.h"
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
-#include "core/scene/scene_world.h"
 #include "incremental/engine.h"
+#include "rules/semantic_map.h"
 #include "incremental/update_batch.h"
 
 int main(int argc, char** argv) {
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   const bool facts = argc > 3 && std::string(argv[3]) == "--facts";
   try {
     const semap::SceneDescription scene = semap::LoadScene(argv[1]);
-    semap::incremental::Engine engine(semap::BuildWorld(scene), scene.relations);
+    semap::rules::SemanticMap engine(scene);
     std::ifstream in(argv[2]);
     std::stringstream ss;
     ss << in.rdbuf();
@@ -63,9 +64,11 @@ int main(int argc, char** argv) {
       for (const auto& [k, l] : folded) {
         std::printf("%s\n", semap::FormatChangeLine(l).c_str());
       }
-      if (folded.size() != engine.num_facts()) {
+      const size_t held =
+          engine.engine().num_facts() + engine.DerivedFacts().size();
+      if (folded.size() != held) {
         std::fprintf(stderr, "reference: folded %zu facts, engine has %zu\n",
-                     folded.size(), engine.num_facts());
+                     folded.size(), held);
         return 1;
       }
     }
