@@ -10,7 +10,8 @@
 //     (object_on_table flips, in_room(mug_fig11, room_1) stays through
 //     object_in_room: derived facts are re-checked; the rule that reads
 //     object_on_table changes its support).
-//   BM_PcAddedAndRemoved: a PC appears in room_5 and goes (in_room changes).
+//   BM_PcAddedAndRemoved: a PC appears in room_5 and goes (in_room(pc, room_5)
+//     starts and stops: one derived change per batch).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -125,7 +126,7 @@ void BM_PcAddedAndRemoved(benchmark::State& state) {
   RunBoth(state, [](int i) {
     UpdateBatch b;
     if (i % 2 == 0) {
-      b.Add("pc_bench", "pc", "map", At(25.0, 3.0, 0.0));
+      b.Add("pc_bench", "pc", "map", At(28.0, 3.0, 0.0));  // room_5
     } else {
       b.Remove("pc_bench");
     }

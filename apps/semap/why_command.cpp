@@ -69,13 +69,8 @@ void AddWhyCommand(CLI::App& app) {
       ->expected(2, 3);
   cmd->add_flag("--json", args->json, "One JSON object instead of a tree");
   cmd->callback([args] {
-    int status;
-    try {
-      status = RunWhy(*args);
-    } catch (const Error& e) {
-      std::fprintf(stderr, "semap why: %s\n", e.what());
-      status = kExitBadInput;
-    }
+    const int status = RunReportingErrors(
+        "why", args->positional.front(), nullptr, [&] { return RunWhy(*args); });
     if (status != kExitOk) throw CLI::RuntimeError(status);
   });
 }

@@ -403,6 +403,43 @@ EOF
     grep -qF 'line 1' "$WORK/err" || fail "malformed line not named"
     ;;
 
+  # ---- Rules ---------------------------------------------------------------------
+  office_rules)
+    # ground prints the derived facts with the spatial ones.
+    run ground "$SRC/examples/office/office.yaml"
+    expect_ok
+    expect_line '^\{"seq":0,"op":"\+","rel":"ComputerLab","subject":"room_11"\}$'
+    expect_line '^\{"seq":0,"op":"\+","rel":"Office","subject":"room_2"\}$'
+    expect_line '^\{"seq":0,"op":"\+","rel":"free_desk","subject":"desk_1","object":"room_2"\}$'
+    grep -q '"rel":"Office","subject":"room_11"' "$WORK/out" && fail "room_11 (a computer lab) is an office"
+    # why: the derivation down to the spatial facts, exit 0.
+    run why "$SRC/examples/office/office.yaml" 'Office(room_2)'
+    expect_ok
+    expect_line '^Office\(room_2\) by rule 1 '
+    expect_line 'object_in_room\(desk_1, room_2\) \(test in, subject aabb2d, object aabb2d\)'
+    run why "$SRC/examples/office/office.yaml" 'Office(room_11)' --json
+    [[ $rc -eq 1 ]] || fail "a fact that does not hold: expected exit 1, got $rc"
+    [[ "$(json_field 'j["holds"]')" == "False" ]] || fail "--json holds is not false"
+    grep -qF 'not ComputerLab(r)' "$WORK/out" || fail "the failing atom is not named"
+    # After an update stream: mug_fig11 is back on its desk, mug_new (added
+    # on the desk, then removed) is in no room.
+    run why "$SRC/examples/office/office.yaml" "$SRC/examples/office/carry_mug.jsonl" \
+      'object_on_table(mug_fig11, desk_fig11)'
+    expect_ok
+    run why "$SRC/examples/office/office.yaml" "$SRC/examples/office/carry_mug.jsonl" \
+      'in_room(mug_new, room_1)'
+    [[ $rc -eq 1 ]] || fail "mug_new after its removal: expected exit 1, got $rc"
+    expect_line 'does not hold' 
+    # Bad input: one line, exit 2.
+    run why "$SRC/examples/office/office.yaml" 'Office room_2'
+    expect_bad_input "Office room_2"
+    run why "$SRC/examples/office/office.yaml" 'Nope(room_2)'
+    expect_bad_input "Nope" "unknown_relation"
+    printf 'semap: 1\nrules:\n  - "x(a) :- Nothing(a)."\n' >"$WORK/bad_rule.yaml"
+    run ground "$WORK/bad_rule.yaml"
+    expect_bad_input "bad_rule.yaml:3 rules[0]" "Nothing"
+    ;;
+
   # ---- Command line -----------------------------------------------------------
   usage)
     run

@@ -191,6 +191,15 @@ case "$mode" in
       ask "${argv[@]}" >"$tmp/dds_x.out" 2>"$tmp/qx.err" || fail "DDS $args: $(cat "$tmp/qx.err")"
       diff "$tmp/cli_x.out" "$tmp/dds_x.out" >"$tmp/diff_x.err" || fail "rows differ for $args"
     done
+    # Why over DDS: the explanation `semap why --json` prints; exit 1 when
+    # the fact does not hold.
+    "$cli" why "$scene" 'Office(room_2)' --json >"$tmp/cli_why.out" 2>"$tmp/cli_why.err" || fail "CLI why"
+    ask --why 'Office(room_2)' >"$tmp/dds_why.out" 2>"$tmp/qw.err" || fail "DDS why: $(cat "$tmp/qw.err")"
+    diff "$tmp/cli_why.out" "$tmp/dds_why.out" >"$tmp/diff_why.err" || fail "why differs from the CLI"
+    rc=0; ask --why 'Office(room_11)' >/dev/null 2>&1 || rc=$?
+    [[ $rc -eq 1 ]] || fail "DDS why of a fact that does not hold: exit $rc, expected 1"
+    rc=0; ask --why 'Nope(room_2)' >/dev/null 2>"$tmp/qw2.err" || rc=$?
+    [[ $rc -eq 3 ]] && grep -q 'Nope' "$tmp/qw2.err" || fail "DDS why of an unknown predicate"
     # 6. The query sees the current world: lift mug_fig11 off the desk.
     "$pub" "${common[@]}" pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/pub.err" || fail "pub"
     for _ in $(seq 50); do
@@ -200,7 +209,7 @@ case "$mode" in
     done
     [[ ! -s "$tmp/dds_moved.out" ]] || fail "query does not see the moved mug"
     grep -q '"subject":"mug_fig11"' "$tmp/dds_on.out" || fail "mug_fig11 was not on a table before"
-    echo "query: $(wc -l <"$tmp/dds_on.out") on rows identical to the CLI; 5 bad queries ok=false with the CLI's words; model/scale/frame, nearest-to and within-range over DDS as the CLI; daemon serves on"
+    echo "query: $(wc -l <"$tmp/dds_on.out") on rows identical to the CLI; 5 bad queries ok=false with the CLI's words; model/scale/frame, nearest-to, within-range and why over DDS as the CLI; daemon serves on"
     stop_daemon
     ;;
   kill_pub)
