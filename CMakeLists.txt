@@ -30,6 +30,12 @@ find_package(fcl REQUIRED)
 function(semap_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
     -Wnon-virtual-dtor -Woverloaded-virtual)
+  # GCC 12 reports -Wrestrict inside libstdc++ for plain std::string
+  # concatenation at -O3 (GCC bug 105329), a false positive.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND
+     CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(SEMAP_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

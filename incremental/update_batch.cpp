@@ -275,27 +275,20 @@ class LineDecoder {
     // The value at a dotted key, or nullptr.
     const json* At(std::string_view key) const {
       const json* v = &e_;
-      size_t start = 0;
-      while (v != nullptr) {
-        const size_t dot = key.find('.', start);
-        const std::string part(key.substr(start, dot - start));
+      for (std::string_view part : SplitDottedKey(key)) {
         if (!v->is_object()) return nullptr;
-        auto it = v->find(part);
-        v = it == v->end() ? nullptr : &*it;
-        if (dot == std::string_view::npos) break;
-        start = dot + 1;
+        auto it = v->find(std::string(part));
+        if (it == v->end()) return nullptr;
+        v = &*it;
       }
       return v;
     }
     std::string Path(std::string_view key) const {
       std::string out = path_;
-      size_t start = 0;
-      while (true) {
-        const size_t dot = key.find('.', start);
-        out = Join(out, std::string(key.substr(start, dot - start)));
-        if (dot == std::string_view::npos) return out;
-        start = dot + 1;
+      for (std::string_view part : SplitDottedKey(key)) {
+        out = Join(out, std::string(part));
       }
+      return out;
     }
     LineDecoder& r_;
     const json& e_;

@@ -264,7 +264,8 @@ class SemanticMap::Impl {
     const RelationSpec& spec = *engine_.FindSpec(f.pred);
     const std::string name = f.pred + "(" + f.subject + ", " + f.object + ")";
     e.text = name + " does not hold (" + SpecText(spec) + ")";
-    for (const PairFact& p : engine_.Facts(f.pred).value()) {
+    const std::vector<PairFact> facts = engine_.Facts(f.pred).value();
+    for (const PairFact& p : facts) {
       if (PartyName(world, p.subject) != f.subject ||
           PartyName(world, p.object) != f.object) {
         continue;

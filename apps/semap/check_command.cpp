@@ -310,10 +310,7 @@ int RunCheck(const CheckArgs& args) {
     } else {
       PrintText(input, summary);
     }
-    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      throw Error(ErrorCode::kFileNotFound, "standard output",
-                  "cannot write the summary");
-    }
+    FlushStdout("summary");
     // The process ends next: freeing a big world allocation by allocation
     // takes seconds (about 2 s for a million instances), so leave it to
     // the kernel. Small worlds are freed, which keeps leak checkers quiet.
@@ -534,6 +531,13 @@ LoadedInput LoadInput(const std::string& path, const InputOptions& options,
   }
   input.build_seconds = SecondsSince(start);
   return input;
+}
+
+void FlushStdout(const std::string& what) {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    throw Error(ErrorCode::kFileNotFound, "standard output",
+                "cannot write the " + what);
+  }
 }
 
 int RunReportingErrors(const std::string& command, const std::string& file,

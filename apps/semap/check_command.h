@@ -121,6 +121,12 @@ LoadedInput LoadInput(const std::string& path, const InputOptions& options,
                       Progress* progress);
 
 /**
+ * Flushes standard output. @throws Error kFileNotFound ("cannot write
+ * the <what>") when it fails (a closed pipe, a full disk).
+ */
+void FlushStdout(const std::string& what);
+
+/**
  * Runs `body` and returns its exit status; any exception it throws becomes
  * exactly one line on stderr (`semap COMMAND: error: FILE...: what [code]`)
  * and kExitBadInput. std::bad_alloc reads "out of memory while reading FILE".

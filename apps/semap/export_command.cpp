@@ -57,10 +57,7 @@ Error FirstError(const std::vector<ErrorInfo>& errors,
 void WriteOutput(const std::string& text, const std::string& path) {
   if (path.empty() || path == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
-    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      throw Error(ErrorCode::kFileNotFound, "standard output",
-                  "cannot write the RDF document");
-    }
+    FlushStdout("RDF document");
     return;
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

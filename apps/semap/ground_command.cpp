@@ -102,10 +102,7 @@ int RunGround(const GroundArgs& args) {
       }
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
-    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      throw Error(ErrorCode::kFileNotFound, "standard output",
-                  "cannot write the facts");
-    }
+    FlushStdout("facts");
     return kExitOk;
   });
 }

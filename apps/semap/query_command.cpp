@@ -53,12 +53,6 @@ void PrintTable(const std::vector<std::vector<std::string>>& rows) {
   std::fwrite(out.data(), 1, out.size(), stdout);
 }
 
-void CheckStdout() {
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    throw Error(ErrorCode::kFileNotFound, "standard output",
-                "cannot write the answer");
-  }
-}
 
 double Millis(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
@@ -100,7 +94,7 @@ int RunNearest(const LoadedInput& input, const QueryArgs& a,
     }
     PrintTable(rows);
   }
-  CheckStdout();
+  FlushStdout("answer");
   if (a.stats) {
     std::fprintf(stderr,
                  "semap query: %zu found; query %.3f ms (load %.3f s, world "
@@ -148,7 +142,7 @@ int RunPairs(const LoadedInput& input, const QueryArgs& a, const Query& q) {
     }
     PrintTable(rows);
   }
-  CheckStdout();
+  FlushStdout("answer");
   if (a.stats) {
     std::fprintf(stderr,
                  "semap query: %zu subjects x %zu objects = %zu pairs; "

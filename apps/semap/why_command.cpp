@@ -47,10 +47,7 @@ int RunWhy(const WhyArgs& args) {
   const rules::Explanation e = map.Why(fact);
   const std::string out = args.json ? e.ToJson() + "\n" : e.ToText();
   std::fwrite(out.data(), 1, out.size(), stdout);
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    throw Error(ErrorCode::kFileNotFound, "standard output",
-                "cannot write the explanation");
-  }
+  FlushStdout("explanation");
   return e.holds ? kExitOk : kExitDoesNotHold;
 }
 

@@ -57,25 +57,11 @@ constexpr double kMinEdgeFraction = 1e-6;
 // is skipped (skipping a necessary condition is always allowed).
 constexpr size_t kMaxCascadeWork = 200000;
 
-const Aabb3 kEverything{Vec3::Constant(-std::numeric_limits<double>::infinity()),
-                        Vec3::Constant(std::numeric_limits<double>::infinity())};
-
 // ---------------------------------------------------------------------------
 // Validation.
 
 bool HasValue(TestKind test) { return GetTestInfo(test).has_value; }
 
-std::optional<Direction> DirectionOf(TestKind kind) {
-  switch (kind) {
-    case TestKind::kInFrontOf: return Direction::kFront;
-    case TestKind::kBehind: return Direction::kBehind;
-    case TestKind::kLeftOf: return Direction::kLeft;
-    case TestKind::kRightOf: return Direction::kRight;
-    case TestKind::kAbove: return Direction::kAbove;
-    case TestKind::kBelow: return Direction::kBelow;
-    default: return std::nullopt;
-  }
-}
 
 [[noreturn]] void BadValue(const std::string& message) {
   throw Error(ErrorCode::kBadValue, "query", message);
@@ -171,26 +157,6 @@ Aabb3 Flat(const Aabb3& b) {
   out.min.z() = 0.0;
   out.max.z() = 0.0;
   return out;
-}
-
-double MaxFiniteMagnitude(const Aabb3& b) {
-  double m = 0.0;
-  for (int a = 0; a < 3; ++a) {
-    for (double v : {b.min[a], b.max[a]}) {
-      if (std::isfinite(v)) m = std::max(m, std::abs(v));
-    }
-  }
-  return m;
-}
-
-bool Overlaps(const Aabb3& a, const Aabb3& b, double pad) {
-  return (a.min.array() <= b.max.array() + pad).all() &&
-         (b.min.array() <= a.max.array() + pad).all();
-}
-
-bool ContainedIn(const Aabb3& inner, const Aabb3& outer, double pad) {
-  return (inner.min.array() >= outer.min.array() - pad).all() &&
-         (inner.max.array() <= outer.max.array() + pad).all();
 }
 
 Aabb3 Grown(const Aabb3& b, double by) {
@@ -399,20 +365,6 @@ Plan MakePlan(const Query& q) {
                                            : std::nullopt);
 }
 
-// Whether a pair's boxes (subject box s, object target box o) satisfy the
-// relation.
-bool PairBoxesPass(BoxRelation rel, const Aabb3& s, const Aabb3& o, double pad) {
-  switch (rel) {
-    case BoxRelation::kNone: return true;
-    case BoxRelation::kOverlap: return Overlaps(s, o, pad);
-    case BoxRelation::kSubjectInside: return ContainedIn(s, o, pad);
-    case BoxRelation::kObjectInside: return ContainedIn(o, s, pad);
-    case BoxRelation::kSameBox:
-      return ContainedIn(s, o, pad) && ContainedIn(o, s, pad);
-  }
-  return true;
-}
-
 // Whether a BVH node (bounding boxes of the indexed side) may hold an item
 // passing the relation with `query`. A node's box contains each item's box,
 // so: an item meeting the query makes the node meet it; an item containing
@@ -422,7 +374,7 @@ bool NodePasses(BoxRelation rel, bool indexed_objects, const Aabb3& query,
   bool item_contains_query = false;
   switch (rel) {
     case BoxRelation::kNone: return true;
-    case BoxRelation::kOverlap: return Overlaps(query, node, pad);
+    case BoxRelation::kOverlap: return BoxesOverlap(query, node, pad);
     case BoxRelation::kSubjectInside:
       item_contains_query = indexed_objects;
       break;
@@ -431,8 +383,8 @@ bool NodePasses(BoxRelation rel, bool indexed_objects, const Aabb3& query,
       break;
     case BoxRelation::kSameBox: item_contains_query = true; break;
   }
-  return item_contains_query ? ContainedIn(query, node, pad)
-                             : Overlaps(query, node, pad);
+  return item_contains_query ? BoxInside(query, node, pad)
+                             : BoxesOverlap(query, node, pad);
 }
 
 struct SideData {
@@ -571,8 +523,8 @@ std::vector<std::pair<uint32_t, uint32_t>> CullPairs(const SideData& subjects,
             if (indexed.parties[i].instance == qinst) continue;
             const Aabb3& ibox = indexed.boxes[i];
             const bool pass = index_objects
-                                  ? PairBoxesPass(rel, qbox, ibox, pad)
-                                  : PairBoxesPass(rel, ibox, qbox, pad);
+                                  ? BoxesPass(rel, qbox, ibox, pad)
+                                  : BoxesPass(rel, ibox, qbox, pad);
             if (!pass) continue;
             pairs.emplace_back(index_objects ? q : i, index_objects ? i : q);
           }
@@ -1101,9 +1053,9 @@ std::vector<Neighbor> WithinRangeOf(const World& world,
   // the point: the point's box grown by radius meets it.
   const Aabb3 query = Grown(PointBox(p), radius);
   std::vector<std::pair<Neighbor, uint32_t>> found;
-  bvh.Visit([&](const Aabb3& node) { return Overlaps(query, node, pad); },
+  bvh.Visit([&](const Aabb3& node) { return BoxesOverlap(query, node, pad); },
             [&](uint32_t item) {
-              if (!Overlaps(query, bvh.box(item), pad)) return;
+              if (!BoxesOverlap(query, bvh.box(item), pad)) return;
               const uint32_t i = ps.members[item];
               const double d = measure.Distance(i);
               if (d <= radius) found.push_back({Neighbor{ps.side.parties[i], d}, i});

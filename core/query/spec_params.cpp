@@ -151,6 +151,17 @@ std::string Required(const TestInfo& t, Param p) {
 
 }  // namespace
 
+std::vector<std::string_view> SplitDottedKey(std::string_view key) {
+  std::vector<std::string_view> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string_view::npos) return parts;
+    start = dot + 1;
+  }
+}
+
 void DecodeSpecParams(ParamSource& src, RelationSpecDesc* spec,
                       ParamSet allowed) {
   const TestInfo* t = FindTest(spec->test);

@@ -48,6 +48,9 @@ class ParamSource {
                     const std::string& message) = 0;
 };
 
+/** The parts of a dotted key: `hysteresis.enter` -> {hysteresis, enter}. */
+std::vector<std::string_view> SplitDottedKey(std::string_view key);
+
 /**
  * Decodes every parameter of the catalogue that `src` has into `spec`
  * (spec->test must name a catalogue test): refuses a parameter the test

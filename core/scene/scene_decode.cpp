@@ -839,27 +839,17 @@ class SceneDecoder {
     // The value at a dotted key (`hysteresis.enter`), or nullptr.
     const Node* At(std::string_view key) const {
       const Node* v = &e_;
-      for (std::string_view part : Parts(key)) {
+      for (std::string_view part : SplitDottedKey(key)) {
         if (!v->is_map()) return nullptr;
         v = Reader::Get(*v, part);
         if (v == nullptr) return nullptr;
       }
       return v;
     }
-    static std::vector<std::string_view> Parts(std::string_view key) {
-      std::vector<std::string_view> parts;
-      size_t start = 0;
-      while (true) {
-        const size_t dot = key.find('.', start);
-        parts.push_back(key.substr(start, dot - start));
-        if (dot == std::string_view::npos) return parts;
-        start = dot + 1;
-      }
-    }
     // Calls f with the Path of a key of at most two parts.
     template <class F>
     void WithPath(std::string_view key, F&& f) const {
-      const std::vector<std::string_view> parts = Parts(key);
+      const std::vector<std::string_view> parts = SplitDottedKey(key);
       const Path first = path_.Key(parts[0]);
       if (parts.size() == 1) {
         f(first);

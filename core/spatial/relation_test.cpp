@@ -31,17 +31,6 @@ constexpr double kTangentTolerance = 1e-9;
   throw Error(ErrorCode::kBadValue, "test", os.str());
 }
 
-std::optional<Direction> DirectionOf(TestKind kind) {
-  switch (kind) {
-    case TestKind::kInFrontOf: return Direction::kFront;
-    case TestKind::kBehind: return Direction::kBehind;
-    case TestKind::kLeftOf: return Direction::kLeft;
-    case TestKind::kRightOf: return Direction::kRight;
-    case TestKind::kAbove: case TestKind::kOn: return Direction::kAbove;
-    case TestKind::kBelow: return Direction::kBelow;
-    default: return std::nullopt;
-  }
-}
 
 // The box the directional regions grow from: the object's own frame box
 // (intrinsic) or its world-axes box (extrinsic).

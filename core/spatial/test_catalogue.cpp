@@ -131,18 +131,6 @@ const Aabb3 kEverything{Vec3::Constant(-std::numeric_limits<double>::infinity())
 // the exact test accepts.
 constexpr double kRelativePad = 1e-7;
 
-std::optional<Direction> DirectionOf(TestKind kind) {
-  switch (kind) {
-    case TestKind::kInFrontOf: return Direction::kFront;
-    case TestKind::kBehind: return Direction::kBehind;
-    case TestKind::kLeftOf: return Direction::kLeft;
-    case TestKind::kRightOf: return Direction::kRight;
-    case TestKind::kAbove: return Direction::kAbove;
-    case TestKind::kBelow: return Direction::kBelow;
-    default: return std::nullopt;
-  }
-}
-
 Obb3 ReferenceBox(const GeometrySet& object, FrameMode frame) {
   if (frame == FrameMode::kExtrinsic) return MakeObb3(object.aabb3);
   return object.frame_box;
@@ -152,26 +140,6 @@ Aabb3 Flat(Aabb3 b) {
   b.min.z() = 0.0;
   b.max.z() = 0.0;
   return b;
-}
-
-double Magnitude(const Aabb3& b) {
-  double m = 0.0;
-  for (int a = 0; a < 3; ++a) {
-    for (double v : {b.min[a], b.max[a]}) {
-      if (std::isfinite(v)) m = std::max(m, std::abs(v));
-    }
-  }
-  return m;
-}
-
-bool Overlaps(const Aabb3& a, const Aabb3& b, double pad) {
-  return (a.min.array() <= b.max.array() + pad).all() &&
-         (b.min.array() <= a.max.array() + pad).all();
-}
-
-bool ContainedIn(const Aabb3& inner, const Aabb3& outer, double pad) {
-  return (inner.min.array() >= outer.min.array() - pad).all() &&
-         (inner.max.array() <= outer.max.array() + pad).all();
 }
 
 std::string JoinNames() {
@@ -193,6 +161,49 @@ std::string KindText(KindSet set) {
 }  // namespace
 
 std::span<const ParamInfo> ParamCatalogue() { return Params(); }
+
+std::optional<Direction> DirectionOf(TestKind kind) {
+  switch (kind) {
+    case TestKind::kInFrontOf: return Direction::kFront;
+    case TestKind::kBehind: return Direction::kBehind;
+    case TestKind::kLeftOf: return Direction::kLeft;
+    case TestKind::kRightOf: return Direction::kRight;
+    case TestKind::kAbove: case TestKind::kOn: return Direction::kAbove;
+    case TestKind::kBelow: return Direction::kBelow;
+    default: return std::nullopt;
+  }
+}
+
+bool BoxesOverlap(const Aabb3& a, const Aabb3& b, double pad) {
+  return (a.min.array() <= b.max.array() + pad).all() &&
+         (b.min.array() <= a.max.array() + pad).all();
+}
+
+bool BoxInside(const Aabb3& inner, const Aabb3& outer, double pad) {
+  return (inner.min.array() >= outer.min.array() - pad).all() &&
+         (inner.max.array() <= outer.max.array() + pad).all();
+}
+
+bool BoxesPass(BoxRelation rel, const Aabb3& s, const Aabb3& o, double pad) {
+  switch (rel) {
+    case BoxRelation::kNone: return true;
+    case BoxRelation::kOverlap: return BoxesOverlap(s, o, pad);
+    case BoxRelation::kSubjectInside: return BoxInside(s, o, pad);
+    case BoxRelation::kObjectInside: return BoxInside(o, s, pad);
+    case BoxRelation::kSameBox: return BoxInside(s, o, pad) && BoxInside(o, s, pad);
+  }
+  return true;
+}
+
+double MaxFiniteMagnitude(const Aabb3& b) {
+  double m = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    for (double v : {b.min[a], b.max[a]}) {
+      if (std::isfinite(v)) m = std::max(m, std::abs(v));
+    }
+  }
+  return m;
+}
 
 const ParamInfo& GetParamInfo(Param param) {
   return Params()[static_cast<size_t>(param)];
@@ -396,20 +407,13 @@ bool PassesCull(TestKind kind, const TestParams& params,
     case TargetBox::kOn: o = OnRegion(*object.set, params, s.max.z()); break;
   }
   if (o.is_empty()) return false;
-  const double pad =
-      kRelativePad * (1.0 + std::max(Magnitude(s), Magnitude(o)) + c.grow);
+  const double pad = kRelativePad *
+                     (1.0 + std::max(MaxFiniteMagnitude(s), MaxFiniteMagnitude(o)) +
+                      c.grow);
   if (c.relation == BoxRelation::kOverlap && c.grow != 0.0) {
     s = Aabb3{s.min.array() - c.grow, s.max.array() + c.grow};
   }
-  switch (c.relation) {
-    case BoxRelation::kNone: return true;
-    case BoxRelation::kOverlap: return Overlaps(s, o, pad);
-    case BoxRelation::kSubjectInside: return ContainedIn(s, o, pad);
-    case BoxRelation::kObjectInside: return ContainedIn(o, s, pad);
-    case BoxRelation::kSameBox:
-      return ContainedIn(s, o, pad) && ContainedIn(o, s, pad);
-  }
-  return true;
+  return BoxesPass(c.relation, s, o, pad);
 }
 
 }  // namespace semap

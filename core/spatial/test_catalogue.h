@@ -162,6 +162,19 @@ bool PassesCull(TestKind kind, const TestParams& params,
                 std::optional<double> bound, const Operand& subject,
                 const Operand& object);
 
+/** The direction of a directional test (kAbove for `on`); nothing for
+ * the other tests. */
+std::optional<Direction> DirectionOf(TestKind kind);
+
+/** Whether the boxes meet, allowing `pad` of rounding. */
+bool BoxesOverlap(const Aabb3& a, const Aabb3& b, double pad);
+/** Whether `inner` lies in `outer`, allowing `pad` of rounding. */
+bool BoxInside(const Aabb3& inner, const Aabb3& outer, double pad);
+/** Whether a subject box s and an object target box o satisfy `rel`. */
+bool BoxesPass(BoxRelation rel, const Aabb3& s, const Aabb3& o, double pad);
+/** The largest finite absolute coordinate of a box (0 for none). */
+double MaxFiniteMagnitude(const Aabb3& b);
+
 /** A box holding the operand of a kind (positions: the point; obb kinds:
  * the box of its corners; every other kind: the body's box). */
 Aabb3 ExtentBox(const GeometrySet& set, GeometryKind kind);

@@ -378,7 +378,8 @@ TEST(WriteRdf, NTriplesHasOneDistinctTriplePerLine) {
   //   facts, see below.
   size_t facts = 0, values = 0;
   for (const std::string& name : engine.spec_names()) {
-    for (const PairFact& f : engine.Facts(name).value()) {
+    const std::vector<PairFact> spec_facts = engine.Facts(name).value();
+    for (const PairFact& f : spec_facts) {
       // Spec and test property, plus geo:rcc8xx for rcc8.
       facts += name == "table_rcc8" ? 3 : 2;
       // Fact node: type, relation, subject, object, value or label, test,
