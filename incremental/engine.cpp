@@ -363,6 +363,12 @@ Expected<Transform> MakePose(const PoseValue& p, const std::string& location) {
     return ok.errors();
   }
   const Vec3 xyz(p.xyz[0], p.xyz[1], p.xyz[2]);
+  if (!WithinCoordinateLimit(xyz)) {
+    return ErrorInfo{ErrorCode::kTooLarge, location + ", xyz",
+                     "position " + Num(xyz.x()) + ", " + Num(xyz.y()) + ", " +
+                         Num(xyz.z()) + " is beyond the coordinate limit of "
+                         "+-1e9 m"};
+  }
   if (p.quat) {
     auto q = NormalizeQuaternion(*p.quat, location);
     if (!q) return q.errors();

@@ -48,4 +48,17 @@ Expected<void> CheckFinite(const double* values, int n,
 /** True when the rotation part is orthonormal and everything is finite. */
 bool IsValidTransform(const Transform& X);
 
+/**
+ * The largest coordinate magnitude (metres) of a position, a translation or
+ * a shape vertex that semap accepts: far beyond any map (the Earth's radius
+ * is 6.4e6 m), and far below where the exact geometry kernels' products of
+ * coordinates overflow a double. Inputs beyond it are refused (kTooLarge).
+ */
+inline constexpr double kMaxCoordinate = 1e9;
+
+/** Whether every coordinate of p lies within +-kMaxCoordinate. */
+inline bool WithinCoordinateLimit(const Vec3& p) {
+  return (p.array().abs() <= kMaxCoordinate).all();
+}
+
 }  // namespace semap

@@ -89,6 +89,12 @@ Expected<void> FrameTree::CheckTransform(const Transform& X,
        << "]";
     return ErrorInfo{ErrorCode::kNotANumber, location, os.str()};
   }
+  if (!WithinCoordinateLimit(X.translation())) {
+    std::ostringstream os;
+    os << "translation [" << X.translation().transpose()
+       << "] is beyond the coordinate limit of +-" << kMaxCoordinate << " m";
+    return ErrorInfo{ErrorCode::kTooLarge, location, os.str()};
+  }
   const auto bottom = X.matrix().row(3);
   if (!IsValidTransform(X) || bottom(0) != 0.0 || bottom(1) != 0.0 ||
       bottom(2) != 0.0 || bottom(3) != 1.0) {

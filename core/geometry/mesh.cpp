@@ -359,6 +359,13 @@ TriangleMesh Tessellate(const Shape& shape) {
       break;
   }
   ApplyOrigin(shape.origin, &m);
+  for (const Vec3& v : m.vertices) {
+    if (!WithinCoordinateLimit(v)) {
+      throw Error(ErrorCode::kTooLarge, "",
+                  "the shape reaches " + FormatVec(v) +
+                      ", beyond the coordinate limit of +-1e9 m");
+    }
+  }
   return m;
 }
 

@@ -166,6 +166,11 @@ void Model::Finalize() {
       throw Error(ErrorCode::kBadValue, where,
                   "the joint origin is not a finite rigid transform");
     }
+    if (!WithinCoordinateLimit(joint.origin.translation())) {
+      throw Error(ErrorCode::kTooLarge, where,
+                  "the joint origin " + FormatVec(joint.origin.translation()) +
+                      " is beyond the coordinate limit of +-1e9 m");
+    }
     const Vec3& axis = joint.axis;
     if (!axis.allFinite()) {
       if (joint.is_movable()) {

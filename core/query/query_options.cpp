@@ -156,9 +156,15 @@ NearestQuery ParseNearest(const World& world, const QueryOptions& o,
     if (xyz.size() != 3) {
       Bad(name("nearest_to"), "a point is x,y,z, got \"" + o.nearest_to + "\"");
     }
-    q.anchor = Vec3(ParseNumber(name("nearest_to"), xyz[0]),
-                    ParseNumber(name("nearest_to"), xyz[1]),
-                    ParseNumber(name("nearest_to"), xyz[2]));
+    const Vec3 p(ParseNumber(name("nearest_to"), xyz[0]),
+                 ParseNumber(name("nearest_to"), xyz[1]),
+                 ParseNumber(name("nearest_to"), xyz[2]));
+    if (!WithinCoordinateLimit(p)) {
+      throw Error(ErrorCode::kTooLarge, name("nearest_to"),
+                  "the point " + o.nearest_to +
+                      " is beyond the coordinate limit of +-1e9 m");
+    }
+    q.anchor = p;
   } else {
     const std::optional<FrameId> f = world.frame_tree().Find(o.nearest_to);
     if (!f) {

@@ -100,7 +100,7 @@ endforeach()
 foreach(case scene_nan_pose scene_bad_quaternion scene_missing_mesh
              scene_empty_mesh_file scene_empty_inline_mesh
              scene_joint_missing_link scene_json_syntax scene_missing_file
-             scene_huge scene_deep_nesting usage)
+             scene_huge scene_deep_nesting scene_huge_coordinates usage)
   cli_test(NAME cli_${case} CASE ${case} LABELS scene)
 endforeach()
 

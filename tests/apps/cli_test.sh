@@ -403,6 +403,36 @@ EOF
     grep -qF 'line 1' "$WORK/err" || fail "malformed line not named"
     ;;
 
+  scene_huge_coordinates)
+    # Finite but absurd sizes and positions: one line and exit 2, never a
+    # signal from the exact kernels.
+    box_scene() {  # box_scene SIZE_X POSE_X ORIGIN_Z
+      printf 'semap: 1\nmodels:\n  - name: m\n    class: Thing\n    links:\n'
+      printf '      - name: base\n        geometry:\n          - box: {size: [%s, 1, 1]}\n' "$1"
+      printf '      - name: tip\n        geometry:\n          - box: {size: [1, 1, 1]}\n'
+      printf '    joints:\n      - {name: j, type: fixed, parent: base, child: tip, origin: {xyz: [0, 0, %s], rpy: [0, 0, 0]}}\n' "$3"
+      printf 'instances:\n  - {name: b1, model: m, pose: {xyz: [%s, 0, 0], rpy: [0, 0, 0]}}\n' "$2"
+    }
+    box_scene 1e200 0 1 >"$WORK/size.yaml"
+    run check "$WORK/size.yaml"
+    expect_bad_input "size.yaml" "coordinate limit"
+    box_scene 1 1e200 1 >"$WORK/pose.yaml"
+    run check "$WORK/pose.yaml"
+    expect_bad_input "pose.yaml" "coordinate limit"
+    box_scene 1 0 -1e200 >"$WORK/joint.yaml"
+    run check "$WORK/joint.yaml"
+    expect_bad_input "joint.yaml" "coordinate limit"
+    box_scene 1e8 1e8 1e8 >"$WORK/large_ok.yaml"
+    run check "$WORK/large_ok.yaml"
+    expect_ok
+    run query "$WORK/large_ok.yaml" --nearest-to 1e200,0,0 --subject '*'
+    expect_bad_input "coordinate limit"
+    printf '%s\n' '{"pose": {"frame": "b1", "xyz": [0, 1e200, 0], "quat": [0, 0, 0, 1]}}' >"$WORK/far.jsonl"
+    run replay "$WORK/large_ok.yaml" "$WORK/far.jsonl" --quiet
+    [[ $rc -eq 2 ]] || fail "a far pose: expected exit 2, got $rc"
+    grep -qF 'coordinate limit' "$WORK/err" || fail "the far pose is not refused by the limit"
+    ;;
+
   # ---- Rules ---------------------------------------------------------------------
   office_rules)
     # ground prints the derived facts with the spatial ones.
