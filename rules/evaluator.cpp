@@ -623,6 +623,12 @@ class Evaluator::Impl {
         flush_insert();
       }
     }
+    MarkChanged(c);
+  }
+
+  // Marks the component's relations that changed in this batch (touched_)
+  // and brings the aggregates over them up to date.
+  void MarkChanged(const Component& c) {
     for (int rel : c.rels) {
       Rel& R = rels_[rel];
       R.dirty = R.Changed();
@@ -682,13 +688,7 @@ class Evaluator::Impl {
         flush();
       }
     }
-    for (int rel : c.rels) {
-      Rel& R = rels_[rel];
-      R.dirty = R.Changed();
-      if (R.dirty) touched_.push_back(rel);
-      const auto& info = p_.rels[rel];
-      if (info.kind == RelKind::kSol && R.dirty) UpdateAggregate(info.agg, R);
-    }
+    MarkChanged(c);
   }
 
   void UpdateAggregate(int a, const Rel& sol) {

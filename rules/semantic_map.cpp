@@ -85,6 +85,11 @@ void AddInstances(const World& world, Evaluator& evaluator) {
   }
 }
 
+std::set<std::string> RelationsRead(const Program& program) {
+  const std::vector<std::string> used = program.relations_used();
+  return {used.begin(), used.end()};
+}
+
 BaseChange ToBaseChange(const ChangeLine& line) {
   BaseChange c;
   c.op = line.op == '+'   ? BaseChange::kAdd
@@ -152,14 +157,13 @@ class SemanticMap::Impl {
       : engine_(std::move(world), scene.relations) {
     std::optional<Program> program = CompileSceneRules(scene);
     if (!program) return;
+    read_ = RelationsRead(*program);
     evaluator_.emplace(std::move(*program));
-    for (const std::string& name : engine_.spec_names()) {
-      engine_.WatchValues(name);
-    }
+    // Only what the rules read reaches them: the other specs' changes and
+    // values stay out of the evaluator (Why answers those from the engine).
+    for (const std::string& name : read_) engine_.WatchValues(name);
     AddInstances(engine_.world(), *evaluator_);
-    for (const ChangeLine& l : engine_.InitialGrounding().changes) {
-      evaluator_->Apply(ToBaseChange(l));
-    }
+    Feed(engine_.InitialGrounding().changes);
     (void)evaluator_->Commit();
   }
 
@@ -189,8 +193,8 @@ class SemanticMap::Impl {
         removed.push_back(rm->name);
       }
     }
-    for (const ChangeLine& l : cs.changes) evaluator_->Apply(ToBaseChange(l));
-    for (const ChangeLine& l : cs.values) evaluator_->Apply(ToBaseChange(l));
+    Feed(cs.changes);
+    Feed(cs.values);
     for (const std::string& name : removed) {
       // Removed and re-added under the same name in one batch: keep it.
       if (!engine_.world().FindInstance(name)) evaluator_->RemoveInstance(name);
@@ -229,7 +233,7 @@ class SemanticMap::Impl {
                   "no relation, class or derived predicate named \"" + f.pred +
                       "\"");
     }
-    if (evaluator_) {
+    if (evaluator_ && (!is_spec || read_.count(f.pred))) {
       Explanation e = evaluator_->Explain(f.pred, f.subject, f.object);
       AnnotateSpatial(engine_, e);
       return e;
@@ -241,7 +245,15 @@ class SemanticMap::Impl {
   const std::optional<Evaluator>& evaluator() const { return evaluator_; }
 
  private:
-  // Without rules: a spec's fact or a class membership, from the engine.
+  // The lines of the relations the rules read, as base changes.
+  void Feed(const std::vector<ChangeLine>& lines) {
+    for (const ChangeLine& l : lines) {
+      if (read_.count(l.rel)) evaluator_->Apply(ToBaseChange(l));
+    }
+  }
+
+  // A spec's fact or a class membership, from the engine (no rules, or a
+  // spec the rules do not read).
   Explanation ExplainSpatial(const FactName& f, bool is_class) const {
     Explanation e;
     e.pred = f.pred;
@@ -282,6 +294,7 @@ class SemanticMap::Impl {
 
   Engine engine_;
   std::optional<Evaluator> evaluator_;
+  std::set<std::string> read_;  // relations the rules read
 };
 
 SemanticMap::SemanticMap(const SceneDescription& scene)

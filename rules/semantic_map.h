@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ std::optional<Program> CompileSceneRules(const SceneDescription& scene);
 
 /** Every instance of the world with its model's class. */
 void AddInstances(const World& world, Evaluator& evaluator);
+
+/** The relations (spec names) the program's rules read. */
+std::set<std::string> RelationsRead(const Program& program);
 
 /** A spec's fact change as the evaluator's base change (value or label). */
 BaseChange ToBaseChange(const ChangeLine& line);

@@ -64,10 +64,11 @@ void AppendDerivedFacts(const LoadedInput& input, Progress* progress,
   std::optional<rules::Program> program = rules::CompileSceneRules(input.scene);
   if (!program) return;
   progress->Phase("evaluating the rules");
+  const std::set<std::string> read = rules::RelationsRead(*program);
   rules::Evaluator evaluator(std::move(*program));
   rules::AddInstances(input.world, evaluator);
   for (const ChangeLine& line : *lines) {
-    evaluator.Apply(rules::ToBaseChange(line));
+    if (read.count(line.rel)) evaluator.Apply(rules::ToBaseChange(line));
   }
   for (const rules::DerivedChange& d : evaluator.Commit()) {
     lines->push_back(rules::ToChangeLine(d, 0));

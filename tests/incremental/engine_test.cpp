@@ -135,6 +135,22 @@ TEST(Engine, MovingTheMugOffTheTableEmitsMinus) {
   EXPECT_TRUE(empty->changes.empty());
 }
 
+TEST(Engine, PoseBeyondTheCoordinateLimitIsRejectedAndChangesNothing) {
+  Engine engine = FromScene(Scene());
+  const std::string world_before = DumpWorld(engine.world());
+  const std::string facts_before = AllFacts(engine);
+  UpdateBatch batch;
+  batch.Pose("mug2", At(0.1, 0.0, 1.0));  // valid, and undone with the rest
+  batch.Pose("mug1", At(1e200, 0.0, 0.0));
+  const auto r = engine.Apply(batch);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.errors().front().code, ErrorCode::kTooLarge);
+  EXPECT_THAT(r.errors().front().message, HasSubstr("coordinate limit"));
+  EXPECT_EQ(DumpWorld(engine.world()), world_before);
+  EXPECT_EQ(AllFacts(engine), facts_before);
+  EXPECT_EQ(engine.seq(), 0u);
+}
+
 TEST(Engine, RejectedBatchLeavesWorldFactsAndSeqUnchanged) {
   Engine engine = FromScene(Scene());
   // mug2 off its table first, so that mug_near_table holds a fact with a
