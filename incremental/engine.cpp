@@ -391,7 +391,7 @@ class Engine::Impl {
  public:
   explicit Impl(World world) : world_(std::move(world)) {}
 
-  void Init(const std::vector<RelationSpecDesc>& descs) {
+  void Init(const std::vector<RelationSpecDesc>& descs, const RoundHook& hook) {
     std::unordered_set<std::string> names;
     for (const RelationSpecDesc& d : descs) {
       const std::string where = "relation " + Quote(d.name);
@@ -408,8 +408,10 @@ class Engine::Impl {
       AddSpec(d, CompileSpec(d, world_));
     }
     Reground();
+    if (hook) RunRounds(hook);
     // The initial grounding emits nothing; InitialGrounding() lists it.
     pending_.clear();
+    round_values_.clear();
     counters_.instances_touched = static_cast<int>(world_.num_instances());
   }
 
@@ -467,7 +469,7 @@ class Engine::Impl {
 
   // ---- Apply ------------------------------------------------------------
 
-  Expected<ChangeSet> Apply(const UpdateBatch& batch) {
+  Expected<ChangeSet> Apply(const UpdateBatch& batch, const RoundHook& hook) {
     std::vector<ErrorInfo> errors;
     Validate(batch, &errors);
     if (!errors.empty()) return errors;
@@ -479,6 +481,12 @@ class Engine::Impl {
       std::visit([&](const auto& op) { ApplyOne(op, pose_i, spec_i); }, u.op);
     }
     Reground();
+    if (hook) {
+      RunRounds(hook);
+    } else {
+      round_values_ = TakeWatchedValues();
+    }
+    FinishChanges();
     ++seq_;
     ChangeSet cs;
     cs.seq = seq_;
@@ -488,9 +496,71 @@ class Engine::Impl {
       cs.changes.push_back(std::move(p.line));
     }
     pending_.clear();
-    cs.values = TakeWatchedValues();
+    cs.values = std::move(round_values_);
+    round_values_.clear();
+    std::sort(cs.values.begin(), cs.values.end(), ChangeLineLess);
+    for (ChangeLine& l : cs.values) l.seq = seq_;
     cs.counters = counters_;
     return cs;
+  }
+
+  // ---- Rounds of derived classes -----------------------------------------
+
+  // Hands each round's lines and values to `hook` and applies the class
+  // changes it returns, until it returns none.
+  void RunRounds(const RoundHook& hook) {
+    size_t from = 0;
+    for (size_t round = 0;; ++round) {
+      std::vector<ChangeLine> lines;
+      lines.reserve(pending_.size() - from);
+      for (size_t i = from; i < pending_.size(); ++i) {
+        lines.push_back(pending_[i].line);
+      }
+      from = pending_.size();
+      std::vector<ChangeLine> values = TakeWatchedValues();
+      round_values_.insert(round_values_.end(), values.begin(), values.end());
+      const std::vector<ClassChange> changes = hook(lines, values);
+      if (changes.empty()) return;
+      if (round >= kMaxRounds) {
+        throw Error(ErrorCode::kInvalidState, "Engine::Apply",
+                    "derived classes did not settle after " +
+                        std::to_string(kMaxRounds) +
+                        " rounds (a spec selects a class derived from its "
+                        "own facts)");
+      }
+      Reclassify(changes);
+    }
+  }
+
+  // One round: membership changes add or remove the instances' parties of
+  // the specs selecting by class; then the new parties' pairs are tested.
+  void Reclassify(const std::vector<ClassChange>& changes) {
+    ++epoch_;
+    bind_subjects_.clear();
+    for (const ClassChange& c : changes) {
+      const std::optional<InstanceId> id = world_.FindInstance(c.instance);
+      if (!id) continue;  // removed in this batch
+      Expected<bool> changed =
+          world_.SetDerivedClass(*id, c.class_name, c.member);
+      if (!changed) throw Error(changed.errors().front());
+      if (!*changed) continue;
+      may_collide_ = true;
+      for (auto& st : specs_) {
+        UpdateMembership(*st, st->subject, st->spec.subject, *id);
+        UpdateMembership(*st, st->object, st->spec.object, *id);
+      }
+    }
+    GroundDirty();
+    if (!bind_subjects_.empty()) Rebind();
+  }
+
+  void UpdateMembership(SpecState& st, Side& side, const Selector& sel,
+                        InstanceId id) {
+    if (sel.class_name.empty()) return;
+    const bool has = !side.of(id.index()).empty();
+    const bool matches = sel.Matches(world_, id);
+    if (matches && !has) AddParties(st, side, sel, id);
+    if (!matches && has) RemoveInstanceParties(st, side, id.index());
   }
 
   // The current values of watched facts whose value moved this batch (and
@@ -822,6 +892,8 @@ class Engine::Impl {
     pending_specs_.clear();
     removed_specs_.clear();
     bind_subjects_.clear();
+    may_collide_ = false;
+    round_values_.clear();
   }
 
   // Marks the instances owning frames of the subtree of f as touched.
@@ -1226,7 +1298,6 @@ class Engine::Impl {
   // ---- Re-grounding -----------------------------------------------------
 
   void Reground() {
-    bool may_collide = false;
     // 1. Removed specs: their facts go.
     std::vector<std::unique_ptr<SpecState>> graveyard;
     for (const std::string& name : removed_specs_) {
@@ -1238,7 +1309,7 @@ class Engine::Impl {
         });
         graveyard.push_back(std::move(*it));
         specs_.erase(it);
-        may_collide = true;
+        may_collide_ = true;
         break;
       }
     }
@@ -1252,7 +1323,7 @@ class Engine::Impl {
         RemoveInstanceParties(*st, st->object, id.index());
       }
       rec.alive = false;
-      may_collide = true;
+      may_collide_ = true;
     }
     // 3. Added instances: records and parties of the existing specs.
     for (InstanceId id : added_) {
@@ -1296,6 +1367,13 @@ class Engine::Impl {
       }
     }
     // 6. Boxes, then the pairs of dirty parties.
+    GroundDirty();
+    // 7. bind.
+    if (!bind_subjects_.empty()) Rebind();
+  }
+
+  // Refreshes the boxes of the dirty parties and tests their pairs.
+  void GroundDirty() {
     for (auto& stp : specs_) {
       SpecState& st = *stp;
       for (uint32_t s : st.dirty_subjects) RefreshBox(st, st.subject, s);
@@ -1308,62 +1386,89 @@ class Engine::Impl {
       st.dirty_objects.clear();
       st.fresh = false;
     }
-    // 7. bind.
-    if (!bind_subjects_.empty()) Rebind();
-    // 8. Net out (same rel, subject, object) lines and sort.
-    if (may_collide && !pending_.empty()) NetChanges();
+  }
+
+  // Nets out lines of one (rel, subject, object), sorts, and counts.
+  void FinishChanges() {
+    if (may_collide_ && !pending_.empty()) NetChanges();
     std::sort(pending_.begin(), pending_.end(),
               [](const PendingChange& a, const PendingChange& b) {
                 return ChangeLineLess(a.line, b.line);
               });
+    counters_.facts_added = counters_.facts_removed = 0;
+    counters_.facts_changed = 0;
+    for (const PendingChange& p : pending_) {
+      ++(p.line.op == '+'   ? counters_.facts_added
+         : p.line.op == '-' ? counters_.facts_removed
+                            : counters_.facts_changed);
+    }
   }
 
-  // A fact removed and one added under the same names in one batch (an
-  // instance or spec removed and re-added) is one `~` or nothing.
+  // The lines of one (rel, subject, object) in emission order — a fact
+  // removed and re-added (an instance or spec removed and re-added, a class
+  // membership lost in one round and regained in the next), added and
+  // removed — become the one line from its state before the batch to its
+  // state after: `+`, `-`, `~` or nothing.
   void NetChanges() {
-    std::sort(pending_.begin(), pending_.end(),
-              [](const PendingChange& a, const PendingChange& b) {
-                return std::tie(a.line.rel, a.line.subject, a.line.object,
-                                a.line.op) < std::tie(b.line.rel,
-                                                      b.line.subject,
-                                                      b.line.object, b.line.op);
-              });
+    auto key = [](const PendingChange& p) {
+      return std::tie(p.line.rel, p.line.subject, p.line.object);
+    };
+    std::stable_sort(pending_.begin(), pending_.end(),
+                     [&](const PendingChange& a, const PendingChange& b) {
+                       return key(a) < key(b);
+                     });
     std::vector<PendingChange> out;
     out.reserve(pending_.size());
-    for (size_t i = 0; i < pending_.size(); ++i) {
-      PendingChange& a = pending_[i];
-      if (i + 1 < pending_.size()) {
-        PendingChange& b = pending_[i + 1];
-        if (a.line.rel == b.line.rel && a.line.subject == b.line.subject &&
-            a.line.object == b.line.object && a.line.op == '+' &&
-            b.line.op == '-') {
-          // a is the new fact, b the old one.
-          FactData* f = a.spec->facts.Find(a.s, a.o);
-          SEMAP_DEMAND(f != nullptr);
-          const std::optional<double>& threshold = a.spec->spec.threshold;
-          bool changed = f->label != b.old_label;
-          if (threshold && f->value && b.old_reported &&
-              *f->value != *b.old_reported &&
-              std::abs(*f->value - *b.old_reported) >= *threshold) {
-            changed = true;
-          }
-          --counters_.facts_added;
-          --counters_.facts_removed;
-          if (changed) {
-            a.line.op = '~';
-            f->reported = f->value;
-            ++counters_.facts_changed;
-            out.push_back(std::move(a));
-          } else {
-            f->reported = b.old_reported;
-          }
-          ++i;
-          continue;
-        }
+    for (size_t i = 0; i < pending_.size();) {
+      size_t j = i + 1;
+      while (j < pending_.size() && key(pending_[j]) == key(pending_[i])) ++j;
+      if (j == i + 1) {
+        out.push_back(std::move(pending_[i]));
+      } else if (std::optional<PendingChange> net =
+                     NetOne(pending_[i], pending_[j - 1])) {
+        out.push_back(std::move(*net));
       }
-      out.push_back(std::move(a));
+      i = j;
     }
     pending_ = std::move(out);
+  }
+
+  // The net line of a fact's first and last line in a batch, if any.
+  std::optional<PendingChange> NetOne(PendingChange& first,
+                                      PendingChange& last) {
+    const bool before = first.line.op != '+';
+    const bool after = last.line.op != '-';
+    if (!before) {
+      if (!after) return std::nullopt;
+      last.line.op = '+';
+      return std::move(last);
+    }
+    if (!after) return std::move(last);
+    FactData* f = last.spec->facts.Find(last.s, last.o);
+    SEMAP_DEMAND(f != nullptr);
+    last.line.value = f->value;
+    last.line.label = f->label;
+    if (first.line.op == '~') {  // a change was reported this batch
+      last.line.op = '~';
+      f->reported = f->value;
+      return std::move(last);
+    }
+    // Removed, then added: a `~` when the label changed or the value moved
+    // by the spec's threshold since it was last reported.
+    const std::optional<double>& threshold = last.spec->spec.threshold;
+    bool changed = f->label != first.old_label;
+    if (threshold && f->value && first.old_reported &&
+        *f->value != *first.old_reported &&
+        std::abs(*f->value - *first.old_reported) >= *threshold) {
+      changed = true;
+    }
+    if (!changed) {
+      f->reported = first.old_reported;
+      return std::nullopt;
+    }
+    last.line.op = '~';
+    f->reported = f->value;
+    return std::move(last);
   }
 
   void Rebind() {
@@ -1405,7 +1510,10 @@ class Engine::Impl {
   World world_;
   std::vector<std::unique_ptr<SpecState>> specs_;
   std::vector<InstRec> insts_;
+  static constexpr size_t kMaxRounds = 64;
   uint64_t seq_ = 0;
+  bool may_collide_ = false;  // lines of one fact may need netting
+  std::vector<ChangeLine> round_values_;
   uint32_t epoch_ = 0;
   uint32_t stamp_ = 0;
   BatchCounters counters_;
@@ -1427,7 +1535,13 @@ class Engine::Impl {
 
 Engine::Engine(World world, const std::vector<RelationSpecDesc>& specs)
     : impl_(std::make_unique<Impl>(std::move(world))) {
-  impl_->Init(specs);
+  impl_->Init(specs, RoundHook());
+}
+
+Engine::Engine(World world, const std::vector<RelationSpecDesc>& specs,
+               const RoundHook& hook)
+    : impl_(std::make_unique<Impl>(std::move(world))) {
+  impl_->Init(specs, hook);
 }
 
 Engine::Engine(Engine&&) noexcept = default;
@@ -1436,8 +1550,9 @@ Engine::~Engine() = default;
 
 ChangeSet Engine::InitialGrounding() const { return impl_->InitialGrounding(); }
 
-Expected<ChangeSet> Engine::Apply(const UpdateBatch& batch) {
-  return impl_->Apply(batch);
+Expected<ChangeSet> Engine::Apply(const UpdateBatch& batch,
+                                  const RoundHook& hook) {
+  return impl_->Apply(batch, hook);
 }
 
 Expected<std::vector<PairFact>> Engine::Facts(const std::string& spec) const {

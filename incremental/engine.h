@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -55,6 +56,27 @@ struct ChangeSet {
   BatchCounters counters;
 };
 
+/** A change of one instance's derived class (from rules/: `Office(room_4)`).
+ * The class must be in the world's taxonomy. */
+struct ClassChange {
+  std::string instance;
+  std::string class_name;
+  bool member = true;  // false: no longer derived
+};
+
+/**
+ * Called after each grounding round of a batch (and of the initial
+ * grounding) with the change lines that round emitted, in emission order
+ * and not netted (a fact may go `-` and come back `+`), and the current
+ * values of watched facts that moved. Returns the derived-class changes to
+ * apply before the next round; none ends the batch. Each round re-grounds
+ * only the parties whose membership changed. Rounds share the batch's seq
+ * and the returned change set nets their lines (one line per fact).
+ */
+using RoundHook = std::function<std::vector<ClassChange>(
+    const std::vector<ChangeLine>& lines,
+    const std::vector<ChangeLine>& values)>;
+
 /**
  * The incremental engine. Move-only (it owns the World).
  *
@@ -76,6 +98,14 @@ class Engine {
    *   its geometry kinds.
    */
   Engine(World world, const std::vector<RelationSpecDesc>& specs);
+  /**
+   * The same, then rounds of `hook` until derived classes settle (the
+   * initial grounding is then the fixpoint of specs and rules).
+   * @throws as above, whatever `hook` throws, and kInvalidState when the
+   *   rounds do not settle.
+   */
+  Engine(World world, const std::vector<RelationSpecDesc>& specs,
+         const RoundHook& hook);
 
   /**
    * The current facts as a change set: seq 0, every fact `+` (the first
@@ -94,9 +124,13 @@ class Engine {
    *   spec errors), each located `update line N, <element>` (or
    *   `update K` for API batches, 1-based). On error the world, the facts
    *   and seq are exactly as before.
+   * With a `hook`, rounds of derived-class changes follow the batch's own
+   * grounding (see RoundHook) until they settle; kInvalidState when they
+   * do not within a bound (a cycle the rules layer should have refused).
    * Invalidates: FactData/geometry pointers obtained before.
    */
-  Expected<ChangeSet> Apply(const UpdateBatch& batch);
+  Expected<ChangeSet> Apply(const UpdateBatch& batch,
+                            const RoundHook& hook = RoundHook());
 
   /**
    * The facts of a spec, sorted (subject name, object name).

@@ -213,6 +213,13 @@ class Evaluator::Impl {
     for (int rel : ClassRelsOf(base_class)) NetInsert(rels_[rel], t);
   }
 
+  std::optional<std::string> BaseClass(const std::string& name) const {
+    auto x = Find(name);
+    auto it = x ? instances_.find(*x) : instances_.end();
+    if (it == instances_.end()) return std::nullopt;
+    return it->second;
+  }
+
   void RemoveInstance(const std::string& name) {
     auto x = Find(name);
     auto it = x ? instances_.find(*x) : instances_.end();
@@ -1458,6 +1465,10 @@ bool Evaluator::Holds(const std::string& pred, const std::string& s,
                       const std::string& o) const {
   return impl_->Holds(pred, s, o);
 }
+std::optional<std::string> Evaluator::BaseClass(const std::string& instance) const {
+  return impl_->BaseClass(instance);
+}
+
 bool Evaluator::IsA(const std::string& instance, const std::string& cls) const {
   return impl_->IsA(instance, cls);
 }

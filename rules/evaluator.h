@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -133,6 +134,9 @@ class Evaluator {
    */
   bool Holds(const std::string& pred, const std::string& s,
              const std::string& o = "") const;
+
+  /** The model class an instance was added with; nothing if unknown. */
+  std::optional<std::string> BaseClass(const std::string& instance) const;
 
   /** Whether `instance` is-a `cls` by its model class or a derived class. */
   bool IsA(const std::string& instance, const std::string& cls) const;

@@ -1499,6 +1499,77 @@ bool Program::DependsOn(const std::string& pred, const std::string& on,
   return it != all.end();
 }
 
+namespace {
+
+// Whether the body holds a positive class atom at or below `cls` on `var`.
+bool RequiresClass(const internal::CompiledProgram& p,
+                   const internal::AstRule& rule, const std::string& var,
+                   const std::string& cls) {
+  for (const internal::AstLiteral& l : rule.body) {
+    if (l.kind != internal::AstLiteral::kAtom || l.atom.args.size() != 1) {
+      continue;
+    }
+    const internal::AstTerm& t = l.atom.args[0];
+    if (t.kind == internal::AstTerm::kVar && t.text == var &&
+        p.IsSubclass(l.atom.pred, cls)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The predicates a body names directly, with whether negated or aggregated.
+void BodyPredicates(const std::vector<internal::AstLiteral>& body, bool neg,
+                    std::map<std::string, bool>* out) {
+  for (const internal::AstLiteral& l : body) {
+    switch (l.kind) {
+      case internal::AstLiteral::kAtom:
+      case internal::AstLiteral::kNegated: {
+        bool& n = (*out)[l.atom.pred];
+        n = n || neg || l.kind == internal::AstLiteral::kNegated;
+        break;
+      }
+      case internal::AstLiteral::kAggregate:
+        for (const internal::AstAggregate& a : l.agg) {
+          BodyPredicates(a.body, true, out);
+        }
+        break;
+      case internal::AstLiteral::kCompare:
+        break;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<MemberSource> Program::MemberSources(const std::string& cls) const {
+  const internal::CompiledProgram& p = *compiled_;
+  std::vector<MemberSource> out;
+  for (size_t r = 0; r < p.ast.size(); ++r) {
+    const internal::AstRule& rule = p.ast[r];
+    if (rule.head.args.size() != 1 || !p.IsSubclass(rule.head.pred, cls)) {
+      continue;
+    }
+    const internal::AstTerm& head = rule.head.args[0];
+    if (head.kind == internal::AstTerm::kVar &&
+        RequiresClass(p, rule, head.text, cls)) {
+      continue;
+    }
+    MemberSource source;
+    source.rule = static_cast<int>(r);
+    std::map<std::string, bool> direct;
+    BodyPredicates(rule.body, false, &direct);
+    for (const auto& [pred, neg] : direct) {
+      source.reads[pred] = source.reads[pred] || neg;
+      for (const auto& [q, qneg] : Dependencies(pred)) {
+        source.reads[q] = source.reads[q] || neg || qneg;
+      }
+    }
+    out.push_back(std::move(source));
+  }
+  return out;
+}
+
 const Schema& Program::schema() const {
   return compiled_->schema;
 }

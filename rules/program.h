@@ -25,6 +25,15 @@ struct Schema {
   std::vector<std::string> relations;
 };
 
+/** A rule that can make instances members of a class, and what it reads. */
+struct MemberSource {
+  int rule = -1;
+  /** The predicates its body reads, transitively (base relations, classes,
+   * derived predicates), each mapped to whether some path to it passes a
+   * negated atom or an aggregate. */
+  std::map<std::string, bool> reads;
+};
+
 /** One rule string and where it came from (e.g. `office.yaml:120 rules[3]`). */
 struct RuleText {
   std::string text;
@@ -92,6 +101,14 @@ class Program {
    * that no rule derives.
    */
   std::map<std::string, bool> Dependencies(const std::string& pred) const;
+
+  /**
+   * The rules that can change which instances are a `cls`: those whose head
+   * is `cls` or a subclass of it, unless the body already requires the
+   * head's variable to be a `cls` (a positive class atom at or below `cls`
+   * on it, as `Office(r) :- Room(r), ...` for `cls` Room). In rule order.
+   */
+  std::vector<MemberSource> MemberSources(const std::string& cls) const;
 
   /** The schema the program was compiled against. */
   const Schema& schema() const;

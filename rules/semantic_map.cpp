@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <variant>
 
@@ -63,7 +65,107 @@ void AnnotateSpatial(const Engine& engine, Explanation& e) {
   for (Explanation& child : e.children) AnnotateSpatial(engine, child);
 }
 
+// An edge of the spec graph: `from` selects `cls`, whose members `rules`
+// derive from the facts of spec `to`.
+struct SpecEdge {
+  size_t to = 0;
+  std::string cls;
+  std::vector<int> rules;
+};
+
+std::vector<std::vector<SpecEdge>> SpecGraph(
+    const Program& program, const std::vector<SpecClasses>& specs) {
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < specs.size(); ++i) index[specs[i].name] = i;
+  std::map<std::string, std::vector<MemberSource>> sources;
+  std::vector<std::vector<SpecEdge>> edges(specs.size());
+  for (size_t i = 0; i < specs.size(); ++i) {
+    for (const std::string* cls :
+         {&specs[i].subject_class, &specs[i].object_class}) {
+      if (cls->empty()) continue;
+      auto [it, fresh] = sources.try_emplace(*cls);
+      if (fresh) it->second = program.MemberSources(*cls);
+      std::map<size_t, std::vector<int>> rules_by_spec;
+      for (const MemberSource& m : it->second) {
+        for (const auto& [pred, neg] : m.reads) {
+          (void)neg;
+          auto at = index.find(pred);
+          if (at != index.end()) rules_by_spec[at->second].push_back(m.rule);
+        }
+      }
+      for (auto& [to, rules] : rules_by_spec) {
+        edges[i].push_back({to, *cls, std::move(rules)});
+      }
+    }
+  }
+  return edges;
+}
+
+// Depth first; on reaching a spec on the current path, `cycle` holds the
+// edges from it back to itself.
+bool FindCycle(const std::vector<std::vector<SpecEdge>>& edges, size_t at,
+               std::vector<int>& state, std::vector<const SpecEdge*>& path,
+               std::vector<size_t>& from, std::vector<const SpecEdge*>* cycle,
+               size_t* start) {
+  state[at] = 1;
+  for (const SpecEdge& e : edges[at]) {
+    path.push_back(&e);
+    from.push_back(at);
+    if (state[e.to] == 1) {
+      size_t k = 0;
+      while (from[k] != e.to) ++k;
+      cycle->assign(path.begin() + static_cast<std::ptrdiff_t>(k), path.end());
+      *start = e.to;
+      return true;
+    }
+    if (state[e.to] == 0 &&
+        FindCycle(edges, e.to, state, path, from, cycle, start)) {
+      return true;
+    }
+    path.pop_back();
+    from.pop_back();
+  }
+  state[at] = 2;
+  return false;
+}
+
 }  // namespace
+
+SpecClasses ToSpecClasses(const RelationSpecDesc& desc, std::string location) {
+  return {desc.name, desc.subject.class_name, desc.object.class_name,
+          std::move(location)};
+}
+
+bool HasDerivedMembers(const Program& program, const std::string& cls) {
+  return !cls.empty() && !program.MemberSources(cls).empty();
+}
+
+void CheckSpecCycles(const Program& program,
+                     const std::vector<SpecClasses>& specs) {
+  const std::vector<std::vector<SpecEdge>> edges = SpecGraph(program, specs);
+  std::vector<int> state(specs.size(), 0);
+  for (size_t i = 0; i < specs.size(); ++i) {
+    if (state[i] != 0) continue;
+    std::vector<const SpecEdge*> path, cycle;
+    std::vector<size_t> from;
+    size_t start = 0;
+    if (!FindCycle(edges, i, state, path, from, &cycle, &start)) continue;
+    std::string text;
+    size_t cur = start;
+    for (const SpecEdge* e : cycle) {
+      text += (text.empty() ? "" : "; ") + std::string("relation \"") +
+              specs[cur].name + "\" selects class \"" + e->cls +
+              "\", which ";
+      for (size_t r = 0; r < e->rules.size(); ++r) {
+        text += (r ? ", " : "") + program.rule_location(e->rules[r]);
+      }
+      text += " derive from the facts of \"" + specs[e->to].name + "\"";
+      cur = e->to;
+    }
+    throw Error(ErrorCode::kCycle, specs[start].location,
+                text + ": a spec's parties may not depend on its own facts");
+  }
+}
 
 std::optional<Program> CompileSceneRules(const SceneDescription& scene) {
   if (scene.rules.empty()) return std::nullopt;
@@ -75,7 +177,15 @@ std::optional<Program> CompileSceneRules(const SceneDescription& scene) {
     location.append(" rules[").append(std::to_string(i)).append("]");
     rules.push_back({scene.rules[i], std::move(location)});
   }
-  return Compile(rules, SceneSchema(scene));
+  Program program = Compile(rules, SceneSchema(scene));
+  std::vector<SpecClasses> specs;
+  for (size_t i = 0; i < scene.relations.size(); ++i) {
+    specs.push_back(ToSpecClasses(
+        scene.relations[i],
+        scene.source + " relations[" + std::to_string(i) + "]"));
+  }
+  CheckSpecCycles(program, specs);
+  return program;
 }
 
 void AddInstances(const World& world, Evaluator& evaluator) {
@@ -153,22 +263,33 @@ FactName ParseFactName(const std::string& text) {
 
 class SemanticMap::Impl {
  public:
-  Impl(World world, const SceneDescription& scene)
-      : engine_(std::move(world), scene.relations) {
+  Impl(World world, const SceneDescription& scene) {
     std::optional<Program> program = CompileSceneRules(scene);
-    if (!program) return;
+    if (!program) {
+      engine_.emplace(std::move(world), scene.relations);
+      return;
+    }
     read_ = RelationsRead(*program);
+    // Derived classes with no taxonomy parent become classes of the world,
+    // so specs and queries can select them.
+    for (const std::string& cls : program->derived_classes()) {
+      world.taxonomy().EnsureClass(cls);
+    }
     evaluator_.emplace(std::move(*program));
+    AddInstances(world, *evaluator_);
+    engine_.emplace(std::move(world), scene.relations,
+                    [this](const std::vector<ChangeLine>& lines,
+                           const std::vector<ChangeLine>& values) {
+                      return Round(lines, values);
+                    });
     // Only what the rules read reaches them: the other specs' changes and
     // values stay out of the evaluator (Why answers those from the engine).
-    for (const std::string& name : read_) engine_.WatchValues(name);
-    AddInstances(engine_.world(), *evaluator_);
-    Feed(engine_.InitialGrounding().changes);
-    (void)evaluator_->Commit();
+    for (const std::string& name : read_) engine_->WatchValues(name);
+    derived_.clear();
   }
 
   ChangeSet InitialGrounding() const {
-    ChangeSet cs = engine_.InitialGrounding();
+    ChangeSet cs = engine_->InitialGrounding();
     if (!evaluator_) return cs;
     for (ChangeLine& l : DerivedFacts()) cs.changes.push_back(std::move(l));
     std::sort(cs.changes.begin(), cs.changes.end(), ChangeLineLess);
@@ -176,32 +297,26 @@ class SemanticMap::Impl {
   }
 
   Expected<ChangeSet> Apply(const UpdateBatch& batch) {
-    Expected<ChangeSet> r = engine_.Apply(batch);
-    if (!r || !evaluator_) return r;
+    if (!evaluator_) return engine_->Apply(batch);
+    if (auto refused = CheckNewSpecs(batch); !refused) return refused.errors();
+    batch_ = &batch;
+    derived_.clear();
+    Expected<ChangeSet> r =
+        engine_->Apply(batch, [this](const std::vector<ChangeLine>& lines,
+                                     const std::vector<ChangeLine>& values) {
+          return Round(lines, values);
+        });
+    batch_ = nullptr;
+    if (!r) return r;
     ChangeSet& cs = r.value();
-    // Instances first in, last out: their facts refer to them.
-    std::vector<std::string> removed;
-    for (const incremental::Update& u : batch.updates) {
-      if (const auto* a = std::get_if<incremental::AddUpdate>(&u.op)) {
-        const auto id = engine_.world().FindInstance(a->name);
-        if (id) {
-          const Instance& inst = engine_.world().instance(*id);
-          evaluator_->AddInstance(
-              inst.name(), engine_.world().model(inst.model()).class_name);
-        }
-      } else if (const auto* rm = std::get_if<incremental::RemoveUpdate>(&u.op)) {
-        removed.push_back(rm->name);
-      }
+    for (const auto& [key, net] : derived_) {
+      if (net == 0) continue;
+      cs.changes.push_back(ToChangeLine(
+          DerivedChange{net > 0 ? '+' : '-', std::get<0>(key), std::get<1>(key),
+                        std::get<2>(key)},
+          cs.seq));
     }
-    Feed(cs.changes);
-    Feed(cs.values);
-    for (const std::string& name : removed) {
-      // Removed and re-added under the same name in one batch: keep it.
-      if (!engine_.world().FindInstance(name)) evaluator_->RemoveInstance(name);
-    }
-    for (const DerivedChange& d : evaluator_->Commit()) {
-      cs.changes.push_back(ToChangeLine(d, cs.seq));
-    }
+    derived_.clear();
     std::sort(cs.changes.begin(), cs.changes.end(), ChangeLineLess);
     return r;
   }
@@ -225,8 +340,8 @@ class SemanticMap::Impl {
   }
 
   Explanation Why(const FactName& f) const {
-    const bool is_spec = engine_.FindSpec(f.pred) != nullptr;
-    const bool is_class = engine_.world().taxonomy().Contains(f.pred);
+    const bool is_spec = engine_->FindSpec(f.pred) != nullptr;
+    const bool is_class = engine_->world().taxonomy().Contains(f.pred);
     const bool is_derived = evaluator_ && evaluator_->program().IsDerived(f.pred);
     if (!is_spec && !is_class && !is_derived) {
       throw Error(ErrorCode::kUnknownRelation, "fact",
@@ -235,16 +350,106 @@ class SemanticMap::Impl {
     }
     if (evaluator_ && (!is_spec || read_.count(f.pred))) {
       Explanation e = evaluator_->Explain(f.pred, f.subject, f.object);
-      AnnotateSpatial(engine_, e);
+      AnnotateSpatial(*engine_, e);
       return e;
     }
     return ExplainSpatial(f, is_class);
   }
 
-  const Engine& engine() const { return engine_; }
+  const Engine& engine() const { return *engine_; }
   const std::optional<Evaluator>& evaluator() const { return evaluator_; }
 
  private:
+  // One grounding round of the engine: the rules take its changes (and, in
+  // a batch's first round, its instances: first in, last out, as their
+  // facts refer to them) and return the derived-class changes.
+  std::vector<incremental::ClassChange> Round(
+      const std::vector<ChangeLine>& lines,
+      const std::vector<ChangeLine>& values) {
+    std::vector<std::string> removed;
+    if (batch_ != nullptr) {
+      AddBatchInstances(*batch_, &removed);
+      batch_ = nullptr;
+    }
+    Feed(lines);
+    Feed(values);
+    for (const std::string& name : removed) evaluator_->RemoveInstance(name);
+    std::vector<incremental::ClassChange> classes;
+    for (const DerivedChange& d : evaluator_->Commit()) {
+      int& net = derived_[{d.rel, d.subject, d.object}];
+      net += d.op == '+' ? 1 : -1;
+      if (d.object.empty()) classes.push_back({d.subject, d.rel, d.op == '+'});
+    }
+    return classes;
+  }
+
+  // Brings the evaluator's instances to the world's for the names the batch
+  // added or removed: new ones (and ones re-added with another model class)
+  // now, gone ones in `removed` for after their facts.
+  void AddBatchInstances(const UpdateBatch& batch,
+                         std::vector<std::string>* removed) {
+    const World& world = engine_->world();
+    std::set<std::string> names;
+    for (const incremental::Update& u : batch.updates) {
+      if (const auto* a = std::get_if<incremental::AddUpdate>(&u.op)) {
+        names.insert(a->name);
+      } else if (const auto* rm = std::get_if<incremental::RemoveUpdate>(&u.op)) {
+        names.insert(rm->name);
+      }
+    }
+    for (const std::string& name : names) {
+      const std::optional<std::string> before = evaluator_->BaseClass(name);
+      const std::optional<InstanceId> id = world.FindInstance(name);
+      const std::optional<std::string> after =
+          id ? std::optional<std::string>(
+                   world.model(world.instance(*id).model()).class_name)
+             : std::nullopt;
+      if (before == after) continue;
+      if (!after) {
+        removed->push_back(name);
+        continue;
+      }
+      if (before) evaluator_->RemoveInstance(name);
+      evaluator_->AddInstance(name, *after);
+    }
+  }
+
+  // CheckSpecCycles over the specs as they would be after the batch.
+  Expected<void> CheckNewSpecs(const UpdateBatch& batch) const {
+    std::vector<SpecClasses> specs;
+    std::set<std::string> gone;
+    for (const incremental::Update& u : batch.updates) {
+      if (const auto* r = std::get_if<incremental::RemoveRelationUpdate>(&u.op)) {
+        gone.insert(r->name);
+      }
+    }
+    bool any_new = false;
+    for (size_t i = 0; i < batch.updates.size(); ++i) {
+      const incremental::Update& u = batch.updates[i];
+      if (const auto* a = std::get_if<incremental::AddRelationUpdate>(&u.op)) {
+        any_new = true;
+        gone.insert(a->spec.name);
+        const std::string where =
+            u.line > 0 ? "update line " + std::to_string(u.line)
+                       : "update " + std::to_string(i + 1);
+        specs.push_back(ToSpecClasses(a->spec, where + ", add_relation"));
+      }
+    }
+    if (!any_new) return {};
+    for (const std::string& name : engine_->spec_names()) {
+      if (gone.count(name)) continue;
+      const RelationSpec& spec = *engine_->FindSpec(name);
+      specs.push_back({name, spec.subject.class_name, spec.object.class_name,
+                       "relation \"" + name + "\""});
+    }
+    try {
+      CheckSpecCycles(evaluator_->program(), specs);
+    } catch (const Error& e) {
+      return e.info();
+    }
+    return {};
+  }
+
   // The lines of the relations the rules read, as base changes.
   void Feed(const std::vector<ChangeLine>& lines) {
     for (const ChangeLine& l : lines) {
@@ -259,7 +464,7 @@ class SemanticMap::Impl {
     e.pred = f.pred;
     e.subject = f.subject;
     e.object = f.object;
-    const World& world = engine_.world();
+    const World& world = engine_->world();
     if (is_class) {
       e.kind = Explanation::Kind::kClass;
       const auto id = world.FindInstance(f.subject);
@@ -273,10 +478,10 @@ class SemanticMap::Impl {
       return e;
     }
     e.kind = Explanation::Kind::kBase;
-    const RelationSpec& spec = *engine_.FindSpec(f.pred);
+    const RelationSpec& spec = *engine_->FindSpec(f.pred);
     const std::string name = f.pred + "(" + f.subject + ", " + f.object + ")";
     e.text = name + " does not hold (" + SpecText(spec) + ")";
-    const std::vector<PairFact> facts = engine_.Facts(f.pred).value();
+    const std::vector<PairFact> facts = engine_->Facts(f.pred).value();
     for (const PairFact& p : facts) {
       if (PartyName(world, p.subject) != f.subject ||
           PartyName(world, p.object) != f.object) {
@@ -292,9 +497,13 @@ class SemanticMap::Impl {
     return e;
   }
 
-  Engine engine_;
   std::optional<Evaluator> evaluator_;
   std::set<std::string> read_;  // relations the rules read
+  std::optional<Engine> engine_;
+  // During Apply: the batch, until its first round took its instances.
+  const UpdateBatch* batch_ = nullptr;
+  // The derived changes of the rounds so far, netted: +1 added, -1 removed.
+  std::map<std::tuple<std::string, std::string, std::string>, int> derived_;
 };
 
 SemanticMap::SemanticMap(const SceneDescription& scene)

@@ -29,9 +29,32 @@ namespace semap::rules {
  * The scene's rules compiled against its taxonomy (including the model
  * classes) and relation spec names; nothing when the scene has no rules.
  * Locations read `file:line rules[i]`.
- * @throws Error as Compile().
+ * @throws Error as Compile(), and as CheckSpecCycles() on the scene's
+ *   specs (located `file relations[i]`).
  */
 std::optional<Program> CompileSceneRules(const SceneDescription& scene);
+
+/** A spec as the rules see it: its name and the classes its sides select. */
+struct SpecClasses {
+  std::string name;
+  std::string subject_class;  // empty when by names
+  std::string object_class;
+  std::string location;  // for errors
+};
+SpecClasses ToSpecClasses(const RelationSpecDesc& desc, std::string location);
+
+/**
+ * Refuses specs whose parties depend on their own facts: a spec selecting
+ * a class whose members the rules derive (directly or through other specs
+ * selecting derived classes) from the spec's facts.
+ * @throws Error kCycle located at the first spec of the cycle, naming each
+ *   spec, the class it selects and the rules that derive it.
+ */
+void CheckSpecCycles(const Program& program,
+                     const std::vector<SpecClasses>& specs);
+
+/** Whether the rules can change which instances are a `cls`. */
+bool HasDerivedMembers(const Program& program, const std::string& cls);
 
 /** Every instance of the world with its model's class. */
 void AddInstances(const World& world, Evaluator& evaluator);
@@ -76,11 +99,15 @@ class SemanticMap {
   SemanticMap& operator=(SemanticMap&&) noexcept;
   ~SemanticMap();
 
-  /** Spatial and derived facts, seq 0, all `+`. */
+  /** Spatial and derived facts, seq 0, all `+`. Specs selecting derived
+   * classes (`class: Office`) have the parties the rules give them. */
   incremental::ChangeSet InitialGrounding() const;
 
   /** Engine::Apply, then the rules; derived changes join the change set
-   * under the same seq. On error nothing changed. */
+   * under the same seq. When derived classes change, the parties of the
+   * specs selecting them change in further rounds of the same batch until
+   * they settle; the change set nets every round. On error (including a
+   * new spec refused by CheckSpecCycles) nothing changed. */
   Expected<incremental::ChangeSet> Apply(const incremental::UpdateBatch& batch);
 
   const incremental::Engine& engine() const;

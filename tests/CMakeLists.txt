@@ -93,8 +93,9 @@ semap_test(NAME semap_rules_tests PARTS common PREFIX rules.
   LIBS semap_rules nlohmann_json::nlohmann_json)
 
 # The spatial engine and the rules together (rules/semantic_map.h).
-semap_test(NAME semap_semantic_map_tests PREFIX rules.
-  SOURCES rules/semantic_map_test.cpp
+# Specs and queries over derived classes, with their differential test.
+semap_test(NAME semap_semantic_map_tests PARTS common PREFIX rules.
+  SOURCES rules/semantic_map_test.cpp rules/derived_selector_test.cpp
   LIBS semap_semantic_map)
 
 # The RDF writer of rules/ (rules/rdf_export.h).

@@ -28,6 +28,7 @@
 #include "core/common/error.h"
 #include "core/model/urdf_import.h"
 #include "core/scene/scene_world.h"
+#include "rules/semantic_map.h"
 
 namespace semap::apps {
 namespace {
@@ -303,6 +304,9 @@ int RunCheck(const CheckArgs& args) {
     auto owned = std::make_unique<LoadedInput>(
         LoadInput(args.file, args.input, &progress));
     const LoadedInput& input = *owned;
+    // The rules compile (syntax, safety, strata) and no spec selects a
+    // class derived from its own facts.
+    (void)rules::CompileSceneRules(input.scene);
     const Summary summary = Summarize(input, args.world_geometry, &progress);
     progress.Clear();
     if (args.json) {

@@ -59,13 +59,11 @@ std::vector<const RelationSpec*> SelectSpecs(
 }
 
 // The facts the scene's rules derive from the grounded facts `lines`.
-void AppendDerivedFacts(const LoadedInput& input, Progress* progress,
-                        std::vector<ChangeLine>* lines) {
-  std::optional<rules::Program> program = rules::CompileSceneRules(input.scene);
-  if (!program) return;
+void AppendDerivedFacts(const LoadedInput& input, rules::Program program,
+                        Progress* progress, std::vector<ChangeLine>* lines) {
   progress->Phase("evaluating the rules");
-  const std::set<std::string> read = rules::RelationsRead(*program);
-  rules::Evaluator evaluator(std::move(*program));
+  const std::set<std::string> read = rules::RelationsRead(program);
+  rules::Evaluator evaluator(std::move(program));
   rules::AddInstances(input.world, evaluator);
   for (const ChangeLine& line : *lines) {
     if (read.count(line.rel)) evaluator.Apply(rules::ToBaseChange(line));
@@ -75,22 +73,70 @@ void AppendDerivedFacts(const LoadedInput& input, Progress* progress,
   }
 }
 
+// Whether some spec selects a class the rules give members to: its parties
+// then come from the rules, in rounds (rules::SemanticMap).
+bool SelectsDerivedClasses(const LoadedInput& input,
+                           const rules::Program& program) {
+  return std::any_of(input.specs.begin(), input.specs.end(),
+                     [&](const RelationSpec& spec) {
+                       return rules::HasDerivedMembers(
+                                  program, spec.subject.class_name) ||
+                              rules::HasDerivedMembers(
+                                  program, spec.object.class_name);
+                     });
+}
+
+// The specs' facts, one culled query per spec (no spec selects a derived
+// class).
+std::vector<ChangeLine> GroundByQueries(
+    const LoadedInput& input, const std::vector<const RelationSpec*>& specs,
+    Progress* progress) {
+  std::vector<ChangeLine> lines;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    progress->Phase("grounding " + specs[i]->name);
+    progress->Count(i, specs.size());
+    std::vector<ChangeLine> more = InitialChangeLines(input.world, {specs[i]});
+    lines.insert(lines.end(), std::make_move_iterator(more.begin()),
+                 std::make_move_iterator(more.end()));
+  }
+  return lines;
+}
+
+// The engine and the rules together; only the selected specs' lines, and
+// the derived facts when every spec is selected.
+std::vector<ChangeLine> GroundWithRules(
+    LoadedInput& input, const std::vector<const RelationSpec*>& specs,
+    bool all, Progress* progress) {
+  progress->Phase("grounding with the rules");
+  const rules::SemanticMap map(std::move(input.world), input.scene);
+  std::set<std::string> wanted;
+  for (const RelationSpec* spec : specs) wanted.insert(spec->name);
+  std::vector<ChangeLine> lines;
+  for (ChangeLine& l : map.InitialGrounding().changes) {
+    if (wanted.count(l.rel) || (all && map.evaluator().program().IsDerived(l.rel))) {
+      lines.push_back(std::move(l));
+    }
+  }
+  return lines;
+}
+
 int RunGround(const GroundArgs& args) {
   Progress progress("ground");
   return RunReportingErrors("ground", args.file, &progress, [&] {
-    const LoadedInput input = LoadInput(args.file, args.input, &progress);
+    LoadedInput input = LoadInput(args.file, args.input, &progress);
     const std::vector<const RelationSpec*> specs =
         SelectSpecs(input, args.specs);
+    std::optional<rules::Program> program =
+        rules::CompileSceneRules(input.scene);
     std::vector<ChangeLine> lines;
-    for (size_t i = 0; i < specs.size(); ++i) {
-      progress.Phase("grounding " + specs[i]->name);
-      progress.Count(i, specs.size());
-      std::vector<ChangeLine> more =
-          InitialChangeLines(input.world, {specs[i]});
-      lines.insert(lines.end(), std::make_move_iterator(more.begin()),
-                   std::make_move_iterator(more.end()));
+    if (program && SelectsDerivedClasses(input, *program)) {
+      lines = GroundWithRules(input, specs, args.specs.empty(), &progress);
+    } else {
+      lines = GroundByQueries(input, specs, &progress);
+      if (program && args.specs.empty()) {
+        AppendDerivedFacts(input, std::move(*program), &progress, &lines);
+      }
     }
-    if (args.specs.empty()) AppendDerivedFacts(input, &progress, &lines);
     std::sort(lines.begin(), lines.end(), ChangeLineLess);
     progress.Clear();
     std::string out;

@@ -21,6 +21,7 @@
 #include "core/query/query.h"
 #include "core/query/query_options.h"
 #include "core/spatial/test_catalogue.h"
+#include "rules/semantic_map.h"
 
 namespace semap::apps {
 namespace {
@@ -74,9 +75,19 @@ double WarmGeometry(const World& world, bool per_link) {
       .count();
 }
 
-int RunNearest(const LoadedInput& input, const QueryArgs& a,
-               const NearestQuery& q) {
-  const World& world = input.world;
+bool SelectsDerivedClass(const SceneDescription& scene, const ParsedQuery& q) {
+  const std::optional<rules::Program> program = rules::CompileSceneRules(scene);
+  if (!program) return false;
+  if (const auto* pairs = std::get_if<Query>(&q)) {
+    return rules::HasDerivedMembers(*program, pairs->subject.class_name) ||
+           rules::HasDerivedMembers(*program, pairs->object.class_name);
+  }
+  return rules::HasDerivedMembers(*program,
+                                  std::get<NearestQuery>(q).subject.class_name);
+}
+
+int RunNearest(const LoadedInput& input, const World& world,
+               const QueryArgs& a, const NearestQuery& q) {
   const double geometry_seconds = WarmGeometry(world, q.subject.per_link);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<Neighbor> found = RunNearest(world, q);
@@ -105,8 +116,8 @@ int RunNearest(const LoadedInput& input, const QueryArgs& a,
   return kExitOk;
 }
 
-int RunPairs(const LoadedInput& input, const QueryArgs& a, const Query& q) {
-  const World& world = input.world;
+int RunPairs(const LoadedInput& input, const World& world, const QueryArgs& a,
+             const Query& q) {
   const double geometry_seconds = WarmGeometry(world, q.subject.per_link);
   QueryStats stats;
   const auto start = std::chrono::steady_clock::now();
@@ -161,14 +172,22 @@ int RunPairs(const LoadedInput& input, const QueryArgs& a, const Query& q) {
 int RunQueryCommand(const QueryArgs& args) {
   Progress progress("query");
   return RunReportingErrors("query", args.file, &progress, [&] {
-    const LoadedInput input = LoadInput(args.file, args.input, &progress);
-    progress.Clear();
+    LoadedInput input = LoadInput(args.file, args.input, &progress);
     const ParsedQuery q = ParseQueryOptions(input.world, args.query,
                                             OptionNames::kCommandLine);
-    if (const auto* pairs = std::get_if<Query>(&q)) {
-      return RunPairs(input, args, *pairs);
+    // A side over a class the rules give members to (`Office`) needs the
+    // rules evaluated over the grounded specs first.
+    std::optional<rules::SemanticMap> map;
+    if (SelectsDerivedClass(input.scene, q)) {
+      progress.Phase("evaluating the rules");
+      map.emplace(std::move(input.world), input.scene);
     }
-    return RunNearest(input, args, std::get<NearestQuery>(q));
+    progress.Clear();
+    const World& world = map ? map->engine().world() : input.world;
+    if (const auto* pairs = std::get_if<Query>(&q)) {
+      return RunPairs(input, world, args, *pairs);
+    }
+    return RunNearest(input, world, args, std::get<NearestQuery>(q));
   });
 }
 

@@ -414,7 +414,10 @@ SideData LoadSide(const World& world, const Selector& sel, const char* which) {
         const std::optional<int> c = taxonomy.Find(world.model(m).class_name);
         match = c && taxonomy.IsA(*c, *cls) ? 1 : 0;
       }
-      if (match == 1) ids.push_back(id);
+      if (match == 1 || (!world.instance(id).derived_classes().empty() &&
+                         world.IsA(id, *cls))) {
+        ids.push_back(id);
+      }
     }
   } else {
     for (const std::string& name : sel.names) {  // sorted, unique

@@ -39,8 +39,7 @@ GeometryKind DefaultGeometry(TestKind test) {
 bool Selector::Matches(const World& world, InstanceId id) const {
   const Instance& inst = world.instance(id);
   if (!class_name.empty()) {
-    return world.taxonomy().IsA(world.model(inst.model()).class_name,
-                                class_name);
+    return world.IsA(id, class_name);
   }
   return std::binary_search(names.begin(), names.end(), inst.name());
 }

@@ -157,4 +157,11 @@ std::string SceneToJson(const SceneDescription& scene);
  */
 void WriteScene(const SceneDescription& scene, const std::string& path);
 
+/**
+ * The classes the rules may derive: the predicates of the unary rule heads
+ * (`Office(r) :- ...`), by a shallow reading of each rule's head (rules/
+ * parses the rules fully). Sorted, unique. Selectors may name them.
+ */
+std::vector<std::string> RuleHeadClasses(const std::vector<std::string>& rules);
+
 }  // namespace semap

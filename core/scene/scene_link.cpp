@@ -4,8 +4,10 @@
 // error naming the source line the decoder recorded and the element.
 #include "core/scene/scene_internal.h"
 
+#include <cctype>
 #include <cstdint>
 #include <limits>
+#include <set>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -168,6 +170,7 @@ void LinkRelations(const Context& ctx, const Decoded& d,
   const Path root;
   std::unordered_set<std::string> model_classes;
   for (const Model& m : s.models) model_classes.insert(m.class_name);
+  for (const std::string& c : RuleHeadClasses(s.rules)) model_classes.insert(c);
   const Path rp = root.Key("relations");
   for (size_t i = 0; i < s.relations.size(); ++i) {
     const RelationSpecDesc& spec = s.relations[i];
@@ -182,7 +185,7 @@ void LinkRelations(const Context& ctx, const Decoded& d,
              sp.Key("class"),
              "relation " + Quote(spec.name) + " names class " +
                  Quote(sel->class_name) +
-                 ", which neither the taxonomy nor any model defines");
+                 ", which neither the taxonomy, a model nor a rule defines");
       }
       for (size_t k = 0; k < sel->names.size(); ++k) {
         if (!instances.count(sel->names[k])) {
@@ -208,3 +211,26 @@ void LinkScene(const Context& ctx, Decoded& d) {
 }
 
 }  // namespace semap::internal
+
+namespace semap {
+
+std::vector<std::string> RuleHeadClasses(const std::vector<std::string>& rules) {
+  std::set<std::string> out;
+  for (const std::string& rule : rules) {
+    const size_t arrow = rule.find(":-");
+    const std::string head = rule.substr(0, arrow);
+    const size_t open = head.find('(');
+    const size_t close = head.find(')', open == std::string::npos ? 0 : open);
+    if (open == std::string::npos || close == std::string::npos ||
+        head.find(',', open) < close) {
+      continue;  // not unary (or not a rule: rules/ reports it)
+    }
+    size_t a = 0, b = open;
+    while (a < b && std::isspace(static_cast<unsigned char>(head[a]))) ++a;
+    while (b > a && std::isspace(static_cast<unsigned char>(head[b - 1]))) --b;
+    if (a < b) out.insert(head.substr(a, b - a));
+  }
+  return {out.begin(), out.end()};
+}
+
+}  // namespace semap

@@ -80,6 +80,10 @@ void PopulateWorld(const SceneDescription& scene, World& world) {
     if (!id) Throw(scene, "model \"" + model.name + "\"", id.errors());
     model_ids.push_back(*id);
   }
+  // Derived classes with no taxonomy entry are roots, so specs select them.
+  for (const std::string& cls : RuleHeadClasses(scene.rules)) {
+    world.taxonomy().EnsureClass(cls);
+  }
   world.Reserve(world.num_instances() + scene.instances.size());
   for (size_t i : ParentFirstOrder(scene)) {
     const InstanceDesc& desc = scene.instances[i];

@@ -391,6 +391,7 @@ Expected<InstanceId> World::AddInstance(const std::string& name,
   inst.name_ = name;
   inst.model_ = model_id;
   inst.q_ = std::move(q);
+  inst.derived_.clear();
   auto frame = frames_.AddFrame(name, parent, X_PI);
   SEMAP_DEMAND(frame.has_value());
   inst.frame_ = *frame;
@@ -412,6 +413,42 @@ Expected<InstanceId> World::AddInstance(const std::string& name,
   alive_[slot] = 1;
   ++num_instances_;
   return InstanceId::FromIndex(slot, generation_[slot]);
+}
+
+Expected<bool> World::SetDerivedClass(InstanceId id, const std::string& cls,
+                                      bool member) {
+  if (auto ok = CheckInstance(id, "SetDerivedClass"); !ok) return ok.errors();
+  const std::optional<int> c = taxonomy_.Find(cls);
+  if (!c) {
+    return ErrorInfo{ErrorCode::kUnknownClass, "SetDerivedClass",
+                     "no class named " + Quoted(cls) + " in the taxonomy"};
+  }
+  std::vector<int>& derived = instances_[id.index()].derived_;
+  const auto at = std::lower_bound(derived.begin(), derived.end(), *c);
+  const bool present = at != derived.end() && *at == *c;
+  if (present == member) return false;
+  if (member) {
+    derived.insert(at, *c);
+  } else {
+    derived.erase(at);
+  }
+  return true;
+}
+
+bool World::IsA(InstanceId id, int cls) const {
+  const Instance& inst = instance(id);
+  const std::optional<int> own =
+      taxonomy_.Find(models_[inst.model_.index()].model->class_name);
+  if (own && taxonomy_.IsA(*own, cls)) return true;
+  for (int d : inst.derived_) {
+    if (taxonomy_.IsA(d, cls)) return true;
+  }
+  return false;
+}
+
+bool World::IsA(InstanceId id, const std::string& cls) const {
+  const std::optional<int> c = taxonomy_.Find(cls);
+  return c && IsA(id, *c);
 }
 
 Expected<void> World::RemoveInstance(InstanceId id) {

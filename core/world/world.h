@@ -58,6 +58,9 @@ class Instance {
   /** Current position of every joint, by joint index (0 for fixed joints);
    * empty for models without joints. */
   const std::vector<double>& joint_positions() const { return q_; }
+  /** Classes the rules derived for it (taxonomy indices, sorted), beyond
+   * its model's class; see World::SetDerivedClass. */
+  const std::vector<int>& derived_classes() const { return derived_; }
 
  private:
   friend class World;
@@ -66,6 +69,7 @@ class Instance {
   FrameId frame_;
   std::vector<FrameId> link_frames_;
   std::vector<double> q_;
+  std::vector<int> derived_;
 };
 
 /**
@@ -204,6 +208,25 @@ class World {
                                    const JointValues& joints);
 
   std::optional<InstanceId> FindInstance(const std::string& name) const;
+
+  /**
+   * Makes `cls` one of the instance's derived classes (`member`) or not.
+   * Derived classes come from rules (rules/): a derived Office makes the
+   * instance an Office and, through the taxonomy, a Room. They change no
+   * geometry and no version; a new instance has none.
+   * @returns whether membership changed; kUnknownInstance, kUnknownClass
+   *   (`cls` is not in the taxonomy); unchanged on error.
+   */
+  Expected<bool> SetDerivedClass(InstanceId id, const std::string& cls,
+                                 bool member);
+  /**
+   * Whether the instance is-a class `cls` (a taxonomy index): through its
+   * model's class or one of its derived classes. @pre contains(id)
+   */
+  bool IsA(InstanceId id, int cls) const;
+  /** IsA by class name; false for an unknown class. @pre contains(id) */
+  bool IsA(InstanceId id, const std::string& cls) const;
+
   /** The instance owning `frame` (its instance frame or a link frame). */
   std::optional<InstanceId> instance_of(FrameId frame) const;
   bool contains(InstanceId id) const;

@@ -434,6 +434,55 @@ EOF
     ;;
 
   # ---- Rules ---------------------------------------------------------------------
+  office_derived_classes)
+    # A query over a derived class: the chairs in the rooms the rules make
+    # offices (room_11, a computer lab with chairs, is not one).
+    run query "$SRC/examples/office/office.yaml" --test in --subject Chair \
+      --object Office --geometry aabb2d --json
+    expect_ok
+    expect_line '"subject":"office_chair_1","object":"room_2"'
+    grep -q '"object":"room_11"' "$WORK/out" && fail "a chair in room_11 (a computer lab) is in an office"
+    grep -q '"object":"room_4"' "$WORK/out" && fail "a chair in room_4 (the conference room) is in an office"
+    [[ $(wc -l <"$WORK/out") -ge 10 ]] || fail "expected at least 10 chairs in offices"
+    # A spec over a derived class: ground gives its facts and the rules'.
+    { scene_header; echo "  Room: null"; box_model; cat <<'EOF'
+  - name: room
+    class: Room
+    links:
+      - name: floor
+        geometry:
+          - box: {size: [4, 4, 0.1]}
+instances:
+  - {name: room_a, model: room, pose: {xyz: [0, 0, 0]}}
+  - {name: room_b, model: room, pose: {xyz: [10, 0, 0]}}
+  - {name: box_1, model: box, pose: {xyz: [0.5, 0, 0.5]}}
+  - {name: box_2, model: box, pose: {xyz: [10.5, 0, 0.5]}}
+  - {name: box_3, model: box, pose: {xyz: [11, 1, 0.5]}}
+relations:
+  - name: box_in_room
+    test: in
+    subject: {class: Box, geometry: aabb2d}
+    object: {class: Room, geometry: aabb2d}
+  - name: box_in_store
+    test: in
+    subject: {class: Box, geometry: aabb2d}
+    object: {class: Store, geometry: aabb2d}
+rules:
+  - 'Store(r) :- Room(r), count(b : box_in_room(b, r)) >= 2.'
+EOF
+    } | write_scene store.yaml
+    run ground "$WORK/store.yaml"
+    expect_ok
+    expect_line '^\{"seq":0,"op":"\+","rel":"Store","subject":"room_b"\}$'
+    expect_line '"rel":"box_in_store","subject":"box_2","object":"room_b"'
+    expect_line '"rel":"box_in_store","subject":"box_3","object":"room_b"'
+    grep -q '"rel":"box_in_store","subject":"box_1"' "$WORK/out" && fail "room_a (one box) is a store"
+    # The same spec read by the rule that derives its class: refused.
+    sed 's/box_in_room(b, r)/box_in_store(b, r)/' "$WORK/store.yaml" >"$WORK/cycle.yaml"
+    run check "$WORK/cycle.yaml"
+    expect_bad_input "cycle.yaml relations[1]" 'relation "box_in_store" selects class "Store"' \
+      "may not depend on its own facts"
+    ;;
   office_rules)
     # ground prints the derived facts with the spatial ones.
     run ground "$SRC/examples/office/office.yaml"
