@@ -365,28 +365,6 @@ Plan MakePlan(const Query& q) {
                                            : std::nullopt);
 }
 
-// Whether a BVH node (bounding boxes of the indexed side) may hold an item
-// passing the relation with `query`. A node's box contains each item's box,
-// so: an item meeting the query makes the node meet it; an item containing
-// the query makes the node contain it.
-bool NodePasses(BoxRelation rel, bool indexed_objects, const Aabb3& query,
-                const Aabb3& node, double pad) {
-  bool item_contains_query = false;
-  switch (rel) {
-    case BoxRelation::kNone: return true;
-    case BoxRelation::kOverlap: return BoxesOverlap(query, node, pad);
-    case BoxRelation::kSubjectInside:
-      item_contains_query = indexed_objects;
-      break;
-    case BoxRelation::kObjectInside:
-      item_contains_query = !indexed_objects;
-      break;
-    case BoxRelation::kSameBox: item_contains_query = true; break;
-  }
-  return item_contains_query ? BoxInside(query, node, pad)
-                             : BoxesOverlap(query, node, pad);
-}
-
 struct SideData {
   std::vector<Party> parties;
   std::vector<const GeometrySet*> sets;
@@ -465,73 +443,112 @@ SideData LoadSide(const World& world, const Selector& sel, const char* which) {
   return side;
 }
 
-// Broad phase: the (subject index, object index) pairs whose boxes pass,
-// distinct instances only, sorted.
+// The axis along which the boxes' centres spread most (finite ones).
+int SweepAxis(const SideData& a, const SideData& b) {
+  Aabb3 centres;
+  for (const SideData* side : {&a, &b}) {
+    for (const Aabb3& box : side->boxes) {
+      const Vec3 c = 0.5 * (box.min + box.max);
+      if (c.allFinite()) centres.Extend(c);
+    }
+  }
+  if (!centres.min.allFinite()) return 0;
+  const Vec3 spread = centres.max - centres.min;
+  int axis = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (spread[i] > spread[axis]) axis = i;
+  }
+  return axis;
+}
+
+// A box's interval on the sweep axis, widened by `slack`.
+struct SweepItem {
+  double lo = 0.0;
+  double hi = 0.0;
+  uint32_t index = 0;
+};
+
+// Splits a side into sortable intervals and "wild" boxes (an empty or
+// non-finite interval: unbounded regions), which meet everything.
+void SweepItems(const SideData& side, int axis, double slack,
+                std::vector<SweepItem>* items, std::vector<uint32_t>* wild) {
+  items->reserve(side.boxes.size());
+  for (uint32_t i = 0; i < side.boxes.size(); ++i) {
+    const double lo = side.boxes[i].min[axis];
+    const double hi = side.boxes[i].max[axis];
+    if (std::isfinite(lo) && std::isfinite(hi) && lo <= hi) {
+      items->push_back({lo - slack, hi + slack, i});
+    } else {
+      wild->push_back(i);
+    }
+  }
+  std::sort(items->begin(), items->end(),
+            [](const SweepItem& x, const SweepItem& y) { return x.lo < y.lo; });
+}
+
+// Candidate pairs (subject, object) of distinct instances whose boxes pass
+// `rel` (BoxesPass), sorted. Every relation but kNone implies that the two
+// boxes' intervals meet on any axis (after `pad`), so one sort-and-sweep
+// along the axis of widest spread visits only the pairs whose intervals
+// meet there; the exact box test decides. The intervals are widened by a
+// slack above `pad` so that rounding never drops a pair the test passes.
 std::vector<std::pair<uint32_t, uint32_t>> CullPairs(const SideData& subjects,
                                                      const SideData& objects,
                                                      BoxRelation rel,
                                                      double pad) {
   std::vector<std::pair<uint32_t, uint32_t>> pairs;
-  // Containment: index the inner side and query with the outer boxes, so a
-  // subtree is pruned as soon as it misses the outer box (a node holding a
-  // big box contains most query boxes, which prunes little). Otherwise index
-  // the larger side.
-  const bool index_objects =
-      rel == BoxRelation::kObjectInside ||
-      (rel != BoxRelation::kSubjectInside &&
-       objects.parties.size() >= subjects.parties.size());
-  const SideData& indexed = index_objects ? objects : subjects;
-  const SideData& queried = index_objects ? subjects : objects;
-
-  // Group the indexed side by instance: the BVH holds one box per instance
-  // (the union of its parties' boxes), so a whole object is rejected before
-  // any of its links is looked at. Group g holds members[first[g],
-  // first[g + 1]).
-  std::vector<uint32_t> members(indexed.parties.size());
-  std::iota(members.begin(), members.end(), 0u);
-  const bool has_links =
-      std::any_of(indexed.parties.begin(), indexed.parties.end(),
-                  [](const Party& p) { return p.link >= 0; });
-  if (has_links) {
-    std::stable_sort(members.begin(), members.end(),
-                     [&](uint32_t a, uint32_t b) {
-                       return indexed.parties[a].instance.index() <
-                              indexed.parties[b].instance.index();
-                     });
-  }
-  std::vector<uint32_t> first;
-  std::vector<Aabb3> group_boxes;
-  for (uint32_t m = 0; m < members.size(); ++m) {
-    const uint32_t i = members[m];
-    if (m == 0 || indexed.parties[members[m - 1]].instance !=
-                      indexed.parties[i].instance) {
-      first.push_back(m);
-      group_boxes.emplace_back();
+  auto test = [&](uint32_t s, uint32_t o) {
+    if (subjects.parties[s].instance == objects.parties[o].instance) return;
+    if (BoxesPass(rel, subjects.boxes[s], objects.boxes[o], pad)) {
+      pairs.emplace_back(s, o);
     }
-    group_boxes.back().Extend(indexed.boxes[i]);
+  };
+  if (rel == BoxRelation::kNone) {
+    for (uint32_t s = 0; s < subjects.parties.size(); ++s) {
+      for (uint32_t o = 0; o < objects.parties.size(); ++o) test(s, o);
+    }
+    return pairs;
   }
-  first.push_back(static_cast<uint32_t>(members.size()));
-  const StaticBvh bvh(std::move(group_boxes));
-
-  for (uint32_t q = 0; q < queried.parties.size(); ++q) {
-    const Aabb3& qbox = queried.boxes[q];
-    const InstanceId qinst = queried.parties[q].instance;
-    bvh.Visit(
-        [&](const Aabb3& node) {
-          return NodePasses(rel, index_objects, qbox, node, pad);
-        },
-        [&](uint32_t g) {
-          for (uint32_t m = first[g]; m < first[g + 1]; ++m) {
-            const uint32_t i = members[m];
-            if (indexed.parties[i].instance == qinst) continue;
-            const Aabb3& ibox = indexed.boxes[i];
-            const bool pass = index_objects
-                                  ? BoxesPass(rel, qbox, ibox, pad)
-                                  : BoxesPass(rel, ibox, qbox, pad);
-            if (!pass) continue;
-            pairs.emplace_back(index_objects ? q : i, index_objects ? i : q);
-          }
-        });
+  const int axis = SweepAxis(subjects, objects);
+  const double slack = std::abs(pad) + 1e-6;
+  std::vector<SweepItem> S, O;
+  std::vector<uint32_t> wild_s, wild_o;
+  SweepItems(subjects, axis, slack, &S, &wild_s);
+  SweepItems(objects, axis, slack, &O, &wild_o);
+  // Active intervals of each side; one ending before the current start is
+  // dropped when met.
+  std::vector<uint32_t> active_s, active_o;
+  size_t i = 0, j = 0;
+  while (i < S.size() || j < O.size()) {
+    const bool take_subject = j == O.size() || (i < S.size() && S[i].lo <= O[j].lo);
+    const SweepItem& cur = take_subject ? S[i] : O[j];
+    std::vector<uint32_t>& others = take_subject ? active_o : active_s;
+    const std::vector<SweepItem>& other_items = take_subject ? O : S;
+    for (size_t k = 0; k < others.size();) {
+      const SweepItem& other = other_items[others[k]];
+      if (other.hi < cur.lo) {
+        others[k] = others.back();
+        others.pop_back();
+        continue;
+      }
+      if (take_subject) {
+        test(cur.index, other.index);
+      } else {
+        test(other.index, cur.index);
+      }
+      ++k;
+    }
+    if (take_subject) {
+      active_s.push_back(static_cast<uint32_t>(i++));
+    } else {
+      active_o.push_back(static_cast<uint32_t>(j++));
+    }
+  }
+  for (uint32_t s : wild_s) {
+    for (uint32_t o = 0; o < objects.parties.size(); ++o) test(s, o);
+  }
+  for (uint32_t o : wild_o) {
+    for (const SweepItem& s : S) test(s.index, o);
   }
   std::sort(pairs.begin(), pairs.end());
   return pairs;

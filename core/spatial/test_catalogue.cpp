@@ -174,27 +174,6 @@ std::optional<Direction> DirectionOf(TestKind kind) {
   }
 }
 
-bool BoxesOverlap(const Aabb3& a, const Aabb3& b, double pad) {
-  return (a.min.array() <= b.max.array() + pad).all() &&
-         (b.min.array() <= a.max.array() + pad).all();
-}
-
-bool BoxInside(const Aabb3& inner, const Aabb3& outer, double pad) {
-  return (inner.min.array() >= outer.min.array() - pad).all() &&
-         (inner.max.array() <= outer.max.array() + pad).all();
-}
-
-bool BoxesPass(BoxRelation rel, const Aabb3& s, const Aabb3& o, double pad) {
-  switch (rel) {
-    case BoxRelation::kNone: return true;
-    case BoxRelation::kOverlap: return BoxesOverlap(s, o, pad);
-    case BoxRelation::kSubjectInside: return BoxInside(s, o, pad);
-    case BoxRelation::kObjectInside: return BoxInside(o, s, pad);
-    case BoxRelation::kSameBox: return BoxInside(s, o, pad) && BoxInside(o, s, pad);
-  }
-  return true;
-}
-
 double MaxFiniteMagnitude(const Aabb3& b) {
   double m = 0.0;
   for (int a = 0; a < 3; ++a) {

@@ -166,12 +166,35 @@ bool PassesCull(TestKind kind, const TestParams& params,
  * the other tests. */
 std::optional<Direction> DirectionOf(TestKind kind);
 
-/** Whether the boxes meet, allowing `pad` of rounding. */
-bool BoxesOverlap(const Aabb3& a, const Aabb3& b, double pad);
+/** Whether the boxes meet, allowing `pad` of rounding. Inline: culling
+ * calls it per node and per candidate. */
+inline bool BoxesOverlap(const Aabb3& a, const Aabb3& b, double pad) {
+  return a.min.x() <= b.max.x() + pad && b.min.x() <= a.max.x() + pad &&
+         a.min.y() <= b.max.y() + pad && b.min.y() <= a.max.y() + pad &&
+         a.min.z() <= b.max.z() + pad && b.min.z() <= a.max.z() + pad;
+}
 /** Whether `inner` lies in `outer`, allowing `pad` of rounding. */
-bool BoxInside(const Aabb3& inner, const Aabb3& outer, double pad);
+inline bool BoxInside(const Aabb3& inner, const Aabb3& outer, double pad) {
+  return inner.min.x() >= outer.min.x() - pad &&
+         inner.max.x() <= outer.max.x() + pad &&
+         inner.min.y() >= outer.min.y() - pad &&
+         inner.max.y() <= outer.max.y() + pad &&
+         inner.min.z() >= outer.min.z() - pad &&
+         inner.max.z() <= outer.max.z() + pad;
+}
 /** Whether a subject box s and an object target box o satisfy `rel`. */
-bool BoxesPass(BoxRelation rel, const Aabb3& s, const Aabb3& o, double pad);
+inline bool BoxesPass(BoxRelation rel, const Aabb3& s, const Aabb3& o,
+                      double pad) {
+  switch (rel) {
+    case BoxRelation::kNone: return true;
+    case BoxRelation::kOverlap: return BoxesOverlap(s, o, pad);
+    case BoxRelation::kSubjectInside: return BoxInside(s, o, pad);
+    case BoxRelation::kObjectInside: return BoxInside(o, s, pad);
+    case BoxRelation::kSameBox:
+      return BoxInside(s, o, pad) && BoxInside(o, s, pad);
+  }
+  return true;
+}
 /** The largest finite absolute coordinate of a box (0 for none). */
 double MaxFiniteMagnitude(const Aabb3& b);
 
