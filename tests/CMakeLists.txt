@@ -67,6 +67,12 @@ semap_test(NAME semap_spatial_tests PARTS common geometry spatial qsr
     core/test_catalogue_test.cpp
   LIBS CGAL::CGAL Boost::boost fcl)
 
+# Directional tests, `on` and the calculi against an independent box oracle
+# (tests/core/box_oracle.h, which uses no core code).
+semap_test(NAME semap_box_oracle_tests PARTS common geometry spatial qsr
+  SOURCES core/box_oracle.cpp core/box_oracle_test.cpp
+  LIBS CGAL::CGAL Boost::boost fcl)
+
 # One-shot queries against the brute-force oracle.
 semap_test(NAME semap_query_tests PARTS common geometry model world spatial qsr scene query
   SOURCES core/query_test.cpp
