@@ -8,9 +8,14 @@
 // the engine's facts equal the brute-force oracle (with the same hysteresis
 // rule given the previous facts), a rejected batch changes nothing, and the
 // change stream replayed from the initial grounding gives the current facts.
+// Every seed must add, remove and change facts (a run that changes nothing
+// proves nothing), and the specs pair every subject kind with every object
+// kind of its dimension for every test.
 //
-// CI runs kCiSeeds; SEMAP_DIFF_SEEDS=N runs N more random seeds (or a comma
-// separated list of seeds), SEMAP_DIFF_BATCHES sets the batches per seed.
+// CI runs kCiSeeds (kCiBatches each, 10,080 batches, in kCiShards tests that
+// ctest runs in parallel); SEMAP_DIFF_SEEDS=N runs N more random seeds (or a
+// comma separated list of seeds), SEMAP_DIFF_BATCHES sets the batches per
+// seed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,6 +25,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/query/relation_spec.h"
@@ -43,10 +49,9 @@ using Rng = std::mt19937;
 /** Values of the engine and of the oracle agree to this (metres). */
 constexpr double kValueTolerance = 1e-9;
 
-constexpr uint32_t kCiSeeds[] = {1,  2,  3,  4,  5,  6,  7,  8,
-                                 9,  10, 11, 12, 13, 14, 15, 16,
-                                 17, 18, 19, 20, 21, 22, 23, 24};
-constexpr int kCiBatches = 150;
+constexpr int kCiSeeds = 48;  // seeds 1 .. 48
+constexpr int kCiBatches = 210;
+constexpr int kCiShards = 4;
 
 double U(Rng& r, double a, double b) {
   return std::uniform_real_distribution<double>(a, b)(r);
@@ -238,8 +243,8 @@ bool Defined(const std::string& test, GeometryKind s, GeometryKind o) {
   return true;
 }
 
-// Every test with every subject kind of each dimension where it is defined,
-// the object kind rotating through the same dimension.
+// Every test with every (subject kind, object kind) pair of each dimension
+// where it is defined.
 const std::vector<Combo>& AllCombos() {
   static const std::vector<Combo> combos = [] {
     std::vector<Combo> out;
@@ -247,7 +252,7 @@ const std::vector<Combo>& AllCombos() {
       const std::string test = info.name;
       for (const auto* kinds : {&k2d, &k3d}) {
         for (size_t i = 0; i < kinds->size(); ++i) {
-          for (size_t shift : {size_t{0}, size_t{2}}) {
+          for (size_t shift = 0; shift < kinds->size(); ++shift) {
             const GeometryKind s = (*kinds)[i];
             const GeometryKind o = (*kinds)[(i + shift) % kinds->size()];
             if (!CheckKinds(info.kind, s, o)) {
@@ -500,6 +505,11 @@ class Differential {
   int accepted() const { return accepted_; }
   int rejected() const { return rejected_; }
   int64_t changes() const { return changes_; }
+  /** Change lines of the batches (not the initial grounding) by op. */
+  int64_t lines(char op) const {
+    auto it = lines_.find(op);
+    return it == lines_.end() ? 0 : it->second;
+  }
 
  private:
   void Step(Engine& engine) {
@@ -580,6 +590,9 @@ class Differential {
                   DumpFacts(engine.world(), facts_before[s]))
             << s;
       }
+      // Values and labels too, against the oracle and the change stream.
+      CheckFacts(engine);
+      CheckReplay(engine);
       return;
     }
     ASSERT_TRUE(result.has_value())
@@ -610,6 +623,7 @@ class Differential {
     // Changes: sorted, one line per key, replayable.
     const auto& changes = result->changes;
     changes_ += static_cast<int64_t>(changes.size());
+    for (const ChangeLine& l : changes) ++lines_[l.op];
     std::set<Key> keys;
     for (size_t k = 0; k < changes.size(); ++k) {
       const ChangeLine& l = changes[k];
@@ -928,6 +942,7 @@ class Differential {
   int accepted_ = 0;
   int rejected_ = 0;
   int64_t changes_ = 0;
+  std::map<char, int64_t> lines_;
   std::map<std::string, std::vector<PairFact>> oracle_prev_;
   std::map<Key, Replayed> replay_;
   std::set<std::string> added_this_batch_;
@@ -956,14 +971,26 @@ int BatchesPerSeed() {
   return env != nullptr ? std::atoi(env) : kCiBatches;
 }
 
+struct RunTotals {
+  int accepted = 0;
+  int rejected = 0;
+};
+
+// Runs one seed; with `require_every_op`, its batches must have added,
+// removed and changed facts.
 void RunSeed(uint32_t seed, int slice, int num_slices, int batches,
-             int* accepted, int* rejected) {
+             bool require_every_op, RunTotals* totals) {
   SCOPED_TRACE("seed " + std::to_string(seed) +
                " (rerun: SEMAP_DIFF_SEEDS=" + std::to_string(seed) + ",)");
   Differential d(seed, slice, num_slices);
   d.Run(batches);
-  *accepted += d.accepted();
-  *rejected += d.rejected();
+  totals->accepted += d.accepted();
+  totals->rejected += d.rejected();
+  if (!require_every_op || ::testing::Test::HasFailure()) return;
+  EXPECT_GT(d.lines('+'), 0) << "no fact was added";
+  EXPECT_GT(d.lines('-'), 0) << "no fact was removed";
+  EXPECT_GT(d.lines('~'), 0) << "no fact changed its value or label";
+  EXPECT_GT(d.rejected(), 0) << "no batch was rejected";
 }
 
 TEST(EngineDifferential, CombosCoverEveryTest) {
@@ -974,32 +1001,66 @@ TEST(EngineDifferential, CombosCoverEveryTest) {
     subjects.insert(c.subject);
   }
   EXPECT_EQ(tests.size(), TestCatalogue().size());
-  EXPECT_EQ(subjects.size(), true ? 10u : 9u);
+  EXPECT_EQ(subjects.size(), 10u);
 }
 
-TEST(EngineDifferential, FactsEqualBruteForceAfterEveryBatch) {
-  int accepted = 0, rejected = 0;
-  const int n = static_cast<int>(std::size(kCiSeeds));
-  for (int i = 0; i < n; ++i) {
-    RunSeed(kCiSeeds[i], i, n, BatchesPerSeed(), &accepted, &rejected);
+TEST(EngineDifferential, CombosPairEverySubjectKindWithEveryObjectKind) {
+  std::set<std::tuple<std::string, GeometryKind, GeometryKind>> combos;
+  for (const Combo& c : AllCombos()) combos.insert({c.test, c.subject, c.object});
+  EXPECT_EQ(combos.size(), AllCombos().size()) << "a combination twice";
+  int defined = 0;
+  for (const TestInfo& info : TestCatalogue()) {
+    for (int s = 0; s <= static_cast<int>(GeometryKind::kFootprint2d); ++s) {
+      for (int o = 0; o <= static_cast<int>(GeometryKind::kFootprint2d); ++o) {
+        const auto sk = static_cast<GeometryKind>(s);
+        const auto ok = static_cast<GeometryKind>(o);
+        if (CheckKinds(info.kind, sk, ok)) continue;
+        ++defined;
+        EXPECT_TRUE(combos.count({info.name, sk, ok}))
+            << info.name << " " << ToString(sk) << "/" << ToString(ok);
+      }
+    }
+  }
+  EXPECT_EQ(defined, static_cast<int>(AllCombos().size()));
+  // The CI seeds' slices hold every combination (seed i takes the
+  // combinations j with j % kCiSeeds == i).
+  EXPECT_GE(AllCombos().size(), static_cast<size_t>(kCiSeeds));
+}
+
+// CI: seeds 1 .. kCiSeeds, shard k running the seeds i with i % kCiShards
+// == k (kCiSeeds * kCiBatches batches in all).
+class EngineDifferentialShard : public ::testing::TestWithParam<int> {};
+
+TEST_P(EngineDifferentialShard, FactsEqualBruteForceAfterEveryBatch) {
+  RunTotals totals;
+  int seeds = 0;
+  for (int i = GetParam(); i < kCiSeeds; i += kCiShards) {
+    RunSeed(static_cast<uint32_t>(i + 1), i, kCiSeeds, BatchesPerSeed(),
+            BatchesPerSeed() >= kCiBatches, &totals);
+    ++seeds;
     if (HasFailure()) return;
   }
-  std::printf("differential: %d seeds, %d batches accepted, %d rejected, "
-              "%zu (test, kind) combinations\n",
-              n, accepted, rejected, AllCombos().size());
+  EXPECT_EQ(totals.accepted + totals.rejected, seeds * BatchesPerSeed());
+  std::printf("differential shard %d: %d seeds, %d batches accepted, %d "
+              "rejected, %zu (test, kind, kind) combinations in all\n",
+              GetParam(), seeds, totals.accepted, totals.rejected,
+              AllCombos().size());
 }
+
+INSTANTIATE_TEST_SUITE_P(Ci, EngineDifferentialShard,
+                         ::testing::Range(0, kCiShards));
 
 TEST(EngineDifferential, LongRun) {
   const std::vector<uint32_t> seeds = LongRunSeeds();
   if (seeds.empty()) GTEST_SKIP() << "set SEMAP_DIFF_SEEDS to run";
-  int accepted = 0, rejected = 0;
+  RunTotals totals;
   for (uint32_t seed : seeds) {
-    RunSeed(seed, static_cast<int>(seed % 24), 24, BatchesPerSeed(),
-            &accepted, &rejected);
+    RunSeed(seed, static_cast<int>(seed % kCiSeeds), kCiSeeds,
+            BatchesPerSeed(), false, &totals);
     if (HasFailure()) return;
   }
   std::printf("differential long run: %zu seeds, %d accepted, %d rejected\n",
-              seeds.size(), accepted, rejected);
+              seeds.size(), totals.accepted, totals.rejected);
 }
 
 }  // namespace
