@@ -88,7 +88,7 @@ add_test(NAME include_boundaries
 semap_test(NAME semap_incremental_tests
   SOURCES incremental/dynamic_bvh_test.cpp
     incremental/update_batch_test.cpp incremental/engine_test.cpp
-    incremental/differential_test.cpp
+    incremental/differential_test.cpp incremental/culling_test.cpp
   LIBS semap_incremental nlohmann_json::nlohmann_json)
 
 # The rule language and its incremental evaluator, with the differential
