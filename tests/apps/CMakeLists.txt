@@ -100,14 +100,17 @@ endforeach()
 foreach(case scene_nan_pose scene_bad_quaternion scene_missing_mesh
              scene_empty_mesh_file scene_empty_inline_mesh
              scene_joint_missing_link scene_json_syntax scene_missing_file
-             scene_huge scene_deep_nesting scene_huge_coordinates usage)
+             scene_huge scene_deep_nesting scene_huge_coordinates usage
+             query_bad_input query_bad_option_one_line)
   cli_test(NAME cli_${case} CASE ${case} LABELS scene)
 endforeach()
+# Fails until an unknown option or a missing option value gives one line.
+set_tests_properties(cli_query_bad_option_one_line PROPERTIES DISABLED TRUE)
 
 if(Python3_Interpreter_FOUND)
   foreach(case office_text office_json office_bounds_match_world_geometry
                office_ground office_ground_spec office_replay
-               replay_bad_batch office_rules)
+               replay_bad_batch office_rules query_readme_tour)
     cli_test(NAME cli_${case} CASE ${case} LABELS office)
   endforeach()
 endif()

@@ -470,6 +470,102 @@ EOF
     expect_bad_input "bad_rule.yaml:3 rules[0]" "Nothing"
     ;;
 
+  # ---- semap query ---------------------------------------------------------------
+  query_readme_tour)
+    # Every `$ semap ...` command of README.md's tour, run from the source
+    # tree with S=examples/office/office.yaml, prints what the README shows:
+    # exactly, or where the README elides lines with `...`, the shown lines
+    # in order (the first and last ones at the ends); stderr stays empty.
+    (cd "$SRC" && "$PYTHON" - "$SEMAP" README.md) <<'EOF' || fail "a README tour output differs"
+import os, subprocess, sys
+semap, readme = sys.argv[1], sys.argv[2]
+text = open(readme).read()
+tour = text[text.index("## A tour"):text.index("## Guarantees")]
+cases, block = [], None
+for line in tour.splitlines():
+    if line.startswith("```"):
+        block = [] if block is None else None
+        continue
+    if block is None:
+        continue
+    if line.startswith("$ semap "):
+        cases.append((line[2:], []))
+    elif cases:
+        cases[-1][1].append(line.rstrip())
+assert sum(c.startswith("semap query") for c, _ in cases) >= 12, "too few queries"
+env = dict(os.environ, S="examples/office/office.yaml", SEMAP_BIN=semap)
+bad = 0
+for command, want in cases:
+    shell = 'semap() { "$SEMAP_BIN" "$@"; }; ' + command
+    run = subprocess.run(["bash", "-c", shell], capture_output=True, text=True,
+                         env=env)
+    got = [l.rstrip() for l in run.stdout.splitlines()]
+    if "..." not in want:
+        ok = got == want
+    else:
+        rest = iter(got)
+        ok = (all(any(g == w for g in rest) for w in want if w != "...") and
+              got[:1] == want[:1] and
+              (want[-1] == "..." or got[-1:] == want[-1:]))
+    ok = ok and run.stderr == ""
+    print(("ok   " if ok else "FAIL ") + command)
+    if not ok:
+        bad += 1
+        print("  want:", want, "\n  got:", got[:8], "\n  stderr:", run.stderr)
+print(len(cases), "commands,", bad, "differ")
+sys.exit(1 if bad else 0)
+EOF
+    ;;
+
+  query_bad_input)
+    # Each bad option: exit 2, one line on stderr naming the file, the
+    # option and the value, nothing on stdout (a small scene: options are
+    # checked the same whatever the scene).
+    { scene_header; box_model; cat <<'EOF'
+instances:
+  - {name: box1, model: box}
+  - {name: box2, model: box, pose: {xyz: [2, 0, 0], rpy: [0, 0, 0]}}
+EOF
+    } | write_scene small.yaml
+    scene="$WORK/small.yaml"
+    run query "$scene" --test within_range --subject Box --object Box --range 3
+    expect_ok
+    expect_line "^box1 +box2 +1$"
+    run query "$scene" --test near --subject Box --object Box
+    expect_bad_input "small.yaml" "--test" '"near"' "[bad_value]"
+    run query "$scene" --test on --subject Box --object Box --geometry hull4d
+    expect_bad_input "small.yaml" "--geometry" '"hull4d"' "[bad_value]"
+    run query "$scene" --test within_range --subject Box --object Box --range -1
+    expect_bad_input "small.yaml" "--range" "-1" "[bad_value]"
+    run query "$scene" --test within_range --subject Box --object Box
+    expect_bad_input "small.yaml" "within_range" "range" "[missing_field]"
+    run query "$scene" --subject Box --nearest-to box1 --k x
+    expect_bad_input "small.yaml" "--k" '"x"' "[bad_value]"
+    run query "$scene" --test on --object Box
+    expect_bad_input "small.yaml" "--subject" "required"
+    run query "$scene" --test on --subject NoSuchClass --object Box
+    expect_bad_input "small.yaml" "NoSuchClass" "[unknown_class]"
+    run query "$scene" --test above --subject Box --object Box --geometry footprint2d
+    expect_bad_input "small.yaml" "above" "footprint2d" "[bad_value]"
+    run query "$scene" --test left_of --subject Box --object Box --scale -1
+    expect_bad_input "small.yaml" "--scale" "-1" "[bad_value]"
+    run query "$scene" --test on --subject Box --object Box --mode sideways
+    expect_bad_input "small.yaml" "--mode" '"sideways"' "strict | relaxed"
+    run query "$scene" --subject Box --nearest-to no_such_thing
+    expect_bad_input "small.yaml" "no_such_thing" "[unknown_frame]"
+    run query "$WORK/no_such_scene.yaml" --test on --subject Box --object Box
+    expect_bad_input "no_such_scene.yaml" "[file_not_found]"
+    ;;
+
+  query_bad_option_one_line)
+    # An unknown option and an option without its value are bad input too
+    # (registered DISABLED: the option parser prints two lines of its own).
+    run query "$SRC/examples/office/office.yaml" --test on --subject Mug --object Table --bogus
+    expect_bad_input "--bogus"
+    run query "$SRC/examples/office/office.yaml" --test on --subject Mug --object Table --gap
+    expect_bad_input "--gap"
+    ;;
+
   # ---- Command line -----------------------------------------------------------
   usage)
     run
