@@ -113,6 +113,8 @@ if(Python3_Interpreter_FOUND)
                replay_bad_batch office_rules query_readme_tour)
     cli_test(NAME cli_${case} CASE ${case} LABELS office)
   endforeach()
+  # About 20 loads of the office scene (1.5 to 2 s of CPU each).
+  set_tests_properties(cli_query_readme_tour PROPERTIES TIMEOUT 600)
 endif()
 
 # `semap export` against rdflib (an independent RDF parser) and `semap query`

@@ -18,12 +18,18 @@ struct AxisSign {
 
 AxisSign AxisOf(Dir d) {
   switch (d) {
-    case Dir::kFront: return {0, 1};
-    case Dir::kBehind: return {0, -1};
-    case Dir::kLeft: return {1, 1};
-    case Dir::kRight: return {1, -1};
-    case Dir::kAbove: return {2, 1};
-    case Dir::kBelow: return {2, -1};
+    case Dir::kFront:
+      return {0, 1};
+    case Dir::kBehind:
+      return {0, -1};
+    case Dir::kLeft:
+      return {1, 1};
+    case Dir::kRight:
+      return {1, -1};
+    case Dir::kAbove:
+      return {2, 1};
+    case Dir::kBelow:
+      return {2, -1};
   }
   return {0, 1};
 }
@@ -178,9 +184,8 @@ struct Compass {
 };
 constexpr double kDiag = 0.70710678118654752;
 constexpr Compass kCompass[] = {
-    {"n", 0, 1},          {"ne", kDiag, kDiag}, {"e", 1, 0},
-    {"se", kDiag, -kDiag}, {"s", 0, -1},         {"sw", -kDiag, -kDiag},
-    {"w", -1, 0},         {"nw", -kDiag, kDiag}};
+    {"n", 0, 1},  {"ne", kDiag, kDiag},   {"e", 1, 0},  {"se", kDiag, -kDiag},
+    {"s", 0, -1}, {"sw", -kDiag, -kDiag}, {"w", -1, 0}, {"nw", -kDiag, kDiag}};
 
 // The compass label nearest to direction (x, y), and how much nearer it is
 // than the runner-up (0 on a sector edge).
@@ -222,7 +227,8 @@ std::optional<std::string> CardinalGeneral(const Box& a, const Box& b,
   return label;
 }
 
-// ---- Prisms ------------------------------------------------------------------
+// ---- Prisms
+// ------------------------------------------------------------------
 
 Prism YawedBox(const P3& center, const P3& half, double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw);
@@ -265,7 +271,9 @@ Prism ToFrame(const Prism& p, const P3& pivot, double yaw) {
 
 Prism FromBox(const Box& b) {
   Prism p;
-  p.xy = {{b.lo[0], b.lo[1]}, {b.hi[0], b.lo[1]}, {b.hi[0], b.hi[1]},
+  p.xy = {{b.lo[0], b.lo[1]},
+          {b.hi[0], b.lo[1]},
+          {b.hi[0], b.hi[1]},
           {b.lo[0], b.hi[1]}};
   p.zlo = b.lo[2];
   p.zhi = b.hi[2];
@@ -297,8 +305,10 @@ struct Verdict {
   bool decided_false = false;
   bool close = false;
   void Check(double violation, double margin) {
-    if (violation > margin) decided_false = true;
-    else if (violation > -margin) close = true;
+    if (violation > margin)
+      decided_false = true;
+    else if (violation > -margin)
+      close = true;
   }
   std::optional<bool> Result() const {
     if (decided_false) return false;

@@ -7,6 +7,8 @@
 // by quarter turns (so intrinsic and extrinsic differ); then random yawed
 // boxes in general position. Each test prints how many configurations it
 // compared.
+#include "tests/core/box_oracle.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -21,7 +23,6 @@
 #include "core/geometry/geometry_set.h"
 #include "core/geometry/mesh.h"
 #include "core/spatial/relation_test.h"
-#include "tests/core/box_oracle.h"
 
 namespace semap {
 namespace {
@@ -55,7 +56,9 @@ Mat3 Matrix(const AxisTurn& t) {
   return R;
 }
 
-Vec3 V(const P3& p) { return Vec3(p[0], p[1], p[2]); }
+Vec3 V(const P3& p) {
+  return Vec3(p[0], p[1], p[2]);
+}
 
 // The body set of a box given in its own frame, computed once per box.
 const GeometrySet& BodySet(const Box& body) {
@@ -67,8 +70,8 @@ const GeometrySet& BodySet(const Box& body) {
   Shape shape;
   shape.kind = ShapeKind::kBox;
   shape.size = V(body.hi) - V(body.lo);
-  shape.origin = MakeTransform((V(body.hi) + V(body.lo)) / 2.0,
-                               Mat3::Identity());
+  shape.origin =
+      MakeTransform((V(body.hi) + V(body.lo)) / 2.0, Mat3::Identity());
   auto mesh = std::make_shared<const TriangleMesh>(Tessellate(shape));
   return cache.emplace(key, ComputeGeometrySet(mesh)).first->second;
 }
@@ -83,20 +86,26 @@ GeometrySet SetOf(const PosedBox& b) {
 
 TestKind KindOf(Dir d) {
   switch (d) {
-    case Dir::kFront: return TestKind::kInFrontOf;
-    case Dir::kBehind: return TestKind::kBehind;
-    case Dir::kLeft: return TestKind::kLeftOf;
-    case Dir::kRight: return TestKind::kRightOf;
-    case Dir::kAbove: return TestKind::kAbove;
-    case Dir::kBelow: return TestKind::kBelow;
+    case Dir::kFront:
+      return TestKind::kInFrontOf;
+    case Dir::kBehind:
+      return TestKind::kBehind;
+    case Dir::kLeft:
+      return TestKind::kLeftOf;
+    case Dir::kRight:
+      return TestKind::kRightOf;
+    case Dir::kAbove:
+      return TestKind::kAbove;
+    case Dir::kBelow:
+      return TestKind::kBelow;
   }
   return TestKind::kAbove;
 }
 
 TestParams ParamsOf(const DirParams& p) {
   TestParams t;
-  t.model = p.halfspace ? DirectionModel::kHalfSpace
-                        : DirectionModel::kProjection;
+  t.model =
+      p.halfspace ? DirectionModel::kHalfSpace : DirectionModel::kProjection;
   t.mode = p.strict ? Mode::kStrict : Mode::kRelaxed;
   t.scale = p.scale;
   t.frame = p.extrinsic ? FrameMode::kExtrinsic : FrameMode::kIntrinsic;
@@ -116,7 +125,8 @@ std::string Text(const DirParams& p) {
          std::to_string(p.scale) + (p.extrinsic ? " extrinsic" : " intrinsic");
 }
 
-// Counts comparisons and keeps the first few disagreements.
+// Counts comparisons and keeps the first few disagreements; cases of a
+// known discrepancy (each has a DISABLED_ test) are counted apart.
 class Tally {
  public:
   template <class T>
@@ -124,14 +134,15 @@ class Tally {
                const std::function<std::string()>& describe) {
     ++checked_;
     if (want == got) return;
-    if (++failed_ <= 12) {
-      report_ += describe() + "\n";
-    }
+    if (++failed_ <= 12) report_ += describe() + "\n";
   }
+  void Skip() { ++skipped_; }
   long checked() const { return checked_; }
   void Expect(const char* what) const {
     std::printf("%s: %ld configurations compared", what, checked_);
-    if (skipped > 0) std::printf(" (%ld known discrepancies left out)", skipped);
+    if (skipped_ > 0) {
+      std::printf(" (%ld known discrepancies left out)", skipped_);
+    }
     std::printf("\n");
     EXPECT_EQ(failed_, 0) << failed_ << " of " << checked_
                           << " disagree with the oracle, e.g.\n"
@@ -142,13 +153,12 @@ class Tally {
  private:
   long checked_ = 0;
   long failed_ = 0;
- public:
-  long skipped = 0;  // cases of a known discrepancy (a DISABLED_ test)
- private:
+  long skipped_ = 0;
   std::string report_;
 };
 
-// ---- Grid subjects -----------------------------------------------------------
+// ---- Grid subjects
+// -----------------------------------------------------------
 
 // A subject: a box standing on its frame origin (REP-103: base at the
 // bottom, the origin in the middle of the bottom face).
@@ -182,7 +192,7 @@ std::vector<std::pair<double, double>> Intervals(int lo, int hi) {
   return out;
 }
 
-// Every box with integer corners in the ranges; z fixed when zr is empty.
+// Every box with integer corners in the three ranges.
 std::vector<Subject> GridSubjects(std::array<std::pair<int, int>, 3> range) {
   std::vector<Subject> out;
   const auto xs = Intervals(range[0].first, range[0].second);
@@ -199,7 +209,8 @@ std::vector<Subject> GridSubjects(std::array<std::pair<int, int>, 3> range) {
   return out;
 }
 
-// ---- Directional tests on the grid -------------------------------------------
+// ---- Directional tests on the grid
+// -------------------------------------------
 
 // The object: the world box [1,3] x [1,2] x [1,2] (extents 2, 1, 1: the
 // projection and half-space depths differ per axis), its own frame turned
@@ -220,13 +231,14 @@ PosedBox TurnedObject(const AxisTurn& turn) {
 }
 
 // Identity, yaw 90, yaw 180, upside down (roll 180), front up (pitch -90).
-const std::vector<AxisTurn> kTurns = {
-    {{0, 1, 2}, {1, 1, 1}},  {{1, 0, 2}, {1, -1, 1}},
-    {{0, 1, 2}, {-1, -1, 1}}, {{0, 1, 2}, {1, -1, -1}},
-    {{2, 1, 0}, {1, 1, -1}}};
+const std::vector<AxisTurn> kTurns = {{{0, 1, 2}, {1, 1, 1}},
+                                      {{1, 0, 2}, {1, -1, 1}},
+                                      {{0, 1, 2}, {-1, -1, 1}},
+                                      {{0, 1, 2}, {1, -1, -1}},
+                                      {{2, 1, 0}, {1, 1, -1}}};
 
 const std::vector<Dir> kDirs3d = {Dir::kFront, Dir::kBehind, Dir::kLeft,
-                                  Dir::kRight, Dir::kAbove, Dir::kBelow};
+                                  Dir::kRight, Dir::kAbove,  Dir::kBelow};
 const std::vector<Dir> kDirs2d = {Dir::kFront, Dir::kBehind, Dir::kLeft,
                                   Dir::kRight};
 
@@ -240,8 +252,8 @@ std::vector<std::pair<PosedBox, DirParams>> DirectionalConfigs() {
     for (bool halfspace : {false, true}) {
       for (double scale : {1.0, 0.5}) {
         for (bool strict : {true, false}) {
-          out.push_back({object, DirParams{halfspace, strict, scale,
-                                           extrinsic}});
+          out.push_back(
+              {object, DirParams{halfspace, strict, scale, extrinsic}});
         }
       }
     }
@@ -253,8 +265,8 @@ std::vector<std::pair<PosedBox, DirParams>> DirectionalConfigs() {
 // corner contact).
 bool Touching(const Box& subject, const PosedBox& object, Dir d,
               const DirParams& p) {
-  const int c =
-      oracle::ContactDimension(subject, oracle::DirectionalRegion(object, d, p), 3);
+  const int c = oracle::ContactDimension(
+      subject, oracle::DirectionalRegion(object, d, p), 3);
   return c >= 0 && c < 3;
 }
 
@@ -272,8 +284,9 @@ void CompareDirectional(const std::vector<Subject>& subjects,
       const Box& sb = IsPosition(sk) ? s.point : s.box;
       const Operand so{&s.set, sk, "subject"};
       for (Dir d : dirs) {
-        if (sk == GeometryKind::kBody && !p.strict && Touching(sb, object, d, p)) {
-          ++tally.skipped;  // DISABLED_BodyTouchingATurnedRegionMeetsIt
+        if (sk == GeometryKind::kBody && !p.strict &&
+            Touching(sb, object, d, p)) {
+          tally.Skip();  // DISABLED_BodyTouchingATurnedRegionMeetsIt
           continue;
         }
         const bool want = oracle::Directional(sb, object, d, p, dims);
@@ -339,8 +352,10 @@ std::vector<Subject> GridPoints(bool flat) {
 TEST(BoxOracle, DirectionalBoxesOnTheGrid3d) {
   // Every grid box for aabb3d; every 3rd (obb3d, hull3d) or 11th (body).
   const std::vector<std::pair<GeometryKind, size_t>> strides = {
-      {GeometryKind::kAabb3d, 1}, {GeometryKind::kObb3d, 3},
-      {GeometryKind::kHull3d, 3}, {GeometryKind::kBody, 11}};
+      {GeometryKind::kAabb3d, 1},
+      {GeometryKind::kObb3d, 3},
+      {GeometryKind::kHull3d, 3},
+      {GeometryKind::kBody, 11}};
   for (size_t i = 0; i < strides.size(); ++i) {
     Tally tally;
     CompareDirectional(Grid3d(), kDirs3d, strides[i].first,
@@ -370,7 +385,8 @@ TEST(BoxOracle, DirectionalFootprintsOnTheGrid2d) {
   }
 }
 
-// ---- on ----------------------------------------------------------------------
+// ---- on
+// ----------------------------------------------------------------------
 
 // Objects turned about z only (their up is world up).
 const std::vector<AxisTurn> kYawTurns = {kTurns[0], kTurns[1], kTurns[2]};
@@ -392,47 +408,46 @@ TEST(BoxOracle, OnOnTheGrid) {
       const GeometryKind sk = k3d[k];
       const size_t stride = sk == GeometryKind::kBody ? 5 : 1;
       const Operand oo{&oset, k3d[(k + 2) % 5], "object"};
-      const std::vector<Subject>& subjects =
-          IsPosition(sk) ? points : Grid3d();
+      const std::vector<Subject>& subjects = IsPosition(sk) ? points : Grid3d();
       for (const auto& [gap, scale] : kGapScales) {
-          TestParams tp;
-          tp.gap = gap;
-          tp.scale = scale;
-          for (size_t i = 0; i < subjects.size(); i += stride) {
-            const Subject& s = subjects[i];
-            const Box& sb = IsPosition(sk) ? s.point : s.box;
-            const Operand so{&s.set, sk, "subject"};
-            const oracle::OnAnswer want =
-                oracle::On(sb, s.box.lo[2], object, gap, scale, false);
-            const TestOutcome got = Evaluate(TestKind::kOn, tp, so, oo);
-            auto describe = [&] {
-              return std::string("on ") + ToString(sk) + " subject " +
-                     Text(sb) + " object " + Text(oracle::WorldBox(object)) +
-                     " gap " + std::to_string(gap) + " scale " +
-                     std::to_string(scale) + ": oracle " +
-                     std::to_string(want.holds) + " gap " +
-                     std::to_string(want.gap) + ", code " +
-                     std::to_string(got.holds);
-            };
-            tally.Compare(want.holds, got.holds, describe);
-            tally.Compare(std::optional<double>(want.gap), got.value,
-                          describe);
-            const bool literal =
-                oracle::On(sb, s.box.lo[2], object, gap, scale, true).holds;
-            if (literal != want.holds && ++literal_differs == 1) {
-              literal_example = describe();
-            }
+        TestParams tp;
+        tp.gap = gap;
+        tp.scale = scale;
+        for (size_t i = 0; i < subjects.size(); i += stride) {
+          const Subject& s = subjects[i];
+          const Box& sb = IsPosition(sk) ? s.point : s.box;
+          const Operand so{&s.set, sk, "subject"};
+          const oracle::OnAnswer want =
+              oracle::On(sb, s.box.lo[2], object, gap, scale, false);
+          const TestOutcome got = Evaluate(TestKind::kOn, tp, so, oo);
+          auto describe = [&] {
+            return std::string("on ") + ToString(sk) + " subject " + Text(sb) +
+                   " object " + Text(oracle::WorldBox(object)) + " gap " +
+                   std::to_string(gap) + " scale " + std::to_string(scale) +
+                   ": oracle " + std::to_string(want.holds) + " gap " +
+                   std::to_string(want.gap) + ", code " +
+                   std::to_string(got.holds);
+          };
+          tally.Compare(want.holds, got.holds, describe);
+          tally.Compare(std::optional<double>(want.gap), got.value, describe);
+          const bool literal =
+              oracle::On(sb, s.box.lo[2], object, gap, scale, true).holds;
+          if (literal != want.holds && ++literal_differs == 1) {
+            literal_example = describe();
           }
+        }
       }
     }
   }
   tally.Expect("on");
   // DESIGN's `on` = strict `above` word for word bounds the subject's
   // height by the projection's; the code (and its docs) make the projection
-  // tall enough for the subject. Record how often that matters.
-  std::printf("on: %ld configurations where a word-for-word reading of "
-              "DESIGN differs (tall subjects), e.g. %s\n",
-              literal_differs, literal_example.c_str());
+  // tall enough for the subject. Record how often that matters (the grid
+  // must hold such tall subjects for the comparison to cover them).
+  std::printf(
+      "on: %ld configurations where a word-for-word reading of "
+      "DESIGN differs (tall subjects), e.g. %s\n",
+      literal_differs, literal_example.c_str());
   EXPECT_GT(literal_differs, 0);
 }
 
@@ -454,14 +469,14 @@ void CompareCalculus(const std::vector<Subject>& boxes, GeometryKind ka,
       const std::string want = oracle::Rcc8(ab, bb, dims);
       if ((IsPosition(ka) && want == "tpp") ||
           (IsPosition(kb) && want == "tppi")) {
-        ++tally.skipped;  // DISABLED_Rcc8OfAPointOnABoxBoundaryIsTpp
+        tally.Skip();  // DISABLED_Rcc8OfAPointOnABoxBoundaryIsTpp
         continue;
       }
       const std::string got = Label(TestKind::kRcc8, a, ka, b, kb);
       auto describe = [&] {
         return std::string("rcc8 ") + ToString(ka) + " " + Text(ab) + " / " +
-               ToString(kb) + " " + Text(bb) + ": oracle " + want +
-               ", code " + got;
+               ToString(kb) + " " + Text(bb) + ": oracle " + want + ", code " +
+               got;
       };
       tally.Compare(want, got, describe);
       if (i % (7 * stride) == 0) {
@@ -488,11 +503,11 @@ TEST(BoxOracle, Rcc8BoxesOnTheGrid2d) {
   for (GeometryKind ka : k2d) {
     for (GeometryKind kb : k2d) {
       Tally tally;
-      const bool slow = ka == GeometryKind::kFootprint2d ||
-                        kb == GeometryKind::kFootprint2d;
+      const bool slow =
+          ka == GeometryKind::kFootprint2d || kb == GeometryKind::kFootprint2d;
       CompareCalculus(Rcc2dGrid(), ka, kb, 2, slow ? 3 : 1, tally);
-      tally.Expect((std::string("rcc8 ") + ToString(ka) + "/" + ToString(kb))
-                       .c_str());
+      tally.Expect(
+          (std::string("rcc8 ") + ToString(ka) + "/" + ToString(kb)).c_str());
     }
   }
 }
@@ -506,8 +521,8 @@ TEST(BoxOracle, Rcc8BoxesOnTheGrid3d) {
       Tally tally;
       const bool cheap = IsAabb(ka) && IsAabb(kb);
       CompareCalculus(Rcc3dGrid(), ka, kb, 3, cheap ? 1 : 4, tally);
-      tally.Expect((std::string("rcc8 ") + ToString(ka) + "/" + ToString(kb))
-                       .c_str());
+      tally.Expect(
+          (std::string("rcc8 ") + ToString(ka) + "/" + ToString(kb)).c_str());
     }
   }
 }
@@ -517,9 +532,9 @@ TEST(BoxOracle, CardinalOnTheGrid) {
   for (const Subject& a : Rcc2dGrid()) {
     for (const Subject& b : Rcc2dGrid()) {
       const std::string want = oracle::Cardinal(a.box, b.box);
-      const std::string got = Label(TestKind::kCardinal, a,
-                                    GeometryKind::kAabb2d, b,
-                                    GeometryKind::kAabb2d);
+      const std::string got =
+          Label(TestKind::kCardinal, a, GeometryKind::kAabb2d, b,
+                GeometryKind::kAabb2d);
       tally.Compare(want, got, [&] {
         return "cardinal " + Text(a.box) + " / " + Text(b.box) + ": oracle " +
                want + ", code " + got;
@@ -562,8 +577,8 @@ TEST(BoxOracle, DISABLED_BodyTouchingATurnedRegionMeetsIt) {
   TestParams p;
   p.model = DirectionModel::kHalfSpace;
   p.mode = Mode::kRelaxed;
-  for (GeometryKind k : {GeometryKind::kAabb3d, GeometryKind::kHull3d,
-                         GeometryKind::kBody}) {
+  for (GeometryKind k :
+       {GeometryKind::kAabb3d, GeometryKind::kHull3d, GeometryKind::kBody}) {
     EXPECT_TRUE(Evaluate(TestKind::kInFrontOf, p, Operand{&s.set, k, "s"},
                          Operand{&oset, GeometryKind::kAabb3d, "o"})
                     .holds)
@@ -584,7 +599,8 @@ TEST(BoxOracle, DISABLED_OnNeverHoldsWithANegativeGap) {
   EXPECT_FALSE(on.holds && *on.value < 0) << "on holds with gap " << *on.value;
 }
 
-// ---- Random yawed boxes -------------------------------------------------------
+// ---- Random yawed boxes
+// -------------------------------------------------------
 
 constexpr double kMargin = 1e-7;
 
@@ -628,8 +644,8 @@ Yawed RandomYawed(std::mt19937& rng, double reach, double size) {
 // yawed box itself.
 oracle::Prism PrismOf(const Yawed& y, GeometryKind k) {
   if (IsPosition(k)) {
-    return oracle::Prism{{{y.origin[0], y.origin[1]}}, y.origin[2],
-                         y.origin[2]};
+    return oracle::Prism{
+        {{y.origin[0], y.origin[1]}}, y.origin[2], y.origin[2]};
   }
   if (IsAabb(k)) return oracle::FromBox(oracle::Bounds(y.prism));
   return y.prism;
@@ -683,10 +699,10 @@ TEST(BoxOracle, DirectionalRandomYawedBoxes) {
         ++undecided;
         continue;
       }
-      const bool got = Evaluate(KindOf(d), ParamsOf(p),
-                                Operand{&s.set, sk, "s"},
-                                Operand{&o.set, ok, "o"})
-                           .holds;
+      const bool got =
+          Evaluate(KindOf(d), ParamsOf(p), Operand{&s.set, sk, "s"},
+                   Operand{&o.set, ok, "o"})
+              .holds;
       tally.Compare(*want, got, [&] {
         return std::string(ToString(KindOf(d))) + " " + ToString(sk) +
                " random case " + std::to_string(n) + " " + Text(p) +

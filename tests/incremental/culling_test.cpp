@@ -28,7 +28,9 @@ constexpr double kBoxSize = 0.4;
 // side of a spec tests it once as subject and once as object).
 constexpr int kMaxCandidates = 64;
 
-std::string BoxName(int i) { return test::Named("box", i); }
+std::string BoxName(int i) {
+  return test::Named("box", i);
+}
 
 World BoxGrid() {
   World w;
@@ -43,8 +45,9 @@ World BoxGrid() {
     const double x = kSpacing * (i % kSide), y = kSpacing * (i / kSide);
     // Every other row stands on a box of the row before (for `on`).
     const double z = (i / kSide) % 2 == 1 ? kBoxSize : 0.0;
-    auto id = w.AddInstance(BoxName(i), *model, map,
-                            test::Translation(x, y - (z > 0 ? kSpacing : 0), z));
+    auto id =
+        w.AddInstance(BoxName(i), *model, map,
+                      test::Translation(x, y - (z > 0 ? kSpacing : 0), z));
     EXPECT_TRUE(id.has_value());
   }
   return w;
@@ -68,9 +71,9 @@ BatchCounters Move(Engine& engine, int i, double dx, double dy) {
   const Transform X = engine.world().frame_tree().relative_pose(
       *engine.world().frame_tree().Find(BoxName(i)));
   UpdateBatch batch;
-  batch.Pose(BoxName(i), test::Translation(X.translation().x() + dx,
-                                           X.translation().y() + dy,
-                                           X.translation().z()));
+  batch.Pose(BoxName(i),
+             test::Translation(X.translation().x() + dx,
+                               X.translation().y() + dy, X.translation().z()));
   auto result = engine.Apply(batch);
   EXPECT_TRUE(result.has_value());
   return result.has_value() ? result->counters : BatchCounters{};
