@@ -425,6 +425,7 @@ std::optional<QueryAnswer> QueryClient::Send(const QueryOptions& q,
           a.error = internal::Str(r.error);
           a.holds = r.holds;
           a.explanation = internal::Str(r.explanation);
+          a.seq = r.seq;
           for (uint32_t k = 0; k < r.rows._length; ++k) {
             const semap_QueryRow& row = r.rows._buffer[k];
             QueryRowValue v;

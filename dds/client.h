@@ -183,6 +183,8 @@ struct QueryAnswer {
   std::vector<QueryRowValue> rows;
   bool holds = false;       // why requests
   std::string explanation;  // why requests: `semap why --json`'s object
+  /** The seq of the world the answer was computed on. */
+  uint64_t seq = 0;
 };
 
 /** Asks semapd one-shot queries over DDS (request / reply with matching

@@ -4,13 +4,24 @@
 // applies them to the semantic map (rules/semantic_map.h: the spatial
 // engine and the rules; one batch per sample, or one per coalescing window with a
 // per-sample fallback so a bad sample rejects only itself) and publishes the
-// changes, the fact instances and the Status.
+// changes, the fact instances and the Status. Pair and nearest queries go
+// to the query thread, which keeps a replica of the world (an Engine over
+// the same scene with only the `bind` specs, whose facts reparent frames)
+// and applies to it every accepted batch, in order, before it answers: an
+// answer is computed on the world exactly as it stood after one seq, which
+// the reply carries, and the update loop never waits for it.
 #include "dds/daemon.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -19,6 +30,7 @@
 #include "core/query/query.h"
 #include "core/query/query_options.h"
 #include "core/query/relation_spec.h"
+#include "core/scene/scene_world.h"
 #include "core/spatial/relation_test.h"
 #include "dds/convert_internal.h"
 #include "dds/dds_internal.h"
@@ -52,6 +64,27 @@ std::string JoinErrors(const std::vector<ErrorInfo>& errors) {
   return s;
 }
 
+// A pair or nearest query on its way to the query thread.
+struct QueryJob {
+  uint64_t request_id = 0;
+  std::string client_id;
+  QueryOptions options;
+};
+
+// The scene's specs that reparent frames: the replica needs their facts.
+std::vector<RelationSpecDesc> BindSpecs(const SceneDescription& scene) {
+  std::vector<RelationSpecDesc> out;
+  for (const RelationSpecDesc& d : scene.relations) {
+    if (d.bind.value_or(false)) out.push_back(d);
+  }
+  return out;
+}
+
+// Batches the replica lags behind before the query thread is woken to
+// catch up (it also catches up every kCatchUpMs and before every answer).
+constexpr size_t kCatchUpBatches = 256;
+constexpr int kCatchUpMs = 20;
+
 bool TouchesInstances(const UpdateBatch& b) {
   for (const auto& u : b.updates) {
     if (std::holds_alternative<incremental::AddUpdate>(u.op) ||
@@ -68,12 +101,18 @@ class Daemon::Impl {
  public:
   Impl(const SceneDescription& scene, DaemonOptions options)
       : opt_(std::move(options)),
-        map_(scene) {
+        map_(scene),
+        replica_(BuildWorld(scene), BindSpecs(scene)) {
     if (!opt_.log) {
       opt_.log = [](const std::string& s) {
         std::fprintf(stderr, "semapd: %s\n", s.c_str());
       };
     }
+    // Both threads log: one line at a time.
+    opt_.log = [log = std::move(opt_.log), this](const std::string& s) {
+      std::lock_guard<std::mutex> lock(log_mu_);
+      log(s);
+    };
     const Endpoint& ep = opt_.endpoint;
     participant_ = Entity(dds_create_participant(ep.domain, nullptr, nullptr),
                           "dds_create_participant");
@@ -155,6 +194,20 @@ class Daemon::Impl {
     WaitForSubscribers();
     Publish(initial);
     WriteStatus();
+    if (opt_.fail_evaluation > 0) InjectKernelFailure(opt_.fail_evaluation);
+    query_thread_ = std::thread([this] { QueryLoop(); });
+  }
+
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  ~Impl() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_queries_ = true;
+    }
+    cv_.notify_one();
+    if (query_thread_.joinable()) query_thread_.join();
   }
 
   void Run(const std::atomic<bool>& stop) {
@@ -193,6 +246,9 @@ class Daemon::Impl {
   DaemonCounters counters() const {
     DaemonCounters c = c_;
     c.seq = map_.engine().seq();
+    c.queries = queries_.load();
+    c.query_errors = query_errors_.load();
+    c.write_errors = write_errors_.load();
     return c;
   }
 
@@ -290,28 +346,122 @@ class Daemon::Impl {
         });
   }
 
-  // Answers one query request; a bad request gets ok=false with the
-  // message, never an exception out of the loop.
+  // The test seam of DaemonOptions::fail_evaluation. The engine inside the
+  // map is not const; SemanticMap hands out only a const view of it.
+  void InjectKernelFailure(uint64_t n) {
+    auto& engine = const_cast<incremental::Engine&>(map_.engine());
+    engine.SetEvaluationHookForTesting(
+        [n, count = uint64_t{0}](const RelationSpec& spec, const Party&,
+                                 const Party&) mutable {
+          if (++count == n) {
+            throw std::runtime_error(std::string("injected failure of the ") +
+                                     ToString(spec.test) + " kernel");
+          }
+        });
+  }
+
+  // A `why` request is answered here, from the map (the rules live in the
+  // update loop; an explanation reads a few facts). Pair and nearest
+  // queries go to the query thread.
   void Answer(const semap_QueryRequest& req) {
     --c_.samples;  // not an update sample
-    ++c_.queries;
+    if (req.why == nullptr || req.why[0] == '\0') {
+      QueryJob job;
+      job.request_id = req.request_id;
+      job.client_id = internal::Str(req.client_id);
+      job.options = internal::FromSample(req);
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        jobs_.push_back(std::move(job));
+      }
+      cv_.notify_one();
+      return;
+    }
+    ++queries_;
+    const uint64_t seq = map_.engine().seq();
+    std::vector<semap_QueryRow> rows;
+    std::string error;
+    try {
+      const rules::Explanation e =
+          map_.Why(rules::ParseFactName(internal::Str(req.why)));
+      const std::string text = e.ToJson();
+      WriteReply(req.request_id, req.client_id, true, error, rows, seq,
+                 e.holds, text);
+      return;
+    } catch (const Error& e) {
+      error = e.info().ToString();
+    } catch (const std::exception& e) {
+      error = std::string("query failed: ") + e.what();
+    }
+    QueryFailed(req.request_id, req.client_id, error, seq);
+  }
+
+  // ---- The query thread ---------------------------------------------------
+
+  // Applies the accepted batches to the replica as they come (woken every
+  // kCatchUpBatches, or after kCatchUpMs) and answers each query after
+  // catching up with every batch accepted before it.
+  void QueryLoop() {
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      cv_.wait_for(lock, std::chrono::milliseconds(kCatchUpMs), [&] {
+        return stop_queries_ || !jobs_.empty() ||
+               batches_.size() >= kCatchUpBatches;
+      });
+      if (stop_queries_) return;
+      std::deque<UpdateBatch> batches;
+      batches.swap(batches_);
+      std::optional<QueryJob> job;
+      if (!jobs_.empty()) {
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      lock.unlock();
+      for (const UpdateBatch& b : batches) {
+        // The map accepted it on the same world, so the replica does too.
+        const Expected<ChangeSet> r = replica_.Apply(b);
+        if (!r) {
+          opt_.log("query replica rejected an accepted batch (queries may "
+                   "now disagree with the map): " +
+                   JoinErrors(r.errors()));
+        }
+      }
+      if (job) AnswerQuery(*job);
+      lock.lock();
+    }
+  }
+
+  // Refuses a pair query with more pairs than options.query_max_pairs.
+  void CheckWork(const World& world, const Query& q) const {
+    if (opt_.query_max_pairs == 0) return;
+    const uint64_t s = SideParties(world, q.subject).size();
+    const uint64_t o = SideParties(world, q.object).size();
+    if (s * o <= opt_.query_max_pairs) return;
+    throw Error(ErrorCode::kTooLarge, "query",
+                std::to_string(s) + " subject x " + std::to_string(o) +
+                    " object parties = " + std::to_string(s * o) +
+                    " pairs, over the limit of " +
+                    std::to_string(opt_.query_max_pairs) +
+                    " (semapd --query-max-pairs); narrow the subject or "
+                    "object");
+  }
+
+  // Answers one pair or nearest query on the replica; a bad request gets
+  // ok=false with the message, never an exception out of the thread.
+  void AnswerQuery(const QueryJob& job) {
+    ++queries_;
+    const World& world = replica_.world();
+    const uint64_t seq = replica_.seq();
+    char* client_id = const_cast<char*>(job.client_id.c_str());
     std::vector<std::string> names;  // keeps row strings alive
     std::vector<semap_QueryRow> rows;
     std::string error;
-    bool ok = false;
     try {
-      if (req.why != nullptr && req.why[0] != '\0') {
-        const rules::Explanation e =
-            map_.Why(rules::ParseFactName(internal::Str(req.why)));
-        const std::string text = e.ToJson();
-        WriteReply(req, true, error, rows, e.holds, text);
-        return;
-      }
-      const World& world = map_.engine().world();
-      const ParsedQuery parsed = ParseQueryOptions(
-          world, internal::FromSample(req), OptionNames::kFields);
+      const ParsedQuery parsed =
+          ParseQueryOptions(world, job.options, OptionNames::kFields);
       std::vector<PairFact> facts;
       if (const auto* q = std::get_if<Query>(&parsed)) {
+        CheckWork(world, *q);
         facts = RunQuery(world, *q);
       } else {
         // Nearest: one row per subject, object empty, value the distance.
@@ -336,30 +486,36 @@ class Daemon::Impl {
         row.label = const_cast<char*>(facts[i].label.c_str());
         rows.push_back(row);
       }
-      ok = true;
       // `facts` must outlive the write (labels); write inside the scope.
-      WriteReply(req, true, error, rows);
+      WriteReply(job.request_id, client_id, true, error, rows, seq);
       return;
     } catch (const Error& e) {
       error = e.info().ToString();
     } catch (const std::exception& e) {
       error = std::string("query failed: ") + e.what();
     }
-    ++c_.query_errors;
-    opt_.log("QueryRequest " + std::to_string(req.request_id) + " from \"" +
-             internal::Str(req.client_id) + "\" failed: " + error);
-    rows.clear();
-    WriteReply(req, ok, error, rows);
+    QueryFailed(job.request_id, client_id, error, seq);
   }
 
-  void WriteReply(const semap_QueryRequest& req, bool ok,
+  void QueryFailed(uint64_t request_id, char* client_id,
+                   const std::string& error, uint64_t seq) {
+    ++query_errors_;
+    opt_.log("QueryRequest " + std::to_string(request_id) + " from \"" +
+             internal::Str(client_id) + "\" failed: " + error);
+    std::vector<semap_QueryRow> rows;
+    WriteReply(request_id, client_id, false, error, rows, seq);
+  }
+
+  void WriteReply(uint64_t request_id, char* client_id, bool ok,
                   const std::string& error, std::vector<semap_QueryRow>& rows,
-                  bool holds = false, const std::string& explanation = "") {
+                  uint64_t seq, bool holds = false,
+                  const std::string& explanation = "") {
     semap_QueryReply r{};
     r.holds = holds;
     r.explanation = const_cast<char*>(explanation.c_str());
-    r.request_id = req.request_id;
-    r.client_id = req.client_id;
+    r.request_id = request_id;
+    r.client_id = client_id;
+    r.seq = seq;
     r.ok = ok;
     r.error = const_cast<char*>(error.c_str());
     r.rows._length = r.rows._maximum = static_cast<uint32_t>(rows.size());
@@ -384,26 +540,35 @@ class Daemon::Impl {
       Expected<ChangeSet> r = map_.Apply(merged);
       if (r) {
         c_.applied += pending.size();
-        Applied(merged, r.value());
+        Applied(std::move(merged), r.value());
         return;
       }
       // Fall back to one batch per sample so only the bad ones are rejected.
     }
-    for (const Pending& p : pending) {
+    for (Pending& p : pending) {
       Expected<ChangeSet> r = map_.Apply(p.batch);
       if (!r) {
         Reject(p.what, r.errors());
         continue;
       }
       ++c_.applied;
-      Applied(p.batch, r.value());
+      Applied(std::move(p.batch), r.value());
     }
   }
 
-  void Applied(const UpdateBatch& b, const ChangeSet& cs) {
+  // Publishes an accepted batch's changes and hands the batch to the
+  // replica of the query thread.
+  void Applied(UpdateBatch b, const ChangeSet& cs) {
     ++c_.batches;
     if (TouchesInstances(b)) joint_index_.Rebuild(map_.engine().world());
     Publish(cs);
+    bool wake = false;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      batches_.push_back(std::move(b));
+      wake = batches_.size() == kCatchUpBatches;
+    }
+    if (wake) cv_.notify_one();
   }
 
   void Reject(const std::string& what, const std::vector<ErrorInfo>& errors) {
@@ -413,10 +578,11 @@ class Daemon::Impl {
     status_dirty_ = true;
   }
 
+  // Both threads write (dds_write is thread-safe).
   void Write(dds_entity_t w, const void* sample, const char* call) {
     const dds_return_t rc = dds_write(w, sample);
     if (rc < 0) {
-      ++c_.write_errors;
+      ++write_errors_;
       opt_.log(std::string(call) + " failed: " + dds_strretcode(-rc));
     }
   }
@@ -431,7 +597,7 @@ class Daemon::Impl {
       if (line.op == '-') {
         const dds_return_t rc = dds_dispose(w_facts_, &f);
         if (rc < 0) {
-          ++c_.write_errors;
+          ++write_errors_;
           opt_.log(std::string("dds_dispose(RelationFact) failed: ") +
                    dds_strretcode(-rc));
         }
@@ -456,7 +622,20 @@ class Daemon::Impl {
   DaemonOptions opt_;
   rules::SemanticMap map_;
   internal::JointIndex joint_index_;
-  DaemonCounters c_;
+  DaemonCounters c_;  // update loop only; the atomics below are shared
+  std::atomic<uint64_t> queries_{0};
+  std::atomic<uint64_t> query_errors_{0};
+  std::atomic<uint64_t> write_errors_{0};
+  std::mutex log_mu_;
+
+  // The query thread: its replica, and what the update loop hands it.
+  incremental::Engine replica_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<UpdateBatch> batches_;  // accepted, not yet in the replica
+  std::deque<QueryJob> jobs_;
+  bool stop_queries_ = false;
+  std::thread query_thread_;
   std::string last_error_;
   bool status_dirty_ = false;
   dds_time_t stamp_ = 0;  // source timestamp of the sample being converted

@@ -3,9 +3,11 @@
 // the update topics (semap's PoseUpdate / JointUpdate / ObjectCommand and,
 // natively, ROS 2's rt/tf, rt/tf_static and rt/joint_states), applies each
 // sample (or the samples of one coalescing window) as a batch, and publishes
-// the change stream, the current fact set and its Status. A bad sample is
-// rejected, counted and reported (Status, log sink); it never stops the
-// daemon.
+// the change stream, the current fact set and its Status. A bad sample (or a
+// batch whose re-grounding fails) is rejected, counted and reported (Status,
+// log sink); it never stops the daemon. Pair and nearest queries are
+// answered on a thread of their own from a replica of the world that
+// follows the accepted batches, so a long query never holds up updates.
 #pragma once
 
 #include <atomic>
@@ -30,8 +32,17 @@ struct DaemonOptions {
    * ms for `wait_subscribers` change-stream readers to match. */
   int wait_subscribers = 0;
   int wait_ms = 5000;
+  /** A pair query whose subject and object sides have more than this many
+   * pairs (parties x parties, before culling) is refused with kTooLarge;
+   * 0: no limit. */
+  uint64_t query_max_pairs = 4000000;
+  /** Testing only (fault injection): the N-th pair evaluation after the
+   * initial grounding throws, as a failing geometry kernel would; its
+   * batch is rejected and rolled back. 0: never. */
+  uint64_t fail_evaluation = 0;
   /** Where diagnostics go (rejected samples, write failures); stderr if
-   * empty. */
+   * empty. Called from the update loop and from the query thread, never
+   * from both at once. */
   std::function<void(const std::string&)> log;
 };
 
@@ -45,7 +56,8 @@ struct DaemonCounters {
   uint64_t changes = 0;    // change lines published
   uint64_t write_errors = 0;
   uint64_t queries = 0;       // query requests answered
-  uint64_t query_errors = 0;  // ... of which with ok=false
+  uint64_t query_errors = 0;  // ... of which with ok=false (bad or too
+                              // large)
   uint64_t seq = 0;        // engine seq
 };
 
@@ -65,7 +77,9 @@ class Daemon {
   Daemon& operator=(Daemon&&) noexcept;
   ~Daemon();
 
-  /** Serves until `stop` becomes true (checked at least every 50 ms). */
+  /** Serves until `stop` becomes true (checked at least every 50 ms). The
+   * query thread stops with the Daemon (after the query it is answering).
+   */
   void Run(const std::atomic<bool>& stop);
 
   DaemonCounters counters() const;

@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 #include <unordered_set>
@@ -118,6 +120,9 @@ struct PartyRec {
 struct Side {
   std::vector<PartyRec> parties;
   std::vector<uint32_t> free;
+  // Slots freed in the current batch: reused only from the next batch on,
+  // so a slot names one party per batch (the undo journal relies on it).
+  std::vector<uint32_t> freed;
   std::vector<uint32_t> unbounded;
   DynamicBvh bvh;
   // Instance slot -> this side's party slots of the instance.
@@ -172,6 +177,71 @@ struct Prepared {
   std::vector<Transform> poses;             // pose and add updates
   std::vector<RelationSpec> specs;          // add_relation updates
 };
+
+// How to undo one change the batch made to the world, by names (ids of a
+// removed and re-created instance change; names resolve against the world
+// as the later changes of the batch, undone first, leave it).
+struct WorldUndo {
+  enum class Kind {
+    kPose,     // frame `name` had X_PF `X`
+    kJoints,   // instance `name` had `joints`
+    kAdded,    // instance `name` was added
+    kRemoved,  // instance `name` (model, parent, X, movable joints, and the
+               // foreign frames below its own: `children`) was removed
+    kParent,   // frame `name` hung below `parent` at X_PF `X`
+  };
+  struct Child {
+    std::string frame;
+    std::string parent;  // one of the removed instance's own frames
+    Transform X_PF;
+  };
+  Kind kind = Kind::kPose;
+  std::string name;
+  Transform X = Transform::Identity();
+  std::string parent;
+  ModelId model;
+  JointValues joints;
+  std::vector<Child> children;
+};
+
+// A fact of a spec as it was before the batch first changed it; `old`
+// empty: the fact did not exist.
+struct FactUndo {
+  SpecState* spec = nullptr;
+  uint32_t s = 0;
+  uint32_t o = 0;
+  std::optional<FactData> old;
+};
+
+// A kernel failure with the pair it happened on (rethrown by TestPair).
+class KernelFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string PoseText(const Transform& X) {
+  std::ostringstream os;
+  os.precision(17);
+  const Vec3 p = X.translation();
+  const Eigen::Quaterniond q(X.linear());
+  os << "xyz [" << p.x() << ", " << p.y() << ", " << p.z() << "] quat ["
+     << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]";
+  return os.str();
+}
+
+// `update line 41`, `update lines 41-43`, `update 2`, `updates 1-3`.
+std::string BatchLocation(const UpdateBatch& batch) {
+  if (batch.updates.empty()) return "update batch";
+  const int first = batch.updates.front().line;
+  const int last = batch.updates.back().line;
+  if (first > 0 && last > 0) {
+    return first == last ? "update line " + std::to_string(first)
+                         : "update lines " + std::to_string(first) + "-" +
+                               std::to_string(last);
+  }
+  const size_t n = batch.updates.size();
+  return n == 1 ? std::string("update 1") : "updates 1-" + std::to_string(n);
+}
 
 // ---- Shadow overlay for validation ---------------------------------------
 
@@ -467,11 +537,40 @@ class Engine::Impl {
 
   // ---- Apply ------------------------------------------------------------
 
+  // Validate, then mutate with an undo journal: the world changes are
+  // journalled as their inverses and every fact as it was before the batch
+  // first touched it. When anything throws after validation (a geometry
+  // kernel, an allocation), RollBack() restores the world and the facts
+  // and rebuilds the derived state, and the batch is an error: the world,
+  // the facts, seq and the pending state are as before.
   Expected<ChangeSet> Apply(const UpdateBatch& batch) {
     std::vector<ErrorInfo> errors;
     Validate(batch, &errors);
     if (!errors.empty()) return errors;
+    const BatchCounters counters_before = counters_;
+    std::string failure;
+    try {
+      return ApplyValidated(batch);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    } catch (...) {
+      failure = "an exception that is not a std::exception";
+    }
+    RollBack();
+    counters_ = counters_before;
+    return ErrorInfo{ErrorCode::kUnsupported, BatchLocation(batch),
+                     "re-grounding failed, the batch was not applied (world, "
+                     "facts and seq unchanged): " +
+                         failure};
+  }
+
+  void SetEvaluationHook(EvaluationHook hook) { hook_ = std::move(hook); }
+
+  ChangeSet ApplyValidated(const UpdateBatch& batch) {
     BeginBatch();
+    journal_ = true;
+    specs_before_.clear();
+    for (const auto& st : specs_) specs_before_.push_back(st.get());
     counters_.updates = static_cast<int>(batch.size());
     size_t pose_i = 0;
     size_t spec_i = 0;
@@ -479,23 +578,25 @@ class Engine::Impl {
       std::visit([&](const auto& op) { ApplyOne(op, pose_i, spec_i); }, u.op);
     }
     Reground();
-    ++seq_;
     ChangeSet cs;
-    cs.seq = seq_;
+    cs.seq = seq_ + 1;
     cs.changes.reserve(pending_.size());
     for (PendingChange& p : pending_) {
-      p.line.seq = seq_;
+      p.line.seq = cs.seq;
       cs.changes.push_back(std::move(p.line));
     }
-    pending_.clear();
-    cs.values = TakeWatchedValues();
+    cs.values = TakeWatchedValues(cs.seq);
     cs.counters = counters_;
+    // Commit: nothing below throws.
+    pending_.clear();
+    CommitBatch();
+    seq_ = cs.seq;
     return cs;
   }
 
   // The current values of watched facts whose value moved this batch (and
   // that still hold), sorted like a change set.
-  std::vector<ChangeLine> TakeWatchedValues() {
+  std::vector<ChangeLine> TakeWatchedValues(uint64_t seq) {
     std::vector<ChangeLine> out;
     for (auto& st : specs_) {
       if (!st->watch_values) continue;
@@ -506,7 +607,7 @@ class Engine::Impl {
         const FactData* f = st->facts.Find(s, o);
         if (f == nullptr) continue;
         ChangeLine l;
-        l.seq = seq_;
+        l.seq = seq;
         l.op = '~';
         l.rel = st->spec.name;
         l.subject = st->subject.parties[s].name;
@@ -822,6 +923,233 @@ class Engine::Impl {
     pending_specs_.clear();
     removed_specs_.clear();
     bind_subjects_.clear();
+    pending_.clear();
+    world_undo_.clear();
+    world_pose_undo_.clear();
+    fact_undo_.clear();
+    graveyard_.clear();
+  }
+
+  // The batch stands: drop its undo journal and the removed specs.
+  void CommitBatch() {
+    journal_ = false;
+    world_undo_.clear();
+    world_pose_undo_.clear();
+    fact_undo_.clear();
+    graveyard_.clear();
+  }
+
+  // ---- Undo -------------------------------------------------------------
+
+  void JournalFact(SpecState& st, uint32_t s, uint32_t o,
+                   const FactData* old) {
+    if (!journal_) return;
+    FactUndo u;
+    u.spec = &st;
+    u.s = s;
+    u.o = o;
+    if (old != nullptr) u.old = *old;
+    fact_undo_.push_back(std::move(u));
+  }
+
+  // The cached world poses of f's subtree before a change: undoing the
+  // change recomputes them as X_WP * X_PF, which can differ in the last
+  // bits from what a KeepPose::kWorld reparent kept.
+  void JournalWorldPoses(FrameId f) {
+    const FrameTree& tree = world_.frame_tree();
+    for (FrameId g : tree.Subtree(f)) {
+      world_pose_undo_.emplace_back(tree.name(g), tree.world_pose(g));
+    }
+  }
+
+  // A new undo record for a change to the subtree of `f`, with the cached
+  // world poses of that subtree.
+  WorldUndo& JournalChange(WorldUndo::Kind kind, FrameId f) {
+    JournalWorldPoses(f);
+    WorldUndo& u = world_undo_.emplace_back();
+    u.kind = kind;
+    u.name = world_.frame_tree().name(f);
+    return u;
+  }
+
+  void JournalPose(FrameId f) {
+    if (!journal_) return;
+    JournalChange(WorldUndo::Kind::kPose, f).X =
+        world_.frame_tree().relative_pose(f);
+  }
+
+  void JournalParent(FrameId f) {
+    if (!journal_) return;
+    const FrameTree& tree = world_.frame_tree();
+    WorldUndo& u = JournalChange(WorldUndo::Kind::kParent, f);
+    u.parent = tree.name(tree.parent(f));
+    u.X = tree.relative_pose(f);
+  }
+
+  void JournalJoints(InstanceId id, const JointValues& changing) {
+    if (!journal_) return;
+    const Instance& inst = world_.instance(id);
+    const Model& m = world_.model(inst.model());
+    WorldUndo& u = JournalChange(WorldUndo::Kind::kJoints, inst.frame());
+    for (const auto& [name, value] : changing) {
+      u.joints[name] = inst.joint_positions()[*m.FindJoint(name)];
+    }
+  }
+
+  void JournalRemove(InstanceId id) {
+    if (!journal_) return;
+    const FrameTree& tree = world_.frame_tree();
+    const Instance& inst = world_.instance(id);
+    const Model& m = world_.model(inst.model());
+    WorldUndo& u = JournalChange(WorldUndo::Kind::kRemoved, inst.frame());
+    u.model = inst.model();
+    u.parent = tree.name(tree.parent(inst.frame()));
+    u.X = tree.relative_pose(inst.frame());
+    for (size_t j = 0; j < m.joints.size(); ++j) {
+      if (m.joints[j].is_movable()) {
+        u.joints[m.joints[j].name] = inst.joint_positions()[j];
+      }
+    }
+    std::vector<FrameId> own = inst.link_frames();
+    if (own.empty()) own.push_back(inst.frame());
+    for (FrameId f : own) {
+      for (FrameId c : tree.children(f)) {
+        if (std::find(own.begin(), own.end(), c) != own.end()) continue;
+        u.children.push_back({tree.name(c), tree.name(f), tree.relative_pose(c)});
+      }
+    }
+  }
+
+  FrameId FrameNamed(const std::string& name) const {
+    const auto f = world_.frame_tree().Find(name);
+    SEMAP_DEMAND(f.has_value());
+    return *f;
+  }
+
+  InstanceId InstanceNamed(const std::string& name) const {
+    const auto id = world_.FindInstance(name);
+    SEMAP_DEMAND(id.has_value());
+    return *id;
+  }
+
+  void Undo(const WorldUndo& u) {
+    switch (u.kind) {
+      case WorldUndo::Kind::kPose:
+        SEMAP_DEMAND(world_.SetPose(FrameNamed(u.name), u.X).has_value());
+        return;
+      case WorldUndo::Kind::kJoints:
+        SEMAP_DEMAND(world_.SetJointPositions(InstanceNamed(u.name), u.joints)
+                         .has_value());
+        return;
+      case WorldUndo::Kind::kAdded:
+        SEMAP_DEMAND(world_.RemoveInstance(InstanceNamed(u.name)).has_value());
+        return;
+      case WorldUndo::Kind::kRemoved: {
+        SEMAP_DEMAND(world_.AddInstance(u.name, u.model, FrameNamed(u.parent),
+                                        u.X, u.joints)
+                         .has_value());
+        for (const WorldUndo::Child& c : u.children) {
+          const FrameId f = FrameNamed(c.frame);
+          SEMAP_DEMAND(world_.Reparent(f, FrameNamed(c.parent),
+                                       KeepPose::kRelative)
+                           .has_value());
+          SEMAP_DEMAND(world_.SetPose(f, c.X_PF).has_value());
+        }
+        return;
+      }
+      case WorldUndo::Kind::kParent: {
+        const FrameId f = FrameNamed(u.name);
+        SEMAP_DEMAND(
+            world_.Reparent(f, FrameNamed(u.parent), KeepPose::kRelative)
+                .has_value());
+        SEMAP_DEMAND(world_.SetPose(f, u.X).has_value());
+        return;
+      }
+    }
+  }
+
+  // After a throw past validation: the world back through the journal
+  // (newest change first), the facts of the specs that existed before the
+  // batch back through theirs, and everything derived from the two (party
+  // slots, boxes, BVHs, instance records) rebuilt from them. The geometry
+  // of the restored world is bit-identical to the one before (the same
+  // X_PF and joint positions); ids of instances the batch removed are new
+  // and frame versions move on (caches keyed on them stay right).
+  // O(world) — a failing batch is the exception.
+  void RollBack() {
+    journal_ = false;
+    for (auto it = world_undo_.rbegin(); it != world_undo_.rend(); ++it) {
+      Undo(*it);
+    }
+    // The cached world poses as they were (the first one journalled of a
+    // frame is the one before the batch), parents before children.
+    std::unordered_map<std::string, const Transform*> X_WF;
+    for (auto it = world_pose_undo_.rbegin(); it != world_pose_undo_.rend();
+         ++it) {
+      X_WF[it->first] = &it->second;
+    }
+    const FrameTree& tree = world_.frame_tree();
+    for (FrameId f : tree.Subtree(tree.root())) {
+      const auto it = X_WF.find(tree.name(f));
+      if (it != X_WF.end()) world_.RestoreWorldPose(f, *it->second);
+    }
+    struct Kept {
+      SpecState* st;
+      std::map<std::pair<std::string, std::string>, FactData> facts;
+    };
+    std::vector<Kept> kept;
+    for (SpecState* st : specs_before_) {
+      Kept k{st, {}};
+      st->facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
+        k.facts[{st->subject.parties[s].name, st->object.parties[o].name}] =
+            d;
+      });
+      kept.push_back(std::move(k));
+    }
+    for (auto it = fact_undo_.rbegin(); it != fact_undo_.rend(); ++it) {
+      for (Kept& k : kept) {
+        if (k.st != it->spec) continue;
+        std::pair<std::string, std::string> key{
+            k.st->subject.parties[it->s].name,
+            k.st->object.parties[it->o].name};
+        if (it->old) {
+          k.facts[std::move(key)] = *it->old;
+        } else {
+          k.facts.erase(key);
+        }
+      }
+    }
+    ++epoch_;
+    insts_.clear();
+    for (InstanceId id : world_.instances()) CreateInstRec(id);
+    std::vector<std::unique_ptr<SpecState>> rebuilt;
+    for (Kept& k : kept) {
+      auto st = NewSpecState(k.st->desc, k.st->spec);
+      st->watch_values = k.st->watch_values;
+      st->fresh = false;
+      for (uint32_t x : st->dirty_subjects) RefreshBox(*st, st->subject, x);
+      for (uint32_t x : st->dirty_objects) RefreshBox(*st, st->object, x);
+      st->dirty_subjects.clear();
+      st->dirty_objects.clear();
+      std::unordered_map<std::string, uint32_t> subjects;
+      std::unordered_map<std::string, uint32_t> objects;
+      for (uint32_t x = 0; x < st->subject.parties.size(); ++x) {
+        subjects.emplace(st->subject.parties[x].name, x);
+      }
+      for (uint32_t x = 0; x < st->object.parties.size(); ++x) {
+        objects.emplace(st->object.parties[x].name, x);
+      }
+      for (auto& [names, d] : k.facts) {
+        const auto s = subjects.find(names.first);
+        const auto o = objects.find(names.second);
+        SEMAP_DEMAND(s != subjects.end() && o != objects.end());
+        st->facts.Insert(s->second, o->second, std::move(d));
+      }
+      rebuilt.push_back(std::move(st));
+    }
+    specs_ = std::move(rebuilt);
+    BeginBatch();
+    specs_before_.clear();
   }
 
   // Marks the instances owning frames of the subtree of f as touched.
@@ -841,6 +1169,7 @@ class Engine::Impl {
 
   void ApplyOne(const PoseUpdate& u, size_t& pose_i, size_t&) {
     const FrameId f = *world_.frame_tree().Find(u.frame);
+    JournalPose(f);
     auto ok = world_.SetPose(f, prepared_.poses[pose_i++]);
     SEMAP_DEMAND(ok.has_value());
     Touch(f);
@@ -848,6 +1177,7 @@ class Engine::Impl {
 
   void ApplyOne(const JointsUpdate& u, size_t&, size_t&) {
     const InstanceId id = *world_.FindInstance(u.instance);
+    JournalJoints(id, u.positions);
     auto ok = world_.SetJointPositions(id, u.positions);
     SEMAP_DEMAND(ok.has_value());
     Touch(world_.instance(id).frame());
@@ -858,6 +1188,12 @@ class Engine::Impl {
     auto id = world_.AddInstance(u.name, *world_.FindModel(u.model), parent,
                                  prepared_.poses[pose_i++], u.joints);
     SEMAP_DEMAND(id.has_value());
+    if (journal_) {
+      WorldUndo undo;
+      undo.kind = WorldUndo::Kind::kAdded;
+      undo.name = u.name;
+      world_undo_.push_back(std::move(undo));
+    }
     added_.push_back(*id);
   }
 
@@ -869,6 +1205,7 @@ class Engine::Impl {
     } else {
       removed_.push_back(id);
     }
+    JournalRemove(id);
     auto ok = world_.RemoveInstance(id);
     SEMAP_DEMAND(ok.has_value());
   }
@@ -876,6 +1213,7 @@ class Engine::Impl {
   void ApplyOne(const ReparentUpdate& u, size_t&, size_t&) {
     const FrameId f = *world_.frame_tree().Find(u.frame);
     const FrameId p = *world_.frame_tree().Find(u.parent);
+    JournalParent(f);
     auto ok = world_.Reparent(f, p, u.keep);
     SEMAP_DEMAND(ok.has_value());
     if (u.keep == KeepPose::kRelative) Touch(f);
@@ -992,6 +1330,7 @@ class Engine::Impl {
   void EraseFact(SpecState& st, uint32_t s, uint32_t o) {
     FactData* d = st.facts.Find(s, o);
     SEMAP_DEMAND(d != nullptr);
+    JournalFact(st, s, o, d);
     Emit(st, '-', s, o, *d);
     st.facts.Erase(s, o);
   }
@@ -1016,7 +1355,7 @@ class Engine::Impl {
     rec.alive = false;
     rec.leaf = BvhLeafId();
     rec.unbounded = false;
-    side.free.push_back(slot);
+    side.freed.push_back(slot);
     --side.num_live;
   }
 
@@ -1028,6 +1367,13 @@ class Engine::Impl {
   }
 
   void AddSpec(const RelationSpecDesc& desc, RelationSpec spec) {
+    specs_.push_back(NewSpecState(desc, std::move(spec)));
+  }
+
+  // A spec's state with a (dirty) party for every matching instance and no
+  // facts.
+  std::unique_ptr<SpecState> NewSpecState(const RelationSpecDesc& desc,
+                                          RelationSpec spec) {
     auto st = std::make_unique<SpecState>();
     st->desc = desc;
     st->spec = std::move(spec);
@@ -1038,7 +1384,7 @@ class Engine::Impl {
       AddParties(*st, st->subject, st->spec.subject, id);
       AddParties(*st, st->object, st->spec.object, id);
     }
-    specs_.push_back(std::move(st));
+    return st;
   }
 
   // ---- Broad phase boxes -------------------------------------------------
@@ -1125,9 +1471,7 @@ class Engine::Impl {
     const PartyRec& O = st.object.parties[o];
     ++counters_.narrow_phase_tests;
     FactData* f = st.facts.Find(s, o);
-    const Operand so = MakeOperand(world_, S.party, st.spec.subject);
-    const Operand oo = MakeOperand(world_, O.party, st.spec.object);
-    TestOutcome out = EvaluateFact(st.spec, so, oo, f != nullptr);
+    TestOutcome out = Evaluate(st, S, O, f != nullptr);
     if (!out.holds) {
       if (f != nullptr) EraseFact(st, s, o);
       return;
@@ -1137,11 +1481,14 @@ class Engine::Impl {
       // watchers get its value either way.
       if (st.watch_values) st.retested.emplace_back(s, o);
       FactData d{out.value, out.value, std::move(out.label)};
+      JournalFact(st, s, o, nullptr);
       Emit(st, '+', s, o, d);
       st.facts.Insert(s, o, std::move(d));
       return;
     }
     if (st.watch_values && f->value != out.value) st.retested.emplace_back(s, o);
+    const bool journalled = f->value != out.value || f->label != out.label;
+    if (journalled) JournalFact(st, s, o, f);
     f->value = out.value;
     bool changed = false;
     if (f->label != out.label) {
@@ -1154,8 +1501,30 @@ class Engine::Impl {
       changed = true;
     }
     if (changed) {
+      if (!journalled) JournalFact(st, s, o, f);
       f->reported = f->value;
       Emit(st, '~', s, o, *f);
+    }
+  }
+
+  // EvaluateFact through the test seam; a throw names the pair, the kinds
+  // and the world poses, so the case can be pasted into a test.
+  TestOutcome Evaluate(const SpecState& st, const PartyRec& S,
+                       const PartyRec& O, bool held) {
+    try {
+      if (hook_) hook_(st.spec, S.party, O.party);
+      const Operand so = MakeOperand(world_, S.party, st.spec.subject);
+      const Operand oo = MakeOperand(world_, O.party, st.spec.object);
+      return EvaluateFact(st.spec, so, oo, held);
+    } catch (const std::exception& e) {
+      throw KernelFailure(
+          "relation " + Quote(st.spec.name) + " (" + ToString(st.spec.test) +
+          "), subject " + Quote(S.name) + " (" +
+          ToString(st.spec.subject.geometry) + ", " +
+          PoseText(world_.world_pose(S.party.instance)) + "), object " +
+          Quote(O.name) + " (" + ToString(st.spec.object.geometry) + ", " +
+          PoseText(world_.world_pose(O.party.instance)) + "), held " +
+          (held ? "yes" : "no") + ": " + e.what());
     }
   }
 
@@ -1227,8 +1596,8 @@ class Engine::Impl {
 
   void Reground() {
     bool may_collide = false;
-    // 1. Removed specs: their facts go.
-    std::vector<std::unique_ptr<SpecState>> graveyard;
+    // 1. Removed specs: their facts go (the states stay in graveyard_ until
+    // the batch commits).
     for (const std::string& name : removed_specs_) {
       for (auto it = specs_.begin(); it != specs_.end(); ++it) {
         if ((*it)->spec.name != name) continue;
@@ -1236,7 +1605,7 @@ class Engine::Impl {
         st.facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
           Emit(st, '-', s, o, d);
         });
-        graveyard.push_back(std::move(*it));
+        graveyard_.push_back(std::move(*it));
         specs_.erase(it);
         may_collide = true;
         break;
@@ -1316,6 +1685,14 @@ class Engine::Impl {
               [](const PendingChange& a, const PendingChange& b) {
                 return ChangeLineLess(a.line, b.line);
               });
+    // 9. Slots freed by this batch become reusable.
+    for (auto& st : specs_) {
+      for (Side* side : {&st->subject, &st->object}) {
+        side->free.insert(side->free.end(), side->freed.begin(),
+                          side->freed.end());
+        side->freed.clear();
+      }
+    }
   }
 
   // A fact removed and one added under the same names in one batch (an
@@ -1347,6 +1724,7 @@ class Engine::Impl {
               std::abs(*f->value - *b.old_reported) >= *threshold) {
             changed = true;
           }
+          JournalFact(*a.spec, a.s, a.o, f);
           --counters_.facts_added;
           --counters_.facts_removed;
           if (changed) {
@@ -1396,6 +1774,7 @@ class Engine::Impl {
       (void)found;
       if (tree.parent(self) == target) continue;
       if (target == self || tree.IsAncestor(self, target)) continue;
+      JournalParent(self);
       auto ok = world_.Reparent(self, target, KeepPose::kWorld);
       SEMAP_DEMAND(ok.has_value());
       ++counters_.rebinds;
@@ -1410,6 +1789,15 @@ class Engine::Impl {
   uint32_t stamp_ = 0;
   BatchCounters counters_;
   Prepared prepared_;
+  EvaluationHook hook_;
+
+  // The undo journal of the batch being applied (Apply only).
+  bool journal_ = false;
+  std::vector<WorldUndo> world_undo_;
+  std::vector<std::pair<std::string, Transform>> world_pose_undo_;
+  std::vector<FactUndo> fact_undo_;
+  std::vector<SpecState*> specs_before_;
+  std::vector<std::unique_ptr<SpecState>> graveyard_;
 
   // Per batch.
   std::vector<InstanceId> touched_;
@@ -1438,6 +1826,10 @@ ChangeSet Engine::InitialGrounding() const { return impl_->InitialGrounding(); }
 
 Expected<ChangeSet> Engine::Apply(const UpdateBatch& batch) {
   return impl_->Apply(batch);
+}
+
+void Engine::SetEvaluationHookForTesting(EvaluationHook hook) {
+  impl_->SetEvaluationHook(std::move(hook));
 }
 
 Expected<std::vector<PairFact>> Engine::Facts(const std::string& spec) const {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -56,6 +57,14 @@ struct ChangeSet {
 };
 
 /**
+ * Called before every narrow-phase evaluation of a pair (the spec, subject
+ * and object parties); a hook that throws stands for a geometry kernel that
+ * fails on that pair. A test seam: Engine::SetEvaluationHookForTesting.
+ */
+using EvaluationHook =
+    std::function<void(const RelationSpec&, const Party&, const Party&)>;
+
+/**
  * The incremental engine. Move-only (it owns the World).
  *
  * Invariant: after construction and after every Apply, Facts(spec) equals
@@ -94,9 +103,24 @@ class Engine {
    *   spec errors), each located `update line N, <element>` (or
    *   `update K` for API batches, 1-based). On error the world, the facts
    *   and seq are exactly as before.
-   * Invalidates: FactData/geometry pointers obtained before.
+   *   And kUnsupported (located `update line N` / `update lines N-M` /
+   *   `updates 1-K`) when re-grounding a valid batch throws (a geometry
+   *   kernel failing on the pair the message names, with its kinds and
+   *   poses): the batch is rolled back, and the world (frames, poses,
+   *   joints, instances by name), the facts, seq and the pending state are
+   *   as before; later batches give the changes they would have given had
+   *   the failed batch never been applied. Ids of instances the batch had
+   *   removed are new ones, and frame world versions move on.
+   * Invalidates: FactData/geometry pointers obtained before (also on a
+   *   rolled-back batch).
    */
   Expected<ChangeSet> Apply(const UpdateBatch& batch);
+
+  /**
+   * Installs (or, with an empty function, removes) the hook called before
+   * every pair evaluation; for fault-injection tests only.
+   */
+  void SetEvaluationHookForTesting(EvaluationHook hook);
 
   /**
    * The facts of a spec, sorted (subject name, object name).

@@ -39,6 +39,14 @@ int main(int argc, char** argv) {
                  "wait for N change subscribers before publishing seq 0");
   app.add_option("--wait-ms", options.wait_ms, "how long to wait for them");
   app.add_flag("--no-ros", no_ros, "do not subscribe rt/tf, rt/joint_states");
+  app.add_option("--query-max-pairs", options.query_max_pairs,
+                 "refuse pair queries with more subject x object pairs "
+                 "(0: no limit)")
+      ->capture_default_str();
+  app.add_option("--inject-kernel-failure", options.fail_evaluation,
+                 "testing: the N-th pair evaluation after the initial "
+                 "grounding throws")
+      ->group("");
   CLI11_PARSE(app, argc, argv);
   options.ros = !no_ros;
 
@@ -55,14 +63,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "semapd: stopped: seq %llu, %llu samples, %llu applied, "
                  "%llu rejected, %llu ignored, %llu changes, %llu write "
-                 "errors\n",
+                 "errors, %llu queries (%llu failed)\n",
                  static_cast<unsigned long long>(c.seq),
                  static_cast<unsigned long long>(c.samples),
                  static_cast<unsigned long long>(c.applied),
                  static_cast<unsigned long long>(c.rejected),
                  static_cast<unsigned long long>(c.ignored),
                  static_cast<unsigned long long>(c.changes),
-                 static_cast<unsigned long long>(c.write_errors));
+                 static_cast<unsigned long long>(c.write_errors),
+                 static_cast<unsigned long long>(c.queries),
+                 static_cast<unsigned long long>(c.query_errors));
   } catch (const semap::Error& e) {
     std::fprintf(stderr, "semapd: %s\n", e.info().ToString().c_str());
     return 1;

@@ -390,6 +390,17 @@ Expected<void> FrameTree::Reparent(FrameId f, FrameId new_parent,
   return {};
 }
 
+void FrameTree::RestoreWorldPose(FrameId f, const Transform& X_WF) {
+  (void)world_pose(f);  // cleans f and its ancestors
+  const uint32_t i = f.index();
+  SEMAP_DEMAND(parent_[i] != kNone);
+  X_WF_[i] = X_WF;
+  world_version_[i] = next_version_++;
+  for (uint32_t c = first_child_[i]; c != kNone; c = next_sibling_[c]) {
+    Invalidate(c);
+  }
+}
+
 Expected<std::vector<FrameId>> FrameTree::RemoveSubtree(FrameId f) {
   const std::string location =
       contains(f) ? "RemoveSubtree(" + Quoted(names_[f.index()]) + ")"

@@ -133,6 +133,19 @@ class FrameTree {
   Expected<void> SetWorldPose(FrameId f, const Transform& X_WF);
 
   /**
+   * Puts back the world pose f had before a change that is being undone,
+   * keeping X_PF: after a KeepPose::kWorld reparent the cached X_WF is the
+   * one the frame had, which can differ from X_WP * X_PF in the last bits,
+   * so recomputing it would not give the same bits back. Computes the
+   * ancestors' world poses first.
+   * @pre contains(f), f is not the root; X_WF is the world pose f had with
+   *   its current X_PF and ancestors (what undoing makes true).
+   * Invalidates: world versions of f and its descendants, and the world
+   *   poses of its descendants (restore parents before children).
+   */
+  void RestoreWorldPose(FrameId f, const Transform& X_WF);
+
+  /**
    * Moves f (with its subtree) below `new_parent`. With KeepPose::kWorld the
    * relative pose is recomputed so that f does not move in the world (world
    * versions are not changed); with kRelative X_PF is kept and f's subtree

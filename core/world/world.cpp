@@ -204,6 +204,10 @@ Expected<void> World::SetWorldPose(FrameId frame, const Transform& X_WF) {
   return frames_.SetWorldPose(frame, X_WF);
 }
 
+void World::RestoreWorldPose(FrameId frame, const Transform& X_WF) {
+  frames_.RestoreWorldPose(frame, X_WF);
+}
+
 Expected<void> World::SetPose(InstanceId instance, const Transform& X_PI) {
   if (auto ok = CheckInstance(instance, "SetPose"); !ok) return ok;
   return frames_.SetRelativePose(instances_[instance.index()].frame_, X_PI);

@@ -153,6 +153,14 @@ class World {
   Expected<void> SetWorldPose(InstanceId instance, const Transform& X_WI);
 
   /**
+   * FrameTree::RestoreWorldPose, for undoing a batch: the cached world
+   * pose a frame had, bit for bit. @pre as FrameTree::RestoreWorldPose
+   * Invalidates: as FrameTree::RestoreWorldPose, and through the versions
+   *   the cached geometry of the instances owning those frames.
+   */
+  void RestoreWorldPose(FrameId frame, const Transform& X_WF);
+
+  /**
    * Moves a plain or instance frame (with everything attached below it)
    * under `new_parent`.
    * @returns kUnknownFrame, kInvalidState (root or link frame), kCycle (the

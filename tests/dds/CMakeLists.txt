@@ -6,6 +6,14 @@ target_include_directories(semap-dds-reference PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(semap-dds-reference PRIVATE semap_semantic_map semap_incremental semap_core)
 semap_warnings(semap-dds-reference)
 
+# A long query while poses keep coming (dds_test.sh query_concurrent).
+add_executable(semap-dds-query-while-updating query_while_updating.cpp)
+target_include_directories(semap-dds-query-while-updating PRIVATE
+  ${PROJECT_SOURCE_DIR})
+target_link_libraries(semap-dds-query-while-updating PRIVATE semap_dds
+  semap_incremental semap_core)
+semap_warnings(semap-dds-query-while-updating)
+
 # dds/convert.cpp in process: samples built as structs, no participant and
 # no traffic, so it needs neither root nor a network namespace.
 add_executable(semap_dds_convert_tests convert_test.cpp)
@@ -18,8 +26,9 @@ gtest_discover_tests(semap_dds_convert_tests DISCOVERY_TIMEOUT 60)
 
 # The change stream, late joiners, bad samples, coalescing and the ROS 2
 # topics; one-shot queries over DDS, a publisher killed mid-stream, two
-# publishers.
-foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs)
+# publishers; a long query while updates flow, and the query work limit.
+foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
+        query_concurrent query_limit kernel_failure)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}

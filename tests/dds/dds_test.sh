@@ -14,6 +14,12 @@
 #               ok=false with a message and the daemon serves on
 #   kill_pub    a publisher SIGKILLed mid-stream leaves the daemon consistent
 #   two_pubs    two publishers at once on different objects
+#   query_concurrent  a long `*` x `*` query does not hold up updates, and
+#               its reply is the answer at the seq it names
+#   kernel_failure  a batch whose re-grounding throws (injected) is
+#               rejected and rolled back; the daemon serves on
+#   query_limit a pair query over --query-max-pairs gets ok=false (too
+#               large) and the daemon serves on
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -287,6 +293,62 @@ case "$mode" in
     "$ref" "$scene" /dev/null --facts >"$tmp/ref0.out" 2>/dev/null || fail "reference 0"
     ! diff -q "$tmp/ref0.out" "$tmp/ref.out" >/dev/null || fail "streams changed no fact"
     echo "two_pubs: $na + $nb samples from two publishers applied, 0 rejected; facts equal the reference on the union"
+    stop_daemon
+    ;;
+  query_concurrent)
+    start_daemon
+    "$bin/tests/dds/semap-dds-query-while-updating" "$scene" "${common[@]}" \
+      2>"$tmp/qwu.err" || fail "query while updating"
+    kill -0 "$daemon_pid" 2>/dev/null || fail "semapd died"
+    stop_daemon
+    ;;
+  kernel_failure)
+    "$sub" "${common[@]}" --until-seq 1 --until-rejected 1 --wait-ms 20000 --idle-ms 15000 \
+      >"$tmp/sub.out" 2>"$tmp/sub.err" &
+    sub_pid=$!
+    start_daemon --wait-subscribers 1 --wait-ms 20000 --inject-kernel-failure 1
+    lift=(pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277)
+    "$pub" "${common[@]}" "${lift[@]}" 2>"$tmp/pub1.err" || fail "pub 1"
+    kill -0 "$daemon_pid" || fail "semapd died on a failing kernel"
+    # The same sample again: the kernel works now (only the first
+    # evaluation failed), so it is applied as seq 1.
+    "$pub" "${common[@]}" "${lift[@]}" 2>"$tmp/pub2.err" || fail "pub 2"
+    wait "$sub_pid" || fail "subscriber"
+    grep -q '"seq": 1, "applied": 1, "rejected": 1' "$tmp/sub.err" || fail "Status is not seq 1, applied 1, rejected 1"
+    grep -q 're-grounding failed, the batch was not applied.*injected failure' "$tmp/sub.err" \
+      || fail "Status.last_error does not report the failed batch"
+    grep -q 'PoseUpdate "mug_fig11" rejected: update 1: re-grounding failed' "$tmp/semapd.err" \
+      || fail "semapd did not log the failed batch"
+    [[ $(grep -c '"seq":1,' "$tmp/sub.out") -ge 1 ]] || fail "no changes for seq 1"
+    ! grep -q '"seq":2,' "$tmp/sub.out" || fail "a second seq"
+    grep -q '"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" \
+      || fail "the applied sample did not lift the mug"
+    # Every change of the applied batch, exactly as for a daemon that never
+    # saw the failed one; and the same facts.
+    printf '%s\n' '{"pose": {"frame": "mug_fig11", "xyz": [1.2174, 1.4598, 1.05], "quat": [0, 0, -0.40848, 0.91277]}}' >"$tmp/lift.jsonl"
+    "$ref" "$scene" "$tmp/lift.jsonl" >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "reference"
+    diff "$tmp/ref.out" "$tmp/sub.out" >"$tmp/diff.err" || fail "change stream differs from a daemon without the failure"
+    "$sub" "${common[@]}" --facts >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
+    "$ref" "$scene" "$tmp/lift.jsonl" --facts >"$tmp/ref_facts.out" 2>"$tmp/ref2.err" || fail "reference facts"
+    diff "$tmp/ref_facts.out" "$tmp/facts.out" >"$tmp/diff2.err" || fail "facts differ from a daemon without the failure"
+    echo "kernel_failure: failed batch rejected and reported (Status, log), daemon alive; the retry is seq 1 with the reference's $(grep -c '"seq":1,' "$tmp/sub.out") changes and facts"
+    stop_daemon
+    ;;
+  query_limit)
+    start_daemon --query-max-pairs 1000
+    ask() { "$qry" "${common[@]}" --timeout-ms 20000 "$@"; }
+    rc=0; ask --test min_distance --subject '*' --object '*' >/dev/null 2>"$tmp/big.msg" || rc=$?
+    [[ $rc -eq 3 ]] || fail "over the limit: exit $rc, expected 3 (ok=false)"
+    grep -q 'pairs, over the limit of 1000 (semapd --query-max-pairs)' "$tmp/big.msg" \
+      || fail "over the limit: message '$(cat "$tmp/big.msg")'"
+    grep -q 'too_large\|over the limit' "$tmp/semapd.err" || fail "semapd did not log the refused query"
+    # Under the limit: answered as the CLI answers it.
+    args=(--test min_distance --subject mug_fig11 --object Table --sort asc)
+    "$cli" query "$scene" "${args[@]}" --json >"$tmp/cli_small.out" 2>"$tmp/cli_small.err" || fail "CLI small"
+    [[ -s "$tmp/cli_small.out" ]] || fail "CLI small: no rows"
+    ask "${args[@]}" >"$tmp/dds_small.out" 2>"$tmp/q_small.err" || fail "small query after the refused one"
+    diff "$tmp/cli_small.out" "$tmp/dds_small.out" >"$tmp/diff_small.err" || fail "small query rows differ"
+    echo "query_limit: $(grep -o '[0-9]* pairs' "$tmp/big.msg") refused over the limit of 1000; a small query answered as the CLI; daemon serves on"
     stop_daemon
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;

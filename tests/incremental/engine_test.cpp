@@ -14,6 +14,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "core/scene/scene.h"
 #include "incremental/fact_store.h"
@@ -239,6 +244,291 @@ TEST(Engine, BindCarriesTheMugWithTheTable) {
   ASSERT_TRUE(cs.has_value());
   EXPECT_EQ(parent_of("mug1"), "map");
   EXPECT_EQ(cs->counters.rebinds, 1);
+  ExpectMatchesOracle(engine);
+}
+
+// ---- A throwing kernel rolls the batch back ----------------------------
+
+// Everything observable about an engine, by name (ids of instances a
+// rolled-back batch had removed are new ones; frame versions move on):
+// seq, every frame's parent, X_PF and X_WF to the bit, every instance's
+// model, link frames and joint positions, the spec names in order and every
+// fact with its value and label.
+std::string State(const Engine& engine) {
+  const World& w = engine.world();
+  const FrameTree& tree = w.frame_tree();
+  std::map<std::string, std::string> frames;
+  for (FrameId f : tree.frames()) {
+    std::ostringstream os;
+    os << std::hexfloat;
+    const FrameId p = tree.parent(f);
+    os << " parent " << (p.is_valid() ? tree.name(p) : "-") << " X_PF";
+    for (int i = 0; i < 16; ++i) os << " " << tree.relative_pose(f).matrix()(i);
+    os << " X_WF";
+    for (int i = 0; i < 16; ++i) os << " " << tree.world_pose(f).matrix()(i);
+    frames[tree.name(f)] = os.str();
+  }
+  std::map<std::string, std::string> instances;
+  for (InstanceId id : w.instances()) {
+    const Instance& inst = w.instance(id);
+    std::ostringstream os;
+    os << std::hexfloat << " model " << w.model(inst.model()).name
+       << " links";
+    for (FrameId f : inst.link_frames()) os << " " << tree.name(f);
+    os << " q";
+    for (double q : inst.joint_positions()) os << " " << q;
+    instances[inst.name()] = os.str();
+  }
+  std::string out = "seq " + std::to_string(engine.seq()) + "\n";
+  for (const auto& [n, f] : frames) out += "frame " + n + f + "\n";
+  for (const auto& [n, i] : instances) out += "instance " + n + i + "\n";
+  for (const std::string& s : engine.spec_names()) out += "spec " + s + "\n";
+  return out + AllFacts(engine);
+}
+
+// The facts equal the brute-force grounding given the facts before the
+// batch (hysteresis).
+void ExpectMatchesOracleAfter(
+    const Engine& engine,
+    const std::map<std::string, std::vector<PairFact>>& before) {
+  for (const std::string& name : engine.spec_names()) {
+    const auto got = engine.Facts(name).value();
+    const auto it = before.find(name);
+    const auto want = GroundBruteForce(
+        engine.world(), *engine.FindSpec(name),
+        it == before.end() ? std::vector<PairFact>{} : it->second);
+    ASSERT_EQ(test::DumpFacts(engine.world(), got),
+              test::DumpFacts(engine.world(), want))
+        << name;
+  }
+}
+
+std::vector<std::string> AllLines(const ChangeSet& cs) {
+  std::vector<std::string> out = Lines(cs);
+  for (const ChangeLine& l : cs.values) out.push_back("value " + FormatChangeLine(l));
+  return out;
+}
+
+// Random batches on the engine test scene: poses, joints, adds, removes
+// (also of tables that carry bound mugs), reparents and a spec added and
+// removed, mostly valid.
+class RandomBatches {
+ public:
+  explicit RandomBatches(uint32_t seed) : rng_(seed) {}
+
+  UpdateBatch Next(const Engine& engine) {
+    const World& w = engine.world();
+    std::vector<std::string> mugs, tables;
+    for (InstanceId id : w.instances()) {
+      const Instance& inst = w.instance(id);
+      const std::string& model = w.model(inst.model()).name;
+      if (model == "mug") mugs.push_back(inst.name());
+      if (model == "table") tables.push_back(inst.name());
+    }
+    std::sort(mugs.begin(), mugs.end());
+    std::sort(tables.begin(), tables.end());
+    std::set<std::string> gone;
+    auto pick = [&](const std::vector<std::string>& v) -> std::string {
+      std::vector<std::string> live;
+      for (const std::string& n : v) {
+        if (!gone.count(n)) live.push_back(n);
+      }
+      if (live.empty()) return "";
+      return live[Int(0, static_cast<int>(live.size()) - 1)];
+    };
+    auto yaw = [&](double x, double y, double z) {
+      const double a = U(-3, 3);
+      return MakeTransformRpy(Vec3(x, y, z), {0, 0, a});
+    };
+    UpdateBatch b;
+    for (int k = Int(1, 4); k > 0; --k) {
+      const double r = U(0, 1);
+      if (r < 0.4) {
+        const std::string m = pick(mugs);
+        if (m.empty()) continue;
+        const double z = U(0, 1) < 0.5 ? 0.75 : U(0, 1.2);
+        b.Pose(m, yaw(U(-0.5, 3.5), U(-0.5, 0.5), z));
+      } else if (r < 0.5) {
+        const std::string t = pick(tables);
+        if (!t.empty()) b.Pose(t, yaw(U(-0.5, 3.5), U(-0.3, 0.3), 0));
+      } else if (r < 0.6) {
+        b.Joints("cab1", {{"slide", U(0, 0.4)}});
+      } else if (r < 0.72) {
+        const std::string t = pick(tables);
+        const std::string name = "mug_x" + std::to_string(next_++);
+        b.Add(name, "mug", U(0, 1) < 0.5 || t.empty() ? "map" : t,
+              yaw(U(-0.3, 3.3), U(-0.3, 0.3), U(0, 1) < 0.5 ? 0.75 : 0.9));
+        mugs.push_back(name);
+      } else if (r < 0.8) {
+        const std::string m = pick(mugs);
+        if (m.empty()) continue;
+        b.Remove(m);
+        gone.insert(m);
+      } else if (r < 0.84) {
+        const std::string t = pick(tables);
+        if (t.empty()) continue;
+        b.Remove(t);
+        gone.insert(t);
+      } else if (r < 0.88) {
+        const std::string name = "table_x" + std::to_string(next_++);
+        b.Add(name, "table", "map", yaw(U(-0.5, 3.5), U(-0.3, 0.3), 0));
+        tables.push_back(name);
+      } else if (r < 0.95) {
+        const std::string m = pick(mugs);
+        const std::string t = pick(tables);
+        if (m.empty()) continue;
+        const double q = U(0, 1);
+        b.Reparent(m, q < 0.3 || t.empty() ? "map" : q < 0.5 ? "cab1/drawer" : t,
+                   U(0, 1) < 0.5 ? KeepPose::kWorld : KeepPose::kRelative);
+      } else {
+        const auto names = engine.spec_names();
+        if (std::find(names.begin(), names.end(), "mug_near_mug") !=
+            names.end()) {
+          b.RemoveRelation("mug_near_mug");
+        } else {
+          RelationSpecDesc d;
+          d.name = "mug_near_mug";
+          d.test = "within_range";
+          d.subject.class_name = "Mug";
+          d.object.class_name = "Mug";
+          d.range = 0.4;
+          d.threshold = 0.02;
+          d.hysteresis_exit = 0.05;
+          b.AddRelation(d);
+        }
+      }
+    }
+    return b;
+  }
+
+  int Int(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng_); }
+  double U(double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng_);
+  }
+
+ private:
+  std::mt19937 rng_;
+  int next_ = 0;
+};
+
+const char* kBoundMugs = R"(
+  - name: mug_bound
+    test: "on"
+    subject: {class: Mug}
+    object: {class: Table}
+    bind: true
+)";
+
+TEST(EngineRollback, ThrowingKernelChangesNothingAndLaterBatchesAreAsWithoutIt) {
+  const SceneDescription scene = Scene(kBoundMugs);
+  int failed = 0, applied = 0, rejected = 0, structural_failed = 0;
+  for (uint32_t seed : {1u, 2u, 3u, 4u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    // `engine` sees every batch, some with a kernel that throws on its
+    // N-th pair; `reference` only the batches that went through.
+    Engine engine = FromScene(scene);
+    Engine reference = FromScene(scene);
+    int countdown = 0;  // throw on the countdown-th evaluation; 0: never
+    engine.SetEvaluationHookForTesting(
+        [&](const RelationSpec&, const Party&, const Party&) {
+          if (countdown > 0 && --countdown == 0) {
+            throw std::runtime_error("injected kernel failure");
+          }
+        });
+    RandomBatches gen(seed);
+    for (int i = 0; i < 150; ++i) {
+      SCOPED_TRACE("batch " + std::to_string(i + 1));
+      const UpdateBatch batch = gen.Next(engine);
+      const bool arm = gen.U(0, 1) < 0.35;
+      countdown = arm ? gen.Int(1, 8) : 0;
+      const std::string before = State(engine);
+      std::map<std::string, std::vector<PairFact>> facts_before;
+      for (const std::string& n : engine.spec_names()) {
+        facts_before[n] = engine.Facts(n).value();
+      }
+      Expected<ChangeSet> got = engine.Apply(batch);
+      const bool threw = arm && countdown == 0;
+      countdown = 0;
+      if (threw) {
+        ASSERT_FALSE(got.has_value());
+        ASSERT_EQ(got.errors().size(), 1u);
+        EXPECT_TRUE(test::ErrorMatches(
+            got.errors().front(), ErrorCode::kUnsupported, "update",
+            "re-grounding failed, the batch was not applied .*relation \"[a-z_]+\" "
+            ".*subject \".+\" .*object \".+\".*injected kernel failure"));
+        ASSERT_EQ(State(engine), before);
+        ++failed;
+        for (const Update& u : batch.updates) {
+          if (!std::holds_alternative<PoseUpdate>(u.op) &&
+              !std::holds_alternative<JointsUpdate>(u.op)) {
+            ++structural_failed;
+            break;
+          }
+        }
+        continue;
+      }
+      Expected<ChangeSet> want = reference.Apply(batch);
+      ASSERT_EQ(got.has_value(), want.has_value());
+      if (!got) {
+        ++rejected;
+        EXPECT_EQ(got.errors().front().ToString(),
+                  want.errors().front().ToString());
+        ASSERT_EQ(State(engine), before);
+        continue;
+      }
+      ++applied;
+      EXPECT_EQ(got->seq, want->seq);
+      EXPECT_EQ(AllLines(*got), AllLines(*want));
+      ASSERT_EQ(State(engine), State(reference));
+      ExpectMatchesOracleAfter(engine, facts_before);
+    }
+  }
+  // The run is not vacuous: kernel failures (also in batches that add,
+  // remove or reparent), applied batches, and some rejected ones.
+  EXPECT_GT(failed, 40);
+  EXPECT_GT(structural_failed, 10);
+  EXPECT_GT(applied, 200);
+  std::printf("rollback: %d batches failed in a kernel (%d structural), %d "
+              "applied, %d rejected\n",
+              failed, structural_failed, applied, rejected);
+}
+
+TEST(EngineRollback, FailedBatchKeepsNoPendingChangesAndTheNextOneReportsAll) {
+  Engine engine = FromScene(Scene(kBoundMugs));
+  bool fail = false;
+  engine.SetEvaluationHookForTesting(
+      [&](const RelationSpec& spec, const Party&, const Party&) {
+        if (fail && spec.name == "mug_near_cabinet_parts") {
+          throw Error(ErrorCode::kBadMesh, "kernel", "degenerate hull");
+        }
+      });
+  // Moving mug1 from table1 onto cab1 changes mug_on_table and
+  // mug_near_table before the per-link spec throws.
+  const UpdateBatch lift = UpdateBatch().Pose("mug1", At(0.1, 1.8, 0.7));
+  const std::string before = State(engine);
+  fail = true;
+  auto r = engine.Apply(lift);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_TRUE(test::ErrorMatches(r.errors().front(), ErrorCode::kUnsupported,
+                                 "update 1",
+                                 "relation \"mug_near_cabinet_parts\" "
+                                 "\\(within_range\\), subject \"mug1\".*"
+                                 "degenerate hull"));
+  EXPECT_EQ(State(engine), before);
+  EXPECT_EQ(engine.seq(), 0u);
+  // The same batch once the kernel works: seq 1, every change once, and the
+  // facts are the from-scratch grounding.
+  fail = false;
+  r = engine.Apply(lift);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->seq, 1u);
+  Engine fresh = FromScene(Scene(kBoundMugs));
+  auto want = fresh.Apply(lift);
+  ASSERT_TRUE(want.has_value());
+  EXPECT_EQ(Lines(*r), Lines(*want));
+  EXPECT_THAT(Lines(*r), ::testing::Contains(HasSubstr(
+                             R"("op":"-","rel":"mug_on_table","subject":"mug1")")));
+  EXPECT_EQ(State(engine), State(fresh));
   ExpectMatchesOracle(engine);
 }
 
