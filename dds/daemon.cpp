@@ -434,8 +434,12 @@ class Daemon::Impl {
   // Refuses a pair query with more pairs than options.query_max_pairs.
   void CheckWork(const World& world, const Query& q) const {
     if (opt_.query_max_pairs == 0) return;
-    const uint64_t s = SideParties(world, q.subject).size();
-    const uint64_t o = SideParties(world, q.object).size();
+    auto parties = [&](Selector side) -> uint64_t {
+      std::sort(side.names.begin(), side.names.end());  // Matches() wants it
+      return SideParties(world, side).size();
+    };
+    const uint64_t s = parties(q.subject);
+    const uint64_t o = parties(q.object);
     if (s * o <= opt_.query_max_pairs) return;
     throw Error(ErrorCode::kTooLarge, "query",
                 std::to_string(s) + " subject x " + std::to_string(o) +

@@ -14,7 +14,7 @@
 #               ok=false with a message and the daemon serves on
 #   kill_pub    a publisher SIGKILLed mid-stream leaves the daemon consistent
 #   two_pubs    two publishers at once on different objects
-#   query_concurrent  a long `*` x `*` query does not hold up updates, and
+#   query_concurrent  a long body distance query does not hold up updates, and
 #               its reply is the answer at the seq it names
 #   kernel_failure  a batch whose re-grounding throws (injected) is
 #               rejected and rolled back; the daemon serves on

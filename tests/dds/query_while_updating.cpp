@@ -2,8 +2,8 @@
 // semap-dds-query-while-updating: the DDS test that a long query does not
 // hold up updates (dds_test.sh mode query_concurrent). Against a running
 // semapd on the office scene it moves mug_fig11 one metre further out per
-// pose sample (one batch, one seq each), asks a `*` x `*` body distance
-// query from a second thread and keeps publishing, waiting for each pose's
+// pose sample (one batch, one seq each), asks a Mug x `*` body distance
+// query (seconds of work) from a second thread and keeps publishing, waiting for each pose's
 // Status seq, until the reply arrives. It then checks, by order only:
 //   - Status seq advanced past the reply's seq at least kMinAdvances times
 //     before the reply arrived (the update loop ran while the query did);
@@ -52,7 +52,7 @@ std::array<double, 3> PoseOf(int i) { return {100.0 + i, 1.4598, 0.75}; }
 semap::QueryOptions LongQuery() {
   semap::QueryOptions q;
   q.test = "min_distance";
-  q.subject = "*";
+  q.subject = "Mug";
   q.object = "*";
   q.geometry = "body";
   q.sort = "desc";
