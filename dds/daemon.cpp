@@ -102,7 +102,7 @@ class Daemon::Impl {
   Impl(const SceneDescription& scene, DaemonOptions options)
       : opt_(std::move(options)),
         map_(scene),
-        replica_(BuildWorld(scene), BindSpecs(scene)) {
+        replica_scene_(scene) {
     if (!opt_.log) {
       opt_.log = [](const std::string& s) {
         std::fprintf(stderr, "semapd: %s\n", s.c_str());
@@ -402,6 +402,10 @@ class Daemon::Impl {
   // kCatchUpBatches, or after kCatchUpMs) and answers each query after
   // catching up with every batch accepted before it.
   void QueryLoop() {
+    // Built here, not before the readers exist: startup takes no longer.
+    // The map was built from the same scene, so this cannot fail.
+    replica_.emplace(BuildWorld(replica_scene_), BindSpecs(replica_scene_));
+    replica_scene_ = SceneDescription();
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
       cv_.wait_for(lock, std::chrono::milliseconds(kCatchUpMs), [&] {
@@ -419,7 +423,7 @@ class Daemon::Impl {
       lock.unlock();
       for (const UpdateBatch& b : batches) {
         // The map accepted it on the same world, so the replica does too.
-        const Expected<ChangeSet> r = replica_.Apply(b);
+        const Expected<ChangeSet> r = replica_->Apply(b);
         if (!r) {
           opt_.log("query replica rejected an accepted batch (queries may "
                    "now disagree with the map): " +
@@ -454,8 +458,8 @@ class Daemon::Impl {
   // ok=false with the message, never an exception out of the thread.
   void AnswerQuery(const QueryJob& job) {
     ++queries_;
-    const World& world = replica_.world();
-    const uint64_t seq = replica_.seq();
+    const World& world = replica_->world();
+    const uint64_t seq = replica_->seq();
     char* client_id = const_cast<char*>(job.client_id.c_str());
     std::vector<std::string> names;  // keeps row strings alive
     std::vector<semap_QueryRow> rows;
@@ -632,8 +636,10 @@ class Daemon::Impl {
   std::atomic<uint64_t> write_errors_{0};
   std::mutex log_mu_;
 
-  // The query thread: its replica, and what the update loop hands it.
-  incremental::Engine replica_;
+  // The query thread: its replica (built from the scene on the thread), and
+  // what the update loop hands it.
+  SceneDescription replica_scene_;
+  std::optional<incremental::Engine> replica_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<UpdateBatch> batches_;  // accepted, not yet in the replica
