@@ -300,6 +300,7 @@ class SemanticMap::Impl {
     if (!evaluator_) return engine_->Apply(batch);
     if (auto refused = CheckNewSpecs(batch); !refused) return refused.errors();
     batch_ = &batch;
+    rounds_ran_ = false;
     derived_.clear();
     Expected<ChangeSet> r =
         engine_->Apply(batch, [this](const std::vector<ChangeLine>& lines,
@@ -307,7 +308,13 @@ class SemanticMap::Impl {
           return Round(lines, values);
         });
     batch_ = nullptr;
-    if (!r) return r;
+    if (!r) {
+      // The engine rolled the batch back after the rules had seen some of
+      // its rounds: the rules start again from the restored facts.
+      if (rounds_ran_) RebuildEvaluator();
+      derived_.clear();
+      return r;
+    }
     ChangeSet& cs = r.value();
     for (const auto& [key, net] : derived_) {
       if (net == 0) continue;
@@ -366,6 +373,7 @@ class SemanticMap::Impl {
   std::vector<incremental::ClassChange> Round(
       const std::vector<ChangeLine>& lines,
       const std::vector<ChangeLine>& values) {
+    rounds_ran_ = true;
     std::vector<std::string> removed;
     if (batch_ != nullptr) {
       AddBatchInstances(*batch_, &removed);
@@ -450,6 +458,15 @@ class SemanticMap::Impl {
     return {};
   }
 
+  // A fresh evaluator over the engine's current instances and facts.
+  void RebuildEvaluator() {
+    Program program = evaluator_->program();
+    evaluator_.emplace(std::move(program));
+    AddInstances(engine_->world(), *evaluator_);
+    Feed(engine_->InitialGrounding().changes);
+    (void)evaluator_->Commit();
+  }
+
   // The lines of the relations the rules read, as base changes.
   void Feed(const std::vector<ChangeLine>& lines) {
     for (const ChangeLine& l : lines) {
@@ -502,6 +519,7 @@ class SemanticMap::Impl {
   std::optional<Engine> engine_;
   // During Apply: the batch, until its first round took its instances.
   const UpdateBatch* batch_ = nullptr;
+  bool rounds_ran_ = false;  // during Apply: the rules saw a round
   // The derived changes of the rounds so far, netted: +1 added, -1 removed.
   std::map<std::tuple<std::string, std::string, std::string>, int> derived_;
 };

@@ -5,6 +5,7 @@
 // rounds, and the initial grounding as a fixpoint.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,58 @@ TEST(RoundHook, ClassChangesOfRemovedInstancesAreIgnored) {
   EXPECT_EQ(Text(cs.changes), (std::vector<std::string>{"- hot_touch a b"}));
   // b is Hot now, but touches nothing that is left.
   EXPECT_TRUE(engine.world().IsA(*engine.world().FindInstance("b"), "Hot"));
+}
+
+TEST(RoundHook, AHookThatThrowsRollsTheWholeBatchBack) {
+  Script init;
+  init.rounds = {{{"a", "Hot", true}}};
+  Engine engine(Crates(), HotTouch(), init.Hook());
+  UpdateBatch batch;
+  batch.Pose("c", Translation(0, 1, 0));
+  int calls = 0;
+  const RoundHook throwing = [&](const std::vector<ChangeLine>&,
+                                 const std::vector<ChangeLine>&) {
+    if (++calls == 2) throw std::runtime_error("rules failed");
+    return std::vector<ClassChange>{{"c", "Hot", true}, {"a", "Hot", false}};
+  };
+  const auto r = engine.Apply(batch, throwing);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.errors().front().code, ErrorCode::kUnsupported);
+  EXPECT_NE(r.errors().front().message.find("rules failed"), std::string::npos);
+  const World& w = engine.world();
+  EXPECT_TRUE(w.IsA(*w.FindInstance("a"), "Hot"));
+  EXPECT_FALSE(w.IsA(*w.FindInstance("c"), "Hot"));
+  EXPECT_EQ(w.world_pose(*w.FindInstance("c")).translation().x(), 5.0);
+  EXPECT_EQ(engine.seq(), 0u);
+  EXPECT_EQ(Text(engine.InitialGrounding().changes),
+            (std::vector<std::string>{"+ hot_touch a b"}));
+  // The same batch then gives what it gives on an engine that never saw
+  // the failure.
+  Script script;
+  script.rounds = {{{"c", "Hot", true}, {"a", "Hot", false}}};
+  EXPECT_EQ(Text(engine.Apply(batch, script.Hook()).value().changes),
+            (std::vector<std::string>{"+ hot_touch c a", "+ hot_touch c b",
+                                      "- hot_touch a b"}));
+}
+
+TEST(RoundHook, RoundsThatDoNotSettleAreAnErrorAndChangeNothing) {
+  Script init;
+  init.rounds = {{{"a", "Hot", true}}};
+  Engine engine(Crates(), HotTouch(), init.Hook());
+  bool hot = true;
+  const RoundHook flip = [&](const std::vector<ChangeLine>&,
+                             const std::vector<ChangeLine>&) {
+    hot = !hot;
+    return std::vector<ClassChange>{{"a", "Hot", hot}};
+  };
+  UpdateBatch batch;
+  batch.Pose("c", Translation(6, 0, 0));
+  const auto r = engine.Apply(batch, flip);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.errors().front().message.find("did not settle"),
+            std::string::npos);
+  EXPECT_TRUE(engine.world().IsA(*engine.world().FindInstance("a"), "Hot"));
+  EXPECT_EQ(engine.seq(), 0u);
 }
 
 }  // namespace
