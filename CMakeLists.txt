@@ -25,6 +25,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost REQUIRED)
 find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
 
 # Warnings for our own targets only.
 function(semap_warnings target)

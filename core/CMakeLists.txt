@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # semap_core: geometry, frames, models, instances, import and scene files.
 # Each area is an object library so that it builds and tests on its own;
-# semap_core bundles them. CGAL, urdfdom and yaml-cpp stay PRIVATE.
+# semap_core bundles them. CGAL, assimp, urdfdom and yaml-cpp stay PRIVATE.
 
 function(semap_core_part name)
   add_library(${name} OBJECT ${ARGN})
@@ -20,7 +20,8 @@ semap_core_part(semap_core_geometry
   geometry/mesh.cpp
   geometry/mesh_io.cpp
   geometry/geometry_set.cpp)
-target_link_libraries(semap_core_geometry PRIVATE CGAL::CGAL)
+# assimp reads COLLADA only, inside mesh_io.cpp.
+target_link_libraries(semap_core_geometry PRIVATE CGAL::CGAL assimp::assimp)
 
 semap_core_part(semap_core_model
   model/model.cpp
@@ -75,6 +76,6 @@ target_include_directories(semap_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(semap_core
   PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL assimp::assimp urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
           Boost::boost fcl)
 target_compile_features(semap_core PUBLIC cxx_std_20)

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libcgal-dev libfcl-dev libccd-dev liburdfdom-dev libboost-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev cyclonedds-dev cyclonedds-tools
+  libassimp-dev
   libserd-dev python3-rdflib python3-yaml
   iproute2 util-linux
 )

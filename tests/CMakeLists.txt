@@ -26,6 +26,10 @@ function(semap_test)
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${T_NAME} PRIVATE semap_test_common Eigen3::Eigen
     GTest::gtest_main GTest::gmock ${T_LIBS})
+  # The geometry part's mesh reader uses assimp (COLLADA).
+  if("geometry" IN_LIST T_PARTS)
+    target_link_libraries(${T_NAME} PRIVATE assimp::assimp)
+  endif()
   target_compile_definitions(${T_NAME} PRIVATE
     SEMAP_TEST_DATA="${SEMAP_TEST_DATA_DIR}"
     SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -342,7 +342,7 @@ void AddInputOptions(CLI::App& command, InputOptions* options) {
       ->type_name("NAME=DIR");
   command.add_flag("--skip-unsupported-meshes",
                    options->skip_unsupported_meshes,
-                   "Drop meshes in formats semap cannot read (COLLADA .dae) "
+                   "Drop meshes in formats semap cannot read (e.g. .3ds) "
                    "with a warning instead of failing");
 }
 

@@ -41,7 +41,7 @@ InputKind DetectInputKind(const std::string& path);
 struct InputOptions {
   /** `name=dir` entries of --package. */
   std::vector<std::string> packages;
-  /** Drop meshes in formats the reader does not handle (COLLADA .dae). */
+  /** Drop meshes in formats the reader does not handle (e.g. .3ds). */
   bool skip_unsupported_meshes = false;
 };
 

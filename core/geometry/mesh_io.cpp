@@ -7,8 +7,14 @@
 // CGAL rejects), PLY list counts wide enough to request gigabytes, OFF
 // headers that claim more elements than the file can hold, indices out of
 // range and non-finite coordinates. Binary STL is read here directly.
+// COLLADA goes through assimp (its Collada importer only), flattened into one
+// welded triangle mesh in the file's units converted to metres.
 #include "core/geometry/mesh_io.h"
 
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <CGAL/IO/OBJ.h>
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
@@ -24,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -63,6 +70,18 @@ std::string ReadAll(const std::string& path, uint64_t size) {
   return data;
 }
 
+// Applies the triangle limit and refuses a mesh without triangles (`none`
+// says why there are none).
+void CheckTriangleCount(uint64_t num_triangles, const std::string& path,
+                        const MeshLimits& limits, const std::string& none) {
+  if (num_triangles > limits.max_triangles) {
+    Fail(ErrorCode::kTooLarge, path,
+         std::to_string(num_triangles) + " triangles exceed the limit of " +
+             std::to_string(limits.max_triangles));
+  }
+  if (num_triangles == 0) Fail(ErrorCode::kBadMesh, path, none);
+}
+
 // Turns a polygon soup into a triangle mesh: fans polygons, checks indices
 // and coordinates, applies the limits.
 TriangleMesh SoupToMesh(const std::vector<Point>& points,
@@ -76,17 +95,10 @@ TriangleMesh SoupToMesh(const std::vector<Point>& points,
   for (const Polygon& p : polygons) {
     if (p.size() >= 3) num_triangles += p.size() - 2;
   }
-  if (num_triangles > limits.max_triangles) {
-    Fail(ErrorCode::kTooLarge, path,
-         std::to_string(num_triangles) + " triangles exceed the limit of " +
-             std::to_string(limits.max_triangles));
-  }
-  if (num_triangles == 0) {
-    Fail(ErrorCode::kBadMesh, path,
-         "mesh has no triangles (" + std::to_string(points.size()) +
-             " vertices, " + std::to_string(polygons.size()) +
-             " faces; a point cloud?)");
-  }
+  CheckTriangleCount(num_triangles, path, limits,
+                     "mesh has no triangles (" + std::to_string(points.size()) +
+                         " vertices, " + std::to_string(polygons.size()) +
+                         " faces; a point cloud?)");
   TriangleMesh mesh;
   mesh.vertices.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
@@ -399,20 +411,112 @@ TriangleMesh ReadOff(const std::string& path, uint64_t size,
   return SoupToMesh(points, polygons, path, limits);
 }
 
+
+// True when the first kilobytes hold a <COLLADA element (any case), so that
+// assimp never falls back to guessing another format from the content.
+bool LooksLikeCollada(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return Lower(head).find("<collada") != std::string::npos;
+}
+
+// COLLADA through assimp: node transforms and <unit meter="..."> are baked
+// into the vertices (aiProcess_PreTransformVertices), polygons are
+// triangulated, points and lines are dropped. <up_axis> is not applied: as
+// RViz, MoveIt's geometric_shapes and Gazebo do, the file's coordinates are
+// the link's coordinates (ROS meshes exported Y_UP, like the PR2 fingers in
+// urdf_tutorial, are modelled in the link frame regardless). Identical
+// positions are welded, as for binary STL.
+TriangleMesh ReadDae(const std::string& path, const MeshLimits& limits) {
+  if (!LooksLikeCollada(path)) {
+    Fail(ErrorCode::kBadMesh, path,
+         "not a COLLADA file (no <COLLADA> element at the start)");
+  }
+  Assimp::Importer importer;
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // Only geometry is wanted; skip what the importer would otherwise keep.
+  importer.SetPropertyInteger(
+      AI_CONFIG_PP_RVC_FLAGS,
+      aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
+          aiComponent_COLORS | aiComponent_TEXCOORDS |
+          aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+          aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS |
+          aiComponent_MATERIALS);
+  const unsigned flags = aiProcess_ValidateDataStructure |
+                         aiProcess_RemoveComponent | aiProcess_Triangulate |
+                         aiProcess_PreTransformVertices |
+                         aiProcess_SortByPType;
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (scene == nullptr) {
+    Fail(ErrorCode::kBadMesh, path,
+         std::string("malformed COLLADA: ") + importer.GetErrorString());
+  }
+  uint64_t num_triangles = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      if (mesh->mFaces[f].mNumIndices == 3) ++num_triangles;
+    }
+  }
+  CheckTriangleCount(num_triangles, path, limits,
+                     "COLLADA file has no triangles (" +
+                         std::to_string(scene->mNumMeshes) + " meshes)");
+  struct KeyHash {
+    size_t operator()(const std::array<double, 3>& k) const {
+      size_t h = 0;
+      for (double c : k) h = h * 1000003u ^ std::hash<double>()(c);
+      return h;
+    }
+  };
+  std::unordered_map<std::array<double, 3>, uint32_t, KeyHash> index;
+  TriangleMesh out;
+  out.triangles.reserve(num_triangles);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    std::vector<uint32_t> welded(mesh->mNumVertices);
+    for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
+      const aiVector3D& v = mesh->mVertices[i];
+      // + 0.0 folds -0 into 0 so that both weld.
+      const std::array<double, 3> p = {double{v.x} + 0.0, double{v.y} + 0.0,
+                                       double{v.z} + 0.0};
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) ||
+          !std::isfinite(p[2])) {
+        std::ostringstream os;
+        os << "mesh " << m << " vertex " << i << " is not finite: [" << p[0]
+           << ", " << p[1] << ", " << p[2] << "]";
+        Fail(ErrorCode::kBadMesh, path, os.str());
+      }
+      auto [it, inserted] =
+          index.emplace(p, static_cast<uint32_t>(out.vertices.size()));
+      if (inserted) out.vertices.emplace_back(p[0], p[1], p[2]);
+      welded[i] = it->second;
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // a point or a line
+      std::array<uint32_t, 3> tri;
+      for (int k = 0; k < 3; ++k) {
+        // aiProcess_ValidateDataStructure has checked the range.
+        tri[k] = welded[face.mIndices[k]];
+      }
+      out.triangles.push_back(tri);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 TriangleMesh ReadMeshFile(const std::string& path, const MeshLimits& limits) {
   namespace fs = std::filesystem;
   const std::string ext = Lower(fs::path(path).extension().string());
-  if (ext == ".dae") {
-    Fail(ErrorCode::kUnsupported, path,
-         "COLLADA (.dae) meshes are not supported; convert to STL, OBJ, PLY "
-         "or OFF");
-  }
-  if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off") {
+  if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off" &&
+      ext != ".dae") {
     Fail(ErrorCode::kUnsupported, path,
          "unsupported mesh extension \"" + ext +
-             "\" (expected .stl, .obj, .ply or .off)");
+             "\" (expected .stl, .obj, .ply, .off or .dae)");
   }
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -434,6 +538,7 @@ TriangleMesh ReadMeshFile(const std::string& path, const MeshLimits& limits) {
     if (ext == ".stl") return ReadStl(path, size, limits);
     if (ext == ".obj") return ReadObj(path, size, limits);
     if (ext == ".ply") return ReadPly(path, limits);
+    if (ext == ".dae") return ReadDae(path, limits);
     return ReadOff(path, size, limits);
   } catch (const Error&) {
     throw;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// Reading mesh files (STL binary and ASCII, OBJ, PLY, OFF) into a
-// TriangleMesh through CGAL's polygon-soup IO, with the limits that keep an
-// absurd file from exhausting memory. Polygons with more than three corners
-// are fanned into triangles.
+// Reading mesh files (STL binary and ASCII, OBJ, PLY, OFF through CGAL's
+// polygon-soup IO; COLLADA through assimp) into a TriangleMesh, with the
+// limits that keep an absurd file from exhausting memory. Polygons with more
+// than three corners are fanned into triangles.
 #pragma once
 
 #include <cstdint>
@@ -21,9 +21,16 @@ struct MeshLimits {
 
 /**
  * Reads a mesh file; the format is chosen by extension (case-insensitive:
- * .stl, .obj, .ply, .off). Binary STL is told from ASCII by its size
+ * .stl, .obj, .ply, .off, .dae). Binary STL is told from ASCII by its size
  * (84 + 50 n bytes), not by a leading "solid".
- * @throws Error kFileNotFound, kUnsupported (extension, e.g. .dae), kBadMesh
+ *
+ * COLLADA (.dae): every mesh instanced by the scene's nodes, with the node
+ * transforms applied, in metres (`<unit meter="m">` scales the coordinates),
+ * triangulated, points and lines dropped, identical positions welded.
+ * `<up_axis>` is not applied, as in RViz, MoveIt and Gazebo: a ROS mesh's
+ * coordinates are its link's coordinates (x forward, z up) whatever the
+ * exporter wrote (urdf_tutorial's Y_UP fingers rely on this).
+ * @throws Error kFileNotFound, kUnsupported (extension, e.g. .3ds), kBadMesh
  * (unreadable, no triangles, non-finite coordinates, indices out of range),
  * kTooLarge; the message names the file.
  */

@@ -3,7 +3,7 @@
 // cylinder, sphere, mesh with scale) into a Model. Mesh URIs are resolved
 // relative to the URDF, through a package map for package://name/..., and as
 // a fallback by stripping package:// and resolving relative to the URDF.
-// A mesh in a format the mesh reader does not handle (COLLADA .dae) fails the
+// A mesh in a format the mesh reader does not handle (e.g. .3ds) fails the
 // import unless `skip_unsupported_meshes` drops it with a warning.
 #pragma once
 
@@ -25,7 +25,7 @@ struct UrdfOptions {
   bool visual_fallback = true;
   /**
    * Drop mesh shapes whose format ReadMeshFile does not support (kUnsupported,
-   * e.g. COLLADA .dae) and note each in Model::warnings, instead of failing.
+   * e.g. .3ds) and note each in Model::warnings, instead of failing.
    */
   bool skip_unsupported_meshes = false;
   MeshLimits mesh_limits;

@@ -44,7 +44,8 @@ set(urdf_links
   urdf_tutorial/urdf/02-multipleshapes.urdf=2
   urdf_tutorial/urdf/03-origins.urdf=2
   urdf_tutorial/urdf/04-materials.urdf=3)
-# COLLADA meshes: refused, and accepted with --skip-unsupported-meshes.
+# COLLADA meshes: read (through assimp), with or without
+# --skip-unsupported-meshes.
 set(urdf_dae
   urdf_tutorial/urdf/05-visual.urdf=16
   urdf_tutorial/urdf/06-flexible.urdf=16
@@ -60,14 +61,11 @@ foreach(entry IN LISTS urdf_links urdf_dae)
   list(APPEND listed ${rel})
   get_filename_component(stem ${rel} NAME_WE)
   string(MAKE_C_IDENTIFIER ${stem} id)
+  cli_test(NAME cli_urdf_${id}_links CASE urdf_links
+    ARGS ${urdf_dir}/${rel} ${links} LABELS urdf)
   if(entry IN_LIST urdf_dae)
-    cli_test(NAME cli_urdf_${id}_dae_refused CASE urdf_dae_refused
-      ARGS ${urdf_dir}/${rel} LABELS urdf)
-    cli_test(NAME cli_urdf_${id}_links CASE urdf_links
+    cli_test(NAME cli_urdf_${id}_links_skip_flag CASE urdf_links
       ARGS ${urdf_dir}/${rel} ${links} --skip-unsupported-meshes LABELS urdf)
-  else()
-    cli_test(NAME cli_urdf_${id}_links CASE urdf_links
-      ARGS ${urdf_dir}/${rel} ${links} LABELS urdf)
   endif()
 endforeach()
 foreach(rel IN LISTS urdf_bad)

@@ -124,11 +124,6 @@ case "$case_name" in
     expect_bad_input "$file"
     ;;
 
-  urdf_dae_refused)  # FILE: COLLADA meshes fail without the flag
-    run check "$1"
-    expect_bad_input "$1" ".dae" "unsupported"
-    ;;
-
   urdf_joint_types)  # r2d2: joints by type
     run check "$DATA/urdf/bullet3/r2d2.urdf"
     expect_ok

@@ -12,9 +12,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/common/error.h"
 #include "tests/common/expect_error.h"
@@ -112,6 +115,8 @@ const std::map<std::string, size_t>& ExpectedCounts() {
       {"bullet3/widowx/meshes/shoulder_link.stl", 236},
       {"bullet3/widowx/meshes/wrist_1_link.stl", 636},
       {"bullet3/widowx/meshes/wrist_2_link.stl", 660},
+      {"urdf_tutorial/meshes/l_finger.dae", 2000},
+      {"urdf_tutorial/meshes/l_finger_tip.dae", 1000},
   };
   return counts;
 }
@@ -121,8 +126,6 @@ const std::map<std::string, ErrorCode>& ExpectedFailures() {
   static const std::map<std::string, ErrorCode> failures = {
       {"assimp_meshes/OBJ/point_cloud.obj", ErrorCode::kBadMesh},
       {"assimp_meshes/PLY/points.ply", ErrorCode::kBadMesh},
-      {"urdf_tutorial/meshes/l_finger.dae", ErrorCode::kUnsupported},
-      {"urdf_tutorial/meshes/l_finger_tip.dae", ErrorCode::kUnsupported},
   };
   return failures;
 }
@@ -182,16 +185,13 @@ TEST(ReadMeshFile, EveryInventoryMeshHasItsTriangleCount) {
   }
 }
 
-TEST(ReadMeshFile, PointCloudsAndColladaFailCleanly) {
+TEST(ReadMeshFile, PointCloudsFailCleanly) {
   for (const auto& [file, code] : ExpectedFailures()) {
     SCOPED_TRACE(file);
     const Error e = CatchError([&] { ReadMeshFile(kUrdf + file); });
     EXPECT_EQ(e.code(), code) << e.what();
     EXPECT_THAT(e.what(), HasSubstr(file));
   }
-  const Error e = CatchError(
-      [&] { ReadMeshFile(kUrdf + "urdf_tutorial/meshes/l_finger.dae"); });
-  EXPECT_THAT(e.what(), HasSubstr("COLLADA"));
   const Error p = CatchError(
       [&] { ReadMeshFile(kUrdf + "assimp_meshes/OBJ/point_cloud.obj"); });
   EXPECT_THAT(p.what(), HasSubstr("no faces"));
@@ -410,6 +410,205 @@ TEST(ReadMeshFile, MissingAndUnsupported) {
   WriteBytes(junk, std::string(200, 'x'));
   EXPECT_EQ(CatchError([&] { ReadMeshFile(junk); }).code(),
             ErrorCode::kBadMesh);
+}
+
+// An independent reading of the simple COLLADA files of urdf_tutorial: one
+// <triangles> list over one positions array, instanced by one node whose
+// transform is a scale alone. Returns the referenced positions in metres.
+struct DaeReading {
+  size_t triangles = 0;
+  std::vector<Vec3> positions;  // per referenced corner, scaled
+};
+
+std::string Between(const std::string& s, const std::string& open,
+                    const std::string& close, size_t from = 0) {
+  const size_t a = s.find(open, from);
+  if (a == std::string::npos) return "";
+  const size_t b = s.find(close, a + open.size());
+  if (b == std::string::npos) return "";
+  return s.substr(a + open.size(), b - a - open.size());
+}
+
+// The text of the first element `name` at or after `from`.
+std::string Element(const std::string& s, const std::string& name,
+                    size_t from = 0) {
+  const size_t a = s.find("<" + name, from);
+  if (a == std::string::npos) return "";
+  return Between(s, ">", "</" + name + ">", a);
+}
+
+std::vector<double> Numbers(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<double> out;
+  for (double d; in >> d;) out.push_back(d);
+  return out;
+}
+
+DaeReading ReadDaeByHand(const std::string& path) {
+  std::ifstream in(path);
+  const std::string xml((std::istreambuf_iterator<char>(in)),
+                        std::istreambuf_iterator<char>());
+  DaeReading r;
+  const double meter = std::stod(Between(xml, "meter=\"", "\""));
+  // The node: translate 0 0 0, rotations by 0 degrees, then a scale.
+  const std::string node = Between(xml, "<node ", "</node>");
+  EXPECT_EQ(Numbers(Element(node, "translate")), std::vector<double>(3, 0.0));
+  for (size_t at = node.find("<rotate"); at != std::string::npos;
+       at = node.find("<rotate", at + 1)) {
+    const std::vector<double> axis_angle = Numbers(Element(node, "rotate", at));
+    EXPECT_EQ(axis_angle.size(), 4u);
+    EXPECT_EQ(axis_angle.back(), 0.0);
+  }
+  const std::vector<double> scale = Numbers(Element(node, "scale"));
+  if (scale.size() != 3) {
+    ADD_FAILURE() << "no <scale> in the node";
+    return r;
+  }
+  const size_t positions_at = xml.find("-positions-array\"");
+  const std::vector<double> xyz =
+      Numbers(Between(xml, ">", "</float_array>", positions_at));
+  const std::string tris = Between(xml, "<triangles ", "</triangles>");
+  r.triangles = std::stoul(Between(tris, "count=\"", "\""));
+  size_t inputs = 0;
+  for (size_t at = tris.find("<input"); at != std::string::npos;
+       at = tris.find("<input", at + 1)) {
+    ++inputs;
+  }
+  EXPECT_NE(tris.find("\"VERTEX\" source=\"#"), std::string::npos);
+  EXPECT_NE(Between(tris, "\"VERTEX\"", "/>").find("offset=\"0\""),
+            std::string::npos);
+  const std::vector<double> p = Numbers(Element(tris, "p"));
+  EXPECT_EQ(p.size(), r.triangles * 3 * inputs);
+  for (size_t i = 0; i < p.size(); i += inputs) {
+    const size_t v = static_cast<size_t>(p[i]);
+    r.positions.emplace_back(xyz.at(3 * v) * scale[0] * meter,
+                             xyz.at(3 * v + 1) * scale[1] * meter,
+                             xyz.at(3 * v + 2) * scale[2] * meter);
+  }
+  return r;
+}
+
+TEST(ReadMeshFile, ColladaMatchesTheFilesOwnNumbers) {
+  for (const std::string rel : {"urdf_tutorial/meshes/l_finger.dae",
+                                "urdf_tutorial/meshes/l_finger_tip.dae"}) {
+    SCOPED_TRACE(rel);
+    const DaeReading expected = ReadDaeByHand(kUrdf + rel);
+    ASSERT_GT(expected.triangles, 0u);
+    const TriangleMesh m = ReadMeshFile(kUrdf + rel);
+    EXPECT_EQ(m.num_triangles(), expected.triangles);
+    // Distinct referenced positions (the reader welds equal positions;
+    // float precision, as assimp keeps them).
+    std::set<std::array<float, 3>> distinct;
+    for (const Vec3& v : expected.positions) {
+      distinct.insert({static_cast<float>(v.x()), static_cast<float>(v.y()),
+                       static_cast<float>(v.z())});
+    }
+    EXPECT_EQ(m.num_vertices(), distinct.size());
+    // Y_UP in the file, and not rotated: the bounds are the file's own.
+    const Aabb3 want = ComputeAabb(expected.positions);
+    const Aabb3 got = ComputeAabb(m.vertices);
+    EXPECT_TRUE(got.min.isApprox(want.min, 1e-6))
+        << got.min.transpose() << " vs " << want.min.transpose();
+    EXPECT_TRUE(got.max.isApprox(want.max, 1e-6))
+        << got.max.transpose() << " vs " << want.max.transpose();
+  }
+  // Hand-checked from l_finger.dae: x in [-0.09173892, 0.9539831] scaled by
+  // the node's 0.1, z in [-0.2775011, 0.2775228] scaled by 0.10125.
+  const Aabb3 b =
+      ComputeAabb(ReadMeshFile(kUrdf + "urdf_tutorial/meshes/l_finger.dae")
+                      .vertices);
+  EXPECT_NEAR(b.min.x(), -0.009173892, 1e-8);
+  EXPECT_NEAR(b.max.x(), 0.09539831, 1e-8);
+  EXPECT_NEAR(b.max.z(), 0.2775228 * 0.10125, 1e-8);
+}
+
+// A COLLADA document with one node instancing a <polylist> of the given
+// vertex counts over the given positions.
+std::string Dae(const std::string& unit, const std::string& up,
+                const std::string& positions, const std::string& vcount,
+                const std::string& indices, size_t count,
+                const std::string& node_extra = "") {
+  const size_t n = Numbers(positions).size();
+  return "<?xml version=\"1.0\"?>\n"
+         "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
+         "version=\"1.4.1\">\n<asset>" +
+         unit + "<up_axis>" + up +
+         "</up_axis></asset>\n<library_geometries><geometry id=\"g\">"
+         "<mesh><source id=\"p\"><float_array id=\"pa\" count=\"" +
+         std::to_string(n) + "\">" + positions +
+         "</float_array><technique_common><accessor source=\"#pa\" count=\"" +
+         std::to_string(n / 3) +
+         "\" stride=\"3\"><param name=\"X\" type=\"float\"/>"
+         "<param name=\"Y\" type=\"float\"/><param name=\"Z\" "
+         "type=\"float\"/></accessor></technique_common></source>"
+         "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/>"
+         "</vertices><polylist count=\"" +
+         std::to_string(count) +
+         "\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+         "<vcount>" +
+         vcount + "</vcount><p>" + indices +
+         "</p></polylist></mesh></geometry></library_geometries>\n"
+         "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\">" +
+         node_extra +
+         "<instance_geometry url=\"#g\"/></node></visual_scene>"
+         "</library_visual_scenes>\n<scene><instance_visual_scene "
+         "url=\"#s\"/></scene>\n</COLLADA>\n";
+}
+
+TEST(ReadMeshFile, ColladaUnitScalesAndUpAxisIsKept) {
+  // A unit square quad (fanned into 2 triangles) in millimetres.
+  const std::string quad = "0 0 0 1000 0 0 1000 2000 0 0 2000 3000";
+  for (const std::string up : {"Z_UP", "Y_UP", "X_UP"}) {
+    SCOPED_TRACE(up);
+    const std::string path = TempPath("quad_" + up + ".dae");
+    WriteBytes(path, Dae("<unit name=\"millimeter\" meter=\"0.001\"/>", up,
+                         quad, "4", "0 1 2 3", 1));
+    const TriangleMesh m = ReadMeshFile(path);
+    EXPECT_EQ(m.num_triangles(), 2u);
+    ASSERT_EQ(m.num_vertices(), 4u);
+    const Aabb3 b = ComputeAabb(m.vertices);
+    EXPECT_TRUE(b.min.isApprox(Vec3(0, 0, 0), 1e-9)) << b.min.transpose();
+    EXPECT_TRUE(b.max.isApprox(Vec3(1, 2, 3), 1e-6)) << b.max.transpose();
+  }
+  // Node transforms apply: a translation of 5 m along y.
+  const std::string moved = TempPath("moved.dae");
+  WriteBytes(moved, Dae("<unit meter=\"1\"/>", "Z_UP", quad, "4", "0 1 2 3", 1,
+                        "<translate>0 5 0</translate>"));
+  const Aabb3 b = ComputeAabb(ReadMeshFile(moved).vertices);
+  EXPECT_NEAR(b.min.y(), 5.0, 1e-9);
+  EXPECT_NEAR(b.max.y(), 2005.0, 1e-3);
+}
+
+TEST(ReadMeshFile, BadColladaFailsCleanly) {
+  const std::string quad = "0 0 0 1 0 0 1 1 0 0 1 0";
+  struct Case {
+    std::string name, bytes, needle;
+  };
+  const std::string good = Dae("", "Z_UP", quad, "4", "0 1 2 3", 1);
+  const std::vector<Case> cases = {
+      {"not_collada.dae", "solid x\nendsolid x\n", "not a COLLADA file"},
+      {"truncated.dae", good.substr(0, good.size() / 2), "malformed COLLADA"},
+      {"index.dae", Dae("", "Z_UP", quad, "3", "0 1 9", 1), ""},
+      {"nan.dae", Dae("", "Z_UP", "0 0 0 1 0 0 nan 1 0", "3", "0 1 2", 1),
+       ""},
+      {"lines_only.dae", Dae("", "Z_UP", quad, "2 2", "0 1 2 3", 2),
+       "no triangles"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = TempPath(c.name);
+    WriteBytes(path, c.bytes);
+    const Error e = CatchError([&] { ReadMeshFile(path); });
+    EXPECT_EQ(e.code(), ErrorCode::kBadMesh) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr(c.name));
+    EXPECT_THAT(e.what(), HasSubstr(c.needle));
+  }
+  MeshLimits small;
+  small.max_triangles = 1;
+  const std::string path = TempPath("limit.dae");
+  WriteBytes(path, good);
+  EXPECT_EQ(CatchError([&] { ReadMeshFile(path, small); }).code(),
+            ErrorCode::kTooLarge);
 }
 
 TEST(WriteOffFile, RoundTripsThroughReadMeshFile) {

@@ -111,7 +111,7 @@ const std::map<std::string, Counts>& ExpectedCounts() {
   return counts;
 }
 
-// Files whose meshes are COLLADA (.dae), which ReadMeshFile does not read.
+// Files whose meshes are COLLADA (.dae), read through assimp.
 bool UsesDae(const std::string& rel) {
   return rel.rfind("urdf_tutorial/urdf/0", 0) == 0 &&
          (rel.find("05-") != std::string::npos ||
@@ -148,13 +148,6 @@ TEST(UrdfImport, EveryThirdPartyFileLoadsWithItsCountsOrFailsCleanly) {
     auto expected = ExpectedCounts().find(rel);
     ASSERT_NE(expected, ExpectedCounts().end()) << "not listed in SOURCES.md";
     UrdfOptions options;
-    if (UsesDae(rel)) {
-      // By default an unreadable mesh format fails the import ...
-      ExpectError([&] { ImportUrdf(path); }, ErrorCode::kUnsupported,
-                  rel + ", link \"", R"(\.dae)");
-      // ... and on request the shape is dropped with a warning.
-      options.skip_unsupported_meshes = true;
-    }
     try {
       const Model model = ImportUrdf(path, options);
       EXPECT_EQ(CountsOf(model), expected->second);
@@ -169,9 +162,16 @@ TEST(UrdfImport, EveryThirdPartyFileLoadsWithItsCountsOrFailsCleanly) {
       for (size_t j = 0; j < model.joint_order().size(); ++j) {
         EXPECT_EQ(model.joint_order()[j], static_cast<int>(j));
       }
+      EXPECT_THAT(model.warnings,
+                  ::testing::Not(::testing::Contains(HasSubstr("dropped"))));
       if (UsesDae(rel)) {
-        EXPECT_THAT(model.warnings,
-                    ::testing::Contains(HasSubstr("was dropped")));
+        size_t dae = 0;
+        for (const Link& link : model.links) {
+          for (const Shape& shape : link.shapes) {
+            if (fs::path(shape.resolved_file).extension() == ".dae") ++dae;
+          }
+        }
+        EXPECT_GT(dae, 0u);
       }
     } catch (const Error& e) {
       ADD_FAILURE() << e.what();
@@ -239,14 +239,18 @@ TEST(UrdfImport, FrankaPybulletPackageUrisResolveAgainstUrdfDir) {
 
 TEST(UrdfImport, RosPackageFoundAsAncestorDirectory) {
   // package://urdf_tutorial/meshes/... from urdf_tutorial/urdf/: the DAE is
-  // found (then dropped as unsupported), so no package map is needed.
-  UrdfOptions options;
-  options.skip_unsupported_meshes = true;
-  const Model model = ImportUrdf(
-      (kUrdfDir / "urdf_tutorial/urdf/07-physics.urdf").string(), options);
-  EXPECT_THAT(model.warnings,
-              ::testing::Contains(HasSubstr("l_finger.dae\" was dropped")));
-  EXPECT_GT(NumShapes(model), 0u);  // boxes, cylinders and spheres remain
+  // found without a package map, and read (2000 triangles, SOURCES.md).
+  const Model model =
+      ImportUrdf((kUrdfDir / "urdf_tutorial/urdf/07-physics.urdf").string());
+  size_t fingers = 0;
+  for (const Link& link : model.links) {
+    for (const Shape& shape : link.shapes) {
+      if (fs::path(shape.resolved_file).filename() != "l_finger.dae") continue;
+      ++fingers;
+      EXPECT_EQ(shape.mesh.num_triangles(), 2000u);
+    }
+  }
+  EXPECT_GT(fingers, 0u);
 }
 
 TEST(UrdfImport, InvalidFilesFailNamingTheFile) {
@@ -382,6 +386,19 @@ TEST(UrdfImport, UnknownUriSchemeIsUnsupported) {
               "link \"finger\"", "http");
 }
 
+TEST(UrdfImport, UnsupportedMeshFormatFailsOrIsDroppedOnRequest) {
+  TempUrdf urdf("unsupported", OneMeshUrdf("part.3ds"));
+  { std::ofstream(urdf.dir() / "part.3ds") << "MM"; }
+  ExpectError([&] { ImportUrdf(urdf.path()); }, ErrorCode::kUnsupported,
+              "unsupported.urdf, link \"finger\"", R"(\.3ds)");
+  UrdfOptions options;
+  options.skip_unsupported_meshes = true;
+  const Model model = ImportUrdf(urdf.path(), options);
+  EXPECT_EQ(NumShapes(model), 0u);
+  EXPECT_THAT(model.warnings,
+              ::testing::Contains(HasSubstr("part.3ds\" was dropped")));
+}
+
 TEST(UrdfImport, MeshScaleScalesExtents) {
   const std::string cube = (kUrdfDir / "bullet3/cube.obj").string();
   TempUrdf urdf("scale", OneMeshUrdf(cube, "2 3 0.5"));
@@ -393,6 +410,23 @@ TEST(UrdfImport, MeshScaleScalesExtents) {
       << box.min.transpose();
   EXPECT_TRUE(box.max.isApprox(Vec3(1, 1.5, 0.25), 1e-9))
       << box.max.transpose();
+}
+
+TEST(UrdfImport, ColladaMeshTakesTheUrdfScale) {
+  // l_finger.dae, hand-checked: x in [-0.09173892, 0.9539831] and z in
+  // [-0.2775011, 0.2775228] in the file, times the node's scale (0.1 on x,
+  // 0.10125 on z), unit 1 m; the URDF scales by 2 and -1 (mirrored) on z.
+  const std::string dae =
+      (kUrdfDir / "urdf_tutorial/meshes/l_finger.dae").string();
+  TempUrdf urdf("dae_scale", OneMeshUrdf(dae, "2 1 -1"));
+  const Model model = ImportUrdf(urdf.path());
+  ASSERT_TRUE(model.links[0].geometry.has_value());
+  const Aabb3& box = model.links[0].geometry->aabb3;
+  EXPECT_NEAR(box.min.x(), 2 * -0.009173892, 1e-7);
+  EXPECT_NEAR(box.max.x(), 2 * 0.09539831, 1e-7);
+  EXPECT_NEAR(box.min.z(), -0.2775228 * 0.10125, 1e-7);
+  EXPECT_NEAR(box.max.z(), 0.2775011 * 0.10125, 1e-7);
+  EXPECT_EQ(model.num_triangles(), 2000u);
 }
 
 TEST(UrdfImport, TrayMeshScaleHalvesItsExtents) {
