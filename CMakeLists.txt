@@ -14,6 +14,28 @@ endif()
 option(SEMAP_WERROR "Treat warnings as errors" OFF)
 option(SEMAP_BUILD_BENCH "Build the benchmarks" ON)
 option(SEMAP_BUILD_DDS "Build the DDS module and semapd" ON)
+option(SEMAP_SANITIZE
+  "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SEMAP_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
+
+# Sanitizers go on every target, third-party generated code (idlc) included,
+# so that instrumented and plain code never mix in one binary. A sanitizer
+# report ends the process (-fno-sanitize-recover), so ctest sees it fail.
+if(SEMAP_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SEMAP_BUILD_FUZZ needs clang (libFuzzer), e.g. "
+      "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(SEMAP_SANITIZE ON CACHE BOOL "" FORCE)
+  # Coverage for libFuzzer everywhere; -fsanitize=fuzzer (libFuzzer's main)
+  # only on the harnesses.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SEMAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(CTest)
 
@@ -55,4 +77,7 @@ if(SEMAP_BUILD_BENCH)
 endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(SEMAP_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Builds the libFuzzer harnesses of fuzz/ with clang-14 (ASan + UBSan,
+# ./build-fuzz) and runs each for SECONDS (default 60) on its corpus: the
+# seeds from the repository's data (tests/data, examples/, fuzz/seeds/) plus
+# what earlier runs found (build-fuzz/corpus/<harness>/, kept between runs).
+#
+#   scripts/fuzz.sh [SECONDS] [HARNESS...]
+#
+# A crash, leak, timeout (10 s per input) or sanitizer report stops that
+# harness; its input is saved as build-fuzz/artifacts/<harness>/crash-*
+# (or leak-*, timeout-*, oom-*), the others still run, and the exit status
+# is 1. Reproduce with: build-fuzz/fuzz/<harness> <that file>.
+# Environment: SEMAP_FUZZ_BUILD_DIR (default build-fuzz), SEMAP_JOBS
+# (default: the number of cores).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+root="$(pwd)"
+seconds="${1:-60}"
+shift || true
+build_dir="${SEMAP_FUZZ_BUILD_DIR:-build-fuzz}"
+jobs="${SEMAP_JOBS:-$(nproc)}"
+
+all=(fuzz_scene_yaml fuzz_scene_json fuzz_urdf fuzz_mesh_stl fuzz_mesh_obj
+     fuzz_mesh_ply fuzz_mesh_off fuzz_mesh_dae fuzz_update_stream
+     fuzz_dds_convert)
+harnesses=("$@")
+[[ ${#harnesses[@]} -eq 0 ]] && harnesses=("${all[@]}")
+
+if ! command -v clang++-14 >/dev/null; then
+  echo "fuzz: clang++-14 is missing (apt-get install clang-14 libclang-rt-14-dev)" >&2
+  exit 2
+fi
+# -O1 with line tables keeps reports readable; NDEBUG is left undefined so
+# that SEMAP_ASSERT and library assertions check too.
+cmake -S . -B "$build_dir" -DCMAKE_C_COMPILER=clang-14 \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DSEMAP_BUILD_FUZZ=ON -DBUILD_TESTING=OFF \
+  -DSEMAP_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=None \
+  "-DCMAKE_C_FLAGS=-O1 -gline-tables-only" \
+  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" >/dev/null || exit 2
+targets=()
+for h in "${harnesses[@]}"; do targets+=(--target "$h"); done
+echo "== building ${harnesses[*]} in $build_dir"
+if ! cmake --build "$build_dir" -j "$jobs" "${targets[@]}" \
+     >"$build_dir/fuzz-build.log" 2>&1; then
+  echo "fuzz: build failed (see $build_dir/fuzz-build.log)" >&2
+  tail -n 20 "$build_dir/fuzz-build.log" >&2
+  exit 2
+fi
+
+# Seed directories of a harness (read-only for libFuzzer).
+seed_dir() {
+  local h=$1 dir="$build_dir/seeds/$1"
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  case "$h" in
+    fuzz_scene_yaml)
+      cp examples/office/office.yaml fuzz/fuzz_world.yaml "$dir"/ ;;
+    fuzz_scene_json)
+      # The YAML seeds as JSON (python3-yaml is in scripts/setup.sh).
+      for f in examples/office/office.yaml fuzz/fuzz_world.yaml; do
+        python3 -c 'import json,sys,yaml; json.dump(yaml.safe_load(open(sys.argv[1])), sys.stdout)' \
+          "$f" >"$dir/$(basename "$f" .yaml).json"
+      done ;;
+    fuzz_urdf)
+      find tests/data/urdf -name '*.urdf' -exec cp -t "$dir" {} + ;;
+    fuzz_mesh_*)
+      local ext=${h#fuzz_mesh_}
+      find tests/data fuzz/seeds -iname "*.$ext" -size -200k -print0 |
+        while IFS= read -r -d '' f; do
+          cp "$f" "$dir/$(echo "$f" | tr '/' '_')"
+        done ;;
+    fuzz_update_stream)
+      cp examples/office/carry_mug.jsonl tests/dds/office_stream.jsonl \
+        fuzz/seeds/updates/*.jsonl "$dir"/ ;;
+    fuzz_dds_convert) ;;  # bytes for FuzzedDataProvider: start empty
+  esac
+  echo "$dir"
+}
+
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/.ci/lsan.supp:print_suppressions=0}"
+status=0
+summary=()
+for h in "${harnesses[@]}"; do
+  bin="$build_dir/fuzz/$h"
+  corpus="$build_dir/corpus/$h"
+  artifacts="$build_dir/artifacts/$h/"
+  mkdir -p "$corpus" "$artifacts"
+  seeds=$(seed_dir "$h")
+  echo "== $h for ${seconds}s (seeds: $(ls "$seeds" | wc -l), corpus: $(ls "$corpus" | wc -l))"
+  log="$build_dir/$h.log"
+  "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts" \
+    "$corpus" "$seeds" >"$log" 2>&1
+  rc=$?
+  stats=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}')
+  if [[ $rc -eq 0 ]]; then
+    summary+=("$h: ok, ${stats:-?} runs, corpus $(ls "$corpus" | wc -l)")
+  else
+    status=1
+    summary+=("$h: FAILED (exit $rc), input in $artifacts, log $log")
+    grep -E -m 12 'ERROR|SUMMARY|runtime error|semap fuzz check|#[0-9]+ 0x' "$log" | sed 's/^/   /'
+  fi
+done
+echo
+echo "== fuzz summary (${seconds}s each)"
+for s in "${summary[@]}"; do echo "   $s"; done
+exit "$status"
