@@ -304,12 +304,21 @@ void CheckPlyHeader(const std::string& path) {
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
     Fail(ErrorCode::kBadMesh, path, "not a PLY file (no \"ply\" magic)");
   }
+  bool has_element = false;
   for (int n = 0; std::getline(in, line) && n < 10000; ++n) {
     std::istringstream ls(line);
     std::string kw, type, count_type;
     ls >> kw;
     if (kw == "end_header") return;
+    if (kw == "element") has_element = true;
     if (kw != "property") continue;
+    // CGAL 5.5 adds the property to the last element without checking that
+    // there is one (undefined behaviour on an empty vector).
+    if (!has_element) {
+      Fail(ErrorCode::kBadMesh, path,
+           "PLY header line " + std::to_string(n + 2) +
+               " declares a property before any element");
+    }
     ls >> type;
     if (type != "list") continue;
     ls >> count_type;
@@ -336,6 +345,59 @@ TriangleMesh ReadPly(const std::string& path, const MeshLimits& limits) {
          "malformed PLY (bad header, truncated data or no vertex_indices)");
   }
   return SoupToMesh(points, polygons, path, limits);
+}
+
+// True when `token` is a decimal number below `bound` (digits only).
+bool IsIndexBelow(const std::string& token, uint64_t bound) {
+  if (token.empty() || token.size() > 19) return false;
+  uint64_t v = 0;
+  for (char c : token) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + static_cast<uint64_t>(c - '0');
+  }
+  return v < bound;
+}
+
+// Checks the faces of an ASCII OFF, the last `nf` lines that hold data:
+// a corner count, then that many vertex indices below `nv` (colours may
+// follow). CGAL 5.5 converts each index through a double to an unsigned
+// integer without a range check, undefined for a negative or huge one.
+void CheckOffFaceIndices(const std::string& path, uint64_t nv, uint64_t nf) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::pair<int, std::string>> data;  // (line number, text)
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('#'));
+    if (line.find_first_not_of(" \t\r") != std::string::npos) {
+      data.emplace_back(n, line);
+    }
+  }
+  if (data.size() < nf) {
+    Fail(ErrorCode::kBadMesh, path,
+         "OFF has " + std::to_string(data.size()) +
+             " lines of data, fewer than its " + std::to_string(nf) +
+             " faces");
+  }
+  for (size_t i = data.size() - nf; i < data.size(); ++i) {
+    std::istringstream ls(data[i].second);
+    std::string count;
+    ls >> count;
+    const auto bad = [&](const std::string& what) {
+      Fail(ErrorCode::kBadMesh, path,
+           "OFF face on line " + std::to_string(data[i].first) + ": " + what);
+    };
+    if (!IsIndexBelow(count, 1000)) {
+      bad("corner count \"" + count + "\" is not a number from 0 to 999");
+    }
+    for (int k = std::stoi(count); k > 0; --k) {
+      std::string index;
+      if (!(ls >> index)) bad("fewer indices than its corner count " + count);
+      if (!IsIndexBelow(index, nv)) {
+        bad("vertex index \"" + index + "\" is not a number below " +
+            std::to_string(nv));
+      }
+    }
+  }
 }
 
 // Reads the OFF counts and refuses those the file cannot hold, since CGAL
@@ -383,6 +445,7 @@ void CheckOffHeader(const std::string& path, uint64_t size,
     }
     nv = static_cast<uint64_t>(v);
     nf = static_cast<uint64_t>(f);
+    CheckOffFaceIndices(path, nv, nf);
   }
   // Smallest records: "0 0 0\n" and "3 0 1 2\n".
   if (nv > size / 6 || nf > size / 8) {
@@ -422,6 +485,52 @@ bool LooksLikeCollada(const std::string& path) {
   return Lower(head).find("<collada") != std::string::npos;
 }
 
+// Checks what assimp 5.2.5 trusts: an index list (<p>, <vcount>, <v>, <h>)
+// holding anything but digits makes its parser stop advancing and append
+// indices until memory runs out, and a count="N" attribute is reserved up
+// front. A file of S bytes holds fewer than S numbers.
+void CheckColladaLists(const std::string& path, const std::string& xml) {
+  const auto at = [](size_t pos) { return " at byte " + std::to_string(pos); };
+  for (size_t pos = xml.find('<'); pos != std::string::npos;
+       pos = xml.find('<', pos + 1)) {
+    size_t name_end = pos + 1;
+    while (name_end < xml.size() && std::isalpha(
+               static_cast<unsigned char>(xml[name_end]))) {
+      ++name_end;
+    }
+    const std::string name = xml.substr(pos + 1, name_end - pos - 1);
+    if (name != "p" && name != "vcount" && name != "v" && name != "h") continue;
+    const size_t open_end = xml.find('>', name_end);
+    if (open_end == std::string::npos || xml[open_end - 1] == '/') continue;
+    const size_t close = xml.find('<', open_end);
+    for (size_t i = open_end + 1; i < close && i < xml.size(); ++i) {
+      const unsigned char c = static_cast<unsigned char>(xml[i]);
+      // Skin weights (<v>) may name joint -1, the bind shape.
+      if (!std::isdigit(c) && !std::isspace(c) && !(name == "v" && c == '-')) {
+        Fail(ErrorCode::kBadMesh, path,
+             "malformed COLLADA: <" + name + ">" + at(pos) +
+                 " must hold indices only, found '" +
+                 std::string(1, static_cast<char>(c)) + "'" + at(i));
+      }
+    }
+  }
+  const std::string key = "count=\"";
+  for (size_t pos = xml.find(key); pos != std::string::npos;
+       pos = xml.find(key, pos + 1)) {
+    const size_t v = pos + key.size();
+    const size_t end = xml.find('"', v);
+    const std::string value = xml.substr(v, end == std::string::npos
+                                                ? std::string::npos
+                                                : end - v);
+    if (!IsIndexBelow(value, xml.size())) {
+      Fail(ErrorCode::kBadMesh, path,
+           "malformed COLLADA: count=\"" + value.substr(0, 24) + "\"" +
+               at(pos) + " is not a number below the file's " +
+               std::to_string(xml.size()) + " bytes");
+    }
+  }
+}
+
 // COLLADA through assimp: node transforms and <unit meter="..."> are baked
 // into the vertices (aiProcess_PreTransformVertices), polygons are
 // triangulated, points and lines are dropped. <up_axis> is not applied: as
@@ -429,11 +538,13 @@ bool LooksLikeCollada(const std::string& path) {
 // the link's coordinates (ROS meshes exported Y_UP, like the PR2 fingers in
 // urdf_tutorial, are modelled in the link frame regardless). Identical
 // positions are welded, as for binary STL.
-TriangleMesh ReadDae(const std::string& path, const MeshLimits& limits) {
+TriangleMesh ReadDae(const std::string& path, uint64_t size,
+                     const MeshLimits& limits) {
   if (!LooksLikeCollada(path)) {
     Fail(ErrorCode::kBadMesh, path,
          "not a COLLADA file (no <COLLADA> element at the start)");
   }
+  CheckColladaLists(path, ReadAll(path, size));
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // Only geometry is wanted; skip what the importer would otherwise keep.
@@ -538,7 +649,7 @@ TriangleMesh ReadMeshFile(const std::string& path, const MeshLimits& limits) {
     if (ext == ".stl") return ReadStl(path, size, limits);
     if (ext == ".obj") return ReadObj(path, size, limits);
     if (ext == ".ply") return ReadPly(path, limits);
-    if (ext == ".dae") return ReadDae(path, limits);
+    if (ext == ".dae") return ReadDae(path, size, limits);
     return ReadOff(path, size, limits);
   } catch (const Error&) {
     throw;

@@ -611,6 +611,50 @@ TEST(ReadMeshFile, BadColladaFailsCleanly) {
             ErrorCode::kTooLarge);
 }
 
+// Inputs the fuzzers (fuzz/) found, kept in tests/data/fuzz/: each used to
+// reach undefined behaviour in CGAL or exhaust memory in assimp.
+TEST(ReadMeshFile, FuzzFoundInputsFailCleanly) {
+  const std::string dir = std::string(SEMAP_TEST_DATA) + "/fuzz/";
+  const std::map<std::string, std::string> cases = {
+      // CGAL's PLY reader took the last element of an empty list.
+      {"ply_property_before_element.ply", "property before any element"},
+      // CGAL's OFF reader cast -3 through a double to an unsigned index.
+      {"off_negative_index.off", "vertex index \"1-3\" is not a number"},
+      // assimp's <p> parser stopped at 'w' and appended indices forever.
+      {"dae_letter_in_index_list.dae", "must hold indices only, found 'w'"},
+  };
+  for (const auto& [file, needle] : cases) {
+    SCOPED_TRACE(file);
+    const Error e = CatchError([&] { ReadMeshFile(dir + file); });
+    EXPECT_EQ(e.code(), ErrorCode::kBadMesh) << e.what();
+    EXPECT_THAT(e.what(), HasSubstr(file));
+    EXPECT_THAT(e.what(), HasSubstr(needle));
+  }
+}
+
+TEST(ReadMeshFile, OffIndicesAreCheckedBeforeCgalReadsThem) {
+  const std::string path = TempPath("huge_index.off");
+  WriteBytes(path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99999999999999\n");
+  EXPECT_THAT(CatchError([&] { ReadMeshFile(path); }).what(),
+              HasSubstr("\"99999999999999\" is not a number below 3"));
+  // Colours after the indices and comments stay allowed.
+  WriteBytes(path,
+             "OFF\n# a comment\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n"
+             "3 0 1 2 0.5 0.5 0.5 # red\n\n");
+  EXPECT_EQ(ReadMeshFile(path).num_triangles(), 1u);
+}
+
+TEST(ReadMeshFile, ColladaCountsBeyondTheFileAreRefused) {
+  const std::string quad = "0 0 0 1 0 0 1 1 0 0 1 0";
+  std::string dae = Dae("", "Z_UP", quad, "4", "0 1 2 3", 1);
+  dae.replace(dae.find("count=\"12\""), 10, "count=\"4000000000\"");
+  const std::string path = TempPath("huge_count.dae");
+  WriteBytes(path, dae);
+  const Error e = CatchError([&] { ReadMeshFile(path); });
+  EXPECT_EQ(e.code(), ErrorCode::kBadMesh);
+  EXPECT_THAT(e.what(), HasSubstr("count=\"4000000000\""));
+}
+
 TEST(WriteOffFile, RoundTripsThroughReadMeshFile) {
   TriangleMesh m;
   m.vertices = {{0, 0, 0}, {1.0 / 3.0, 0, 0}, {0, 1e-7, 0}, {0, 0, 12345.6789}};
