@@ -358,52 +358,108 @@ bool IsIndexBelow(const std::string& token, uint64_t bound) {
   return v < bound;
 }
 
-// Checks the faces of an ASCII OFF, the last `nf` lines that hold data:
-// a corner count, then that many vertex indices below `nv` (colours may
-// follow). CGAL 5.5 converts each index through a double to an unsigned
-// integer without a range check, undefined for a negative or huge one.
-void CheckOffFaceIndices(const std::string& path, uint64_t nv, uint64_t nf) {
+// A token for a message: at most 24 characters, unprintable ones as '?'.
+std::string Printable(const std::string& token) {
+  std::string out = token.substr(0, 24);
+  for (char& c : out) {
+    if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
+  }
+  return out;
+}
+
+// The non-empty lines of a text file with '#' comments removed, with their
+// line numbers.
+std::vector<std::pair<int, std::string>> DataLines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::vector<std::pair<int, std::string>> data;  // (line number, text)
+  std::vector<std::pair<int, std::string>> data;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
     line = line.substr(0, line.find('#'));
-    if (line.find_first_not_of(" \t\r") != std::string::npos) {
+    if (line.find_first_not_of(" \t\r\f\v") != std::string::npos) {
       data.emplace_back(n, line);
     }
   }
-  if (data.size() < nf) {
-    Fail(ErrorCode::kBadMesh, path,
-         "OFF has " + std::to_string(data.size()) +
-             " lines of data, fewer than its " + std::to_string(nf) +
-             " faces");
+  return data;
+}
+
+// ASCII OFF, read here rather than by CGAL 5.5, which converts face indices
+// through a double to an unsigned integer without a range check (undefined
+// for a negative or huge index) and resizes a face to any corner count it
+// reads. Each vertex and face starts on a line of its own; values after a
+// record's numbers (colours, normals, texture coordinates) are ignored, as
+// CGAL does.
+TriangleMesh ReadAsciiOff(const std::string& path, uint64_t nv, uint64_t nf,
+                          const MeshLimits& limits) {
+  const std::vector<std::pair<int, std::string>> data = DataLines(path);
+  // The counts follow the magic on its line or stand on the next one.
+  size_t next = 1;
+  {
+    std::istringstream first(data.at(0).second);
+    std::string magic, count;
+    first >> magic;
+    if (!(first >> count)) next = 2;
   }
-  for (size_t i = data.size() - nf; i < data.size(); ++i) {
+  if (data.size() < next + nv + nf) {
+    Fail(ErrorCode::kBadMesh, path,
+         "truncated OFF: " + std::to_string(nv) + " vertices and " +
+             std::to_string(nf) + " faces declared, " +
+             std::to_string(data.size()) + " lines of data");
+  }
+  const auto bad = [&](size_t i, const std::string& what) {
+    Fail(ErrorCode::kBadMesh, path,
+         "OFF line " + std::to_string(data[i].first) + ": " + what);
+  };
+  std::vector<Point> points;
+  points.reserve(nv);
+  for (size_t i = next; i < next + nv; ++i) {
+    std::istringstream ls(data[i].second);
+    double c[3];
+    for (double& x : c) {
+      std::string token;
+      ls >> token;
+      char* end = nullptr;
+      x = std::strtod(token.c_str(), &end);
+      if (token.empty() || end != token.c_str() + token.size()) {
+        bad(i, "vertex coordinate \"" + Printable(token) +
+                   "\" is not a number");
+      }
+    }
+    points.emplace_back(c[0], c[1], c[2]);
+  }
+  std::vector<Polygon> polygons;
+  polygons.reserve(nf);
+  for (size_t i = next + nv; i < next + nv + nf; ++i) {
     std::istringstream ls(data[i].second);
     std::string count;
     ls >> count;
-    const auto bad = [&](const std::string& what) {
-      Fail(ErrorCode::kBadMesh, path,
-           "OFF face on line " + std::to_string(data[i].first) + ": " + what);
-    };
     if (!IsIndexBelow(count, 1000)) {
-      bad("corner count \"" + count + "\" is not a number from 0 to 999");
+      bad(i, "face corner count \"" + Printable(count) +
+                 "\" is not a number below 1000");
     }
+    Polygon polygon;
     for (int k = std::stoi(count); k > 0; --k) {
       std::string index;
-      if (!(ls >> index)) bad("fewer indices than its corner count " + count);
+      if (!(ls >> index)) bad(i, "fewer vertex indices than " + count);
       if (!IsIndexBelow(index, nv)) {
-        bad("vertex index \"" + index + "\" is not a number below " +
-            std::to_string(nv));
+        bad(i, "vertex index \"" + Printable(index) +
+                   "\" is not a number below " + std::to_string(nv));
       }
+      polygon.push_back(std::stoull(index));
     }
+    polygons.push_back(std::move(polygon));
   }
+  return SoupToMesh(points, polygons, path, limits);
 }
 
-// Reads the OFF counts and refuses those the file cannot hold, since CGAL
-// allocates them up front.
-void CheckOffHeader(const std::string& path, uint64_t size,
-                    const MeshLimits& limits) {
+// Reads the OFF counts and refuses those the file cannot hold, since the
+// readers allocate them up front.
+struct OffCounts {
+  bool binary = false;
+  uint64_t vertices = 0, faces = 0;
+};
+
+OffCounts CheckOffHeader(const std::string& path, uint64_t size,
+                         const MeshLimits& limits) {
   std::ifstream in(path, std::ios::binary);
   std::string token;
   auto next = [&]() -> bool {
@@ -426,7 +482,8 @@ void CheckOffHeader(const std::string& path, uint64_t size,
          "OFF variant \"" + token + "\" is not supported (3D only)");
   }
   uint64_t nv = 0, nf = 0;
-  if (next() && token == "BINARY") {
+  const bool binary = next() && token == "BINARY";
+  if (binary) {
     in.get();  // the single whitespace after BINARY
     unsigned char b[8];
     in.read(reinterpret_cast<char*>(b), 8);
@@ -445,7 +502,6 @@ void CheckOffHeader(const std::string& path, uint64_t size,
     }
     nv = static_cast<uint64_t>(v);
     nf = static_cast<uint64_t>(f);
-    CheckOffFaceIndices(path, nv, nf);
   }
   // Smallest records: "0 0 0\n" and "3 0 1 2\n".
   if (nv > size / 6 || nf > size / 8) {
@@ -459,11 +515,15 @@ void CheckOffHeader(const std::string& path, uint64_t size,
          std::to_string(nf) + " faces exceed the limit of " +
              std::to_string(limits.max_triangles) + " triangles");
   }
+  return {binary, nv, nf};
 }
 
 TriangleMesh ReadOff(const std::string& path, uint64_t size,
                      const MeshLimits& limits) {
-  CheckOffHeader(path, size, limits);
+  const OffCounts counts = CheckOffHeader(path, size, limits);
+  if (!counts.binary) {
+    return ReadAsciiOff(path, counts.vertices, counts.faces, limits);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
   std::vector<Point> points;

@@ -618,8 +618,12 @@ TEST(ReadMeshFile, FuzzFoundInputsFailCleanly) {
   const std::map<std::string, std::string> cases = {
       // CGAL's PLY reader took the last element of an empty list.
       {"ply_property_before_element.ply", "property before any element"},
-      // CGAL's OFF reader cast -3 through a double to an unsigned index.
-      {"off_negative_index.off", "vertex index \"1-3\" is not a number"},
+      // CGAL's OFF reader cast -3 through a double to an unsigned index
+      // (the file's last face is cut short) ...
+      {"off_negative_index.off", "truncated OFF: 4 vertices and 4 faces"},
+      // ... and resized a face to a corner count of 444444440444444440
+      // (a face before it names a vertex "0" followed by NUL bytes).
+      {"off_huge_corner_count.off", "line 10: vertex index \"0???"},
       // assimp's <p> parser stopped at 'w' and appended indices forever.
       {"dae_letter_in_index_list.dae", "must hold indices only, found 'w'"},
   };
@@ -632,11 +636,17 @@ TEST(ReadMeshFile, FuzzFoundInputsFailCleanly) {
   }
 }
 
-TEST(ReadMeshFile, OffIndicesAreCheckedBeforeCgalReadsThem) {
+TEST(ReadMeshFile, OffIndicesAreCheckedAndColoursIgnored) {
   const std::string path = TempPath("huge_index.off");
   WriteBytes(path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99999999999999\n");
   EXPECT_THAT(CatchError([&] { ReadMeshFile(path); }).what(),
               HasSubstr("\"99999999999999\" is not a number below 3"));
+  WriteBytes(path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -3\n");
+  EXPECT_THAT(CatchError([&] { ReadMeshFile(path); }).what(),
+              HasSubstr("line 6: vertex index \"-3\" is not a number below 3"));
+  WriteBytes(path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4444444444 0 1 2\n");
+  EXPECT_THAT(CatchError([&] { ReadMeshFile(path); }).what(),
+              HasSubstr("corner count \"4444444444\" is not a number below"));
   // Colours after the indices and comments stay allowed.
   WriteBytes(path,
              "OFF\n# a comment\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n"
