@@ -297,8 +297,28 @@ TriangleMesh ReadObj(const std::string& path, uint64_t size,
   return SoupToMesh(points, polygons, path, limits);
 }
 
+// True when `token` is a decimal number below `bound` (digits only).
+bool IsIndexBelow(const std::string& token, uint64_t bound) {
+  if (token.empty() || token.size() > 19) return false;
+  uint64_t v = 0;
+  for (char c : token) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + static_cast<uint64_t>(c - '0');
+  }
+  return v < bound;
+}
+
+// A token for a message: at most 24 characters, unprintable ones as '?'.
+std::string Printable(const std::string& token) {
+  std::string out = token.substr(0, 24);
+  for (char& c : out) {
+    if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
+  }
+  return out;
+}
+
 // Checks the PLY header for list counts that could request gigabytes.
-void CheckPlyHeader(const std::string& path) {
+void CheckPlyHeader(const std::string& path, uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
@@ -310,7 +330,20 @@ void CheckPlyHeader(const std::string& path) {
     std::string kw, type, count_type;
     ls >> kw;
     if (kw == "end_header") return;
-    if (kw == "element") has_element = true;
+    if (kw == "element") {
+      // CGAL 5.5 loops over every item an element claims, even after the
+      // data ran out: a file of S bytes holds fewer than S items.
+      std::string name, count;
+      ls >> name >> count;
+      if (!IsIndexBelow(count, size)) {
+        Fail(ErrorCode::kBadMesh, path,
+             "PLY header line " + std::to_string(n + 2) + ": element \"" +
+                 Printable(name) + "\" claims \"" + Printable(count) +
+                 "\" items, not a number below the file's " +
+                 std::to_string(size) + " bytes");
+      }
+      has_element = true;
+    }
     if (kw != "property") continue;
     // CGAL 5.5 adds the property to the last element without checking that
     // there is one (undefined behaviour on an empty vector).
@@ -334,8 +367,9 @@ void CheckPlyHeader(const std::string& path) {
   Fail(ErrorCode::kBadMesh, path, "PLY header has no end_header");
 }
 
-TriangleMesh ReadPly(const std::string& path, const MeshLimits& limits) {
-  CheckPlyHeader(path);
+TriangleMesh ReadPly(const std::string& path, uint64_t size,
+                     const MeshLimits& limits) {
+  CheckPlyHeader(path, size);
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
   std::vector<Point> points;
@@ -345,26 +379,6 @@ TriangleMesh ReadPly(const std::string& path, const MeshLimits& limits) {
          "malformed PLY (bad header, truncated data or no vertex_indices)");
   }
   return SoupToMesh(points, polygons, path, limits);
-}
-
-// True when `token` is a decimal number below `bound` (digits only).
-bool IsIndexBelow(const std::string& token, uint64_t bound) {
-  if (token.empty() || token.size() > 19) return false;
-  uint64_t v = 0;
-  for (char c : token) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + static_cast<uint64_t>(c - '0');
-  }
-  return v < bound;
-}
-
-// A token for a message: at most 24 characters, unprintable ones as '?'.
-std::string Printable(const std::string& token) {
-  std::string out = token.substr(0, 24);
-  for (char& c : out) {
-    if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
-  }
-  return out;
 }
 
 // The non-empty lines of a text file with '#' comments removed, with their
@@ -708,7 +722,7 @@ TriangleMesh ReadMeshFile(const std::string& path, const MeshLimits& limits) {
   try {
     if (ext == ".stl") return ReadStl(path, size, limits);
     if (ext == ".obj") return ReadObj(path, size, limits);
-    if (ext == ".ply") return ReadPly(path, limits);
+    if (ext == ".ply") return ReadPly(path, size, limits);
     if (ext == ".dae") return ReadDae(path, size, limits);
     return ReadOff(path, size, limits);
   } catch (const Error&) {

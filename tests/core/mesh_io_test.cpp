@@ -618,6 +618,8 @@ TEST(ReadMeshFile, FuzzFoundInputsFailCleanly) {
   const std::map<std::string, std::string> cases = {
       // CGAL's PLY reader took the last element of an empty list.
       {"ply_property_before_element.ply", "property before any element"},
+      // CGAL's PLY reader looped over the items a garbled element claimed.
+      {"ply_element_count_beyond_file.ply", "PLY header line 8: element"},
       // CGAL's OFF reader cast -3 through a double to an unsigned index
       // (the file's last face is cut short) ...
       {"off_negative_index.off", "truncated OFF: 4 vertices and 4 faces"},
