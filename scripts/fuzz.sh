@@ -7,7 +7,8 @@
 #
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]
 #
-# A crash, leak, timeout (10 s per input) or sanitizer report stops that
+# A crash, leak, timeout (60 s per input: the optimal oriented bounding box
+# of CGAL takes seconds per shape under ASan) or sanitizer report stops that
 # harness; its input is saved as build-fuzz/artifacts/<harness>/crash-*
 # (or leak-*, timeout-*, oom-*), the others still run, and the exit status
 # is 1. Reproduce with: build-fuzz/fuzz/<harness> <that file>.
@@ -54,11 +55,13 @@ seed_dir() {
   rm -rf "$dir"
   mkdir -p "$dir"
   case "$h" in
+    # (examples/office/office.yaml is left out: grounding its 300 objects
+    # under the sanitizers takes minutes.)
     fuzz_scene_yaml)
-      cp examples/office/office.yaml fuzz/fuzz_world.yaml "$dir"/ ;;
+      cp fuzz/fuzz_world.yaml "$dir"/ ;;
     fuzz_scene_json)
-      # The YAML seeds as JSON (python3-yaml is in scripts/setup.sh).
-      for f in examples/office/office.yaml fuzz/fuzz_world.yaml; do
+      # The YAML seed as JSON (python3-yaml is in scripts/setup.sh).
+      for f in fuzz/fuzz_world.yaml; do
         python3 -c 'import json,sys,yaml; json.dump(yaml.safe_load(open(sys.argv[1])), sys.stdout)' \
           "$f" >"$dir/$(basename "$f" .yaml).json"
       done ;;
@@ -91,7 +94,7 @@ for h in "${harnesses[@]}"; do
   seeds=$(seed_dir "$h")
   echo "== $h for ${seconds}s (seeds: $(ls "$seeds" | wc -l), corpus: $(ls "$corpus" | wc -l))"
   log="$build_dir/$h.log"
-  "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$bin" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts" \
     "$corpus" "$seeds" >"$log" 2>&1
   rc=$?
