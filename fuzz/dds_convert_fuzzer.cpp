@@ -90,7 +90,7 @@ void Apply(semap::incremental::Engine& engine,
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace internal = semap::dds::internal;
   FuzzedDataProvider in(data, size);
-  semap::incremental::Engine engine = semap::fuzz::FuzzEngine();
+  semap::incremental::Engine& engine = semap::fuzz::SharedEngine();
   internal::JointIndex joints;
   joints.Rebuild(engine.world());
   for (int n = 0; n < 8 && in.remaining_bytes() > 0; ++n) {

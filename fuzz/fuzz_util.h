@@ -49,9 +49,17 @@ inline const SceneDescription& FuzzScene() {
   return scene;
 }
 
-/** A fresh engine on FuzzScene(). */
-inline incremental::Engine FuzzEngine() {
-  return incremental::Engine(BuildWorld(FuzzScene()), FuzzScene().relations);
+/**
+ * One engine on FuzzScene() for the whole process. Building it costs tens of
+ * seconds of CPU under the sanitizers (CGAL's optimal oriented bounding box
+ * of every model), so inputs share it and the world drifts from input to
+ * input: a crash may need the inputs before it (libFuzzer keeps them in its
+ * corpus); the refused-batch check below holds whatever the state.
+ */
+inline incremental::Engine& SharedEngine() {
+  static incremental::Engine engine(BuildWorld(FuzzScene()),
+                                    FuzzScene().relations);
+  return engine;
 }
 
 inline std::vector<std::string> CurrentFacts(

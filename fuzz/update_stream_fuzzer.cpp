@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer harness of the update-stream parser (incremental/update_batch):
 // the input is a JSON Lines update stream, parsed as a whole and applied
-// batch by batch to an engine on fuzz/fuzz_world.yaml. Parsing returns
+// batch by batch to the shared engine on fuzz/fuzz_world.yaml. Parsing returns
 // errors, never throws; a refused batch changes nothing (fuzz_util.h).
 #include <cstddef>
 #include <cstdint>
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (batches.errors().empty()) semap::fuzz::Die("refused without error");
     return 0;
   }
-  semap::incremental::Engine engine = semap::fuzz::FuzzEngine();
+  semap::incremental::Engine& engine = semap::fuzz::SharedEngine();
   for (const auto& batch : *batches) semap::fuzz::ApplyAndCheck(engine, batch);
   return 0;
 }
