@@ -87,6 +87,12 @@ void Apply(semap::incremental::Engine& engine,
 
 }  // namespace
 
+// The shared engine is built before the first input, outside its timeout.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  (void)semap::fuzz::SharedEngine();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace internal = semap::dds::internal;
   FuzzedDataProvider in(data, size);

@@ -11,6 +11,12 @@
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
 
+// The shared engine is built before the first input, outside its timeout.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  (void)semap::fuzz::SharedEngine();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto batches = semap::incremental::ParseUpdateStream(text);
