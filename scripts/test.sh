@@ -5,8 +5,8 @@
 #
 #   scripts/test.sh [ctest args...]                  Release build in ./build
 #   SEMAP_SANITIZE=1 scripts/test.sh [ctest args...] the same suite built with
-#       AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan (about
-#       three times the build and run time; CI runs both, see .ci/run)
+#       AddressSanitizer + UndefinedBehaviorSanitizer in ./build-asan (several
+#       times the build and run time; CI runs both, see .ci/run)
 #
 # Environment: SEMAP_BUILD_DIR, SEMAP_JOBS (default: the number of cores),
 # SEMAP_CMAKE_ARGS (extra cmake arguments).
