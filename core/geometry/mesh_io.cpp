@@ -7,8 +7,14 @@
 // CGAL rejects), PLY list counts wide enough to request gigabytes, OFF
 // headers that claim more elements than the file can hold, indices out of
 // range and non-finite coordinates. Binary STL is read here directly.
+// COLLADA goes through assimp (its Collada importer only), flattened into one
+// welded triangle mesh in the file's units converted to metres.
 #include "core/geometry/mesh_io.h"
 
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <CGAL/IO/OBJ.h>
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
@@ -24,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -63,6 +70,18 @@ std::string ReadAll(const std::string& path, uint64_t size) {
   return data;
 }
 
+// Applies the triangle limit and refuses a mesh without triangles (`none`
+// says why there are none).
+void CheckTriangleCount(uint64_t num_triangles, const std::string& path,
+                        const MeshLimits& limits, const std::string& none) {
+  if (num_triangles > limits.max_triangles) {
+    Fail(ErrorCode::kTooLarge, path,
+         std::to_string(num_triangles) + " triangles exceed the limit of " +
+             std::to_string(limits.max_triangles));
+  }
+  if (num_triangles == 0) Fail(ErrorCode::kBadMesh, path, none);
+}
+
 // Turns a polygon soup into a triangle mesh: fans polygons, checks indices
 // and coordinates, applies the limits.
 TriangleMesh SoupToMesh(const std::vector<Point>& points,
@@ -76,17 +95,10 @@ TriangleMesh SoupToMesh(const std::vector<Point>& points,
   for (const Polygon& p : polygons) {
     if (p.size() >= 3) num_triangles += p.size() - 2;
   }
-  if (num_triangles > limits.max_triangles) {
-    Fail(ErrorCode::kTooLarge, path,
-         std::to_string(num_triangles) + " triangles exceed the limit of " +
-             std::to_string(limits.max_triangles));
-  }
-  if (num_triangles == 0) {
-    Fail(ErrorCode::kBadMesh, path,
-         "mesh has no triangles (" + std::to_string(points.size()) +
-             " vertices, " + std::to_string(polygons.size()) +
-             " faces; a point cloud?)");
-  }
+  CheckTriangleCount(num_triangles, path, limits,
+                     "mesh has no triangles (" + std::to_string(points.size()) +
+                         " vertices, " + std::to_string(polygons.size()) +
+                         " faces; a point cloud?)");
   TriangleMesh mesh;
   mesh.vertices.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
@@ -285,19 +297,61 @@ TriangleMesh ReadObj(const std::string& path, uint64_t size,
   return SoupToMesh(points, polygons, path, limits);
 }
 
+// True when `token` is a decimal number below `bound` (digits only).
+bool IsIndexBelow(const std::string& token, uint64_t bound) {
+  if (token.empty() || token.size() > 19) return false;
+  uint64_t v = 0;
+  for (char c : token) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + static_cast<uint64_t>(c - '0');
+  }
+  return v < bound;
+}
+
+// A token for a message: at most 24 characters, unprintable ones as '?'.
+std::string Printable(const std::string& token) {
+  std::string out = token.substr(0, 24);
+  for (char& c : out) {
+    if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
+  }
+  return out;
+}
+
 // Checks the PLY header for list counts that could request gigabytes.
-void CheckPlyHeader(const std::string& path) {
+void CheckPlyHeader(const std::string& path, uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
     Fail(ErrorCode::kBadMesh, path, "not a PLY file (no \"ply\" magic)");
   }
+  bool has_element = false;
   for (int n = 0; std::getline(in, line) && n < 10000; ++n) {
     std::istringstream ls(line);
     std::string kw, type, count_type;
     ls >> kw;
     if (kw == "end_header") return;
+    if (kw == "element") {
+      // CGAL 5.5 loops over every item an element claims, even after the
+      // data ran out: a file of S bytes holds fewer than S items.
+      std::string name, count;
+      ls >> name >> count;
+      if (!IsIndexBelow(count, size)) {
+        Fail(ErrorCode::kBadMesh, path,
+             "PLY header line " + std::to_string(n + 2) + ": element \"" +
+                 Printable(name) + "\" claims \"" + Printable(count) +
+                 "\" items, not a number below the file's " +
+                 std::to_string(size) + " bytes");
+      }
+      has_element = true;
+    }
     if (kw != "property") continue;
+    // CGAL 5.5 adds the property to the last element without checking that
+    // there is one (undefined behaviour on an empty vector).
+    if (!has_element) {
+      Fail(ErrorCode::kBadMesh, path,
+           "PLY header line " + std::to_string(n + 2) +
+               " declares a property before any element");
+    }
     ls >> type;
     if (type != "list") continue;
     ls >> count_type;
@@ -313,8 +367,9 @@ void CheckPlyHeader(const std::string& path) {
   Fail(ErrorCode::kBadMesh, path, "PLY header has no end_header");
 }
 
-TriangleMesh ReadPly(const std::string& path, const MeshLimits& limits) {
-  CheckPlyHeader(path);
+TriangleMesh ReadPly(const std::string& path, uint64_t size,
+                     const MeshLimits& limits) {
+  CheckPlyHeader(path, size);
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
   std::vector<Point> points;
@@ -326,10 +381,99 @@ TriangleMesh ReadPly(const std::string& path, const MeshLimits& limits) {
   return SoupToMesh(points, polygons, path, limits);
 }
 
-// Reads the OFF counts and refuses those the file cannot hold, since CGAL
-// allocates them up front.
-void CheckOffHeader(const std::string& path, uint64_t size,
-                    const MeshLimits& limits) {
+// The non-empty lines of a text file with '#' comments removed, with their
+// line numbers.
+std::vector<std::pair<int, std::string>> DataLines(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::pair<int, std::string>> data;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('#'));
+    if (line.find_first_not_of(" \t\r\f\v") != std::string::npos) {
+      data.emplace_back(n, line);
+    }
+  }
+  return data;
+}
+
+// ASCII OFF, read here rather than by CGAL 5.5, which converts face indices
+// through a double to an unsigned integer without a range check (undefined
+// for a negative or huge index) and resizes a face to any corner count it
+// reads. Each vertex and face starts on a line of its own; values after a
+// record's numbers (colours, normals, texture coordinates) are ignored, as
+// CGAL does.
+TriangleMesh ReadAsciiOff(const std::string& path, uint64_t nv, uint64_t nf,
+                          const MeshLimits& limits) {
+  const std::vector<std::pair<int, std::string>> data = DataLines(path);
+  // The counts follow the magic on its line or stand on the next one.
+  size_t next = 1;
+  {
+    std::istringstream first(data.at(0).second);
+    std::string magic, count;
+    first >> magic;
+    if (!(first >> count)) next = 2;
+  }
+  if (data.size() < next + nv + nf) {
+    Fail(ErrorCode::kBadMesh, path,
+         "truncated OFF: " + std::to_string(nv) + " vertices and " +
+             std::to_string(nf) + " faces declared, " +
+             std::to_string(data.size()) + " lines of data");
+  }
+  const auto bad = [&](size_t i, const std::string& what) {
+    Fail(ErrorCode::kBadMesh, path,
+         "OFF line " + std::to_string(data[i].first) + ": " + what);
+  };
+  std::vector<Point> points;
+  points.reserve(nv);
+  for (size_t i = next; i < next + nv; ++i) {
+    std::istringstream ls(data[i].second);
+    double c[3];
+    for (double& x : c) {
+      std::string token;
+      ls >> token;
+      char* end = nullptr;
+      x = std::strtod(token.c_str(), &end);
+      if (token.empty() || end != token.c_str() + token.size()) {
+        bad(i, "vertex coordinate \"" + Printable(token) +
+                   "\" is not a number");
+      }
+    }
+    points.emplace_back(c[0], c[1], c[2]);
+  }
+  std::vector<Polygon> polygons;
+  polygons.reserve(nf);
+  for (size_t i = next + nv; i < next + nv + nf; ++i) {
+    std::istringstream ls(data[i].second);
+    std::string count;
+    ls >> count;
+    if (!IsIndexBelow(count, 1000)) {
+      bad(i, "face corner count \"" + Printable(count) +
+                 "\" is not a number below 1000");
+    }
+    Polygon polygon;
+    for (int k = std::stoi(count); k > 0; --k) {
+      std::string index;
+      if (!(ls >> index)) bad(i, "fewer vertex indices than " + count);
+      if (!IsIndexBelow(index, nv)) {
+        bad(i, "vertex index \"" + Printable(index) +
+                   "\" is not a number below " + std::to_string(nv));
+      }
+      polygon.push_back(std::stoull(index));
+    }
+    polygons.push_back(std::move(polygon));
+  }
+  return SoupToMesh(points, polygons, path, limits);
+}
+
+// Reads the OFF counts and refuses those the file cannot hold, since the
+// readers allocate them up front.
+struct OffCounts {
+  bool binary = false;
+  uint64_t vertices = 0, faces = 0;
+};
+
+OffCounts CheckOffHeader(const std::string& path, uint64_t size,
+                         const MeshLimits& limits) {
   std::ifstream in(path, std::ios::binary);
   std::string token;
   auto next = [&]() -> bool {
@@ -352,7 +496,8 @@ void CheckOffHeader(const std::string& path, uint64_t size,
          "OFF variant \"" + token + "\" is not supported (3D only)");
   }
   uint64_t nv = 0, nf = 0;
-  if (next() && token == "BINARY") {
+  const bool binary = next() && token == "BINARY";
+  if (binary) {
     in.get();  // the single whitespace after BINARY
     unsigned char b[8];
     in.read(reinterpret_cast<char*>(b), 8);
@@ -384,11 +529,15 @@ void CheckOffHeader(const std::string& path, uint64_t size,
          std::to_string(nf) + " faces exceed the limit of " +
              std::to_string(limits.max_triangles) + " triangles");
   }
+  return {binary, nv, nf};
 }
 
 TriangleMesh ReadOff(const std::string& path, uint64_t size,
                      const MeshLimits& limits) {
-  CheckOffHeader(path, size, limits);
+  const OffCounts counts = CheckOffHeader(path, size, limits);
+  if (!counts.binary) {
+    return ReadAsciiOff(path, counts.vertices, counts.faces, limits);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(ErrorCode::kFileNotFound, path, "cannot open mesh file");
   std::vector<Point> points;
@@ -399,20 +548,160 @@ TriangleMesh ReadOff(const std::string& path, uint64_t size,
   return SoupToMesh(points, polygons, path, limits);
 }
 
+
+// True when the first kilobytes hold a <COLLADA element (any case), so that
+// assimp never falls back to guessing another format from the content.
+bool LooksLikeCollada(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return Lower(head).find("<collada") != std::string::npos;
+}
+
+// Checks what assimp 5.2.5 trusts: an index list (<p>, <vcount>, <v>, <h>)
+// holding anything but digits makes its parser stop advancing and append
+// indices until memory runs out, and a count="N" attribute is reserved up
+// front. A file of S bytes holds fewer than S numbers.
+void CheckColladaLists(const std::string& path, const std::string& xml) {
+  const auto at = [](size_t pos) { return " at byte " + std::to_string(pos); };
+  for (size_t pos = xml.find('<'); pos != std::string::npos;
+       pos = xml.find('<', pos + 1)) {
+    size_t name_end = pos + 1;
+    while (name_end < xml.size() && std::isalpha(
+               static_cast<unsigned char>(xml[name_end]))) {
+      ++name_end;
+    }
+    const std::string name = xml.substr(pos + 1, name_end - pos - 1);
+    if (name != "p" && name != "vcount" && name != "v" && name != "h") continue;
+    const size_t open_end = xml.find('>', name_end);
+    if (open_end == std::string::npos || xml[open_end - 1] == '/') continue;
+    const size_t close = xml.find('<', open_end);
+    for (size_t i = open_end + 1; i < close && i < xml.size(); ++i) {
+      const unsigned char c = static_cast<unsigned char>(xml[i]);
+      // Skin weights (<v>) may name joint -1, the bind shape.
+      if (!std::isdigit(c) && !std::isspace(c) && !(name == "v" && c == '-')) {
+        Fail(ErrorCode::kBadMesh, path,
+             "malformed COLLADA: <" + name + ">" + at(pos) +
+                 " must hold indices only, found '" +
+                 std::string(1, static_cast<char>(c)) + "'" + at(i));
+      }
+    }
+  }
+  const std::string key = "count=\"";
+  for (size_t pos = xml.find(key); pos != std::string::npos;
+       pos = xml.find(key, pos + 1)) {
+    const size_t v = pos + key.size();
+    const size_t end = xml.find('"', v);
+    const std::string value = xml.substr(v, end == std::string::npos
+                                                ? std::string::npos
+                                                : end - v);
+    if (!IsIndexBelow(value, xml.size())) {
+      Fail(ErrorCode::kBadMesh, path,
+           "malformed COLLADA: count=\"" + value.substr(0, 24) + "\"" +
+               at(pos) + " is not a number below the file's " +
+               std::to_string(xml.size()) + " bytes");
+    }
+  }
+}
+
+// COLLADA through assimp: node transforms and <unit meter="..."> are baked
+// into the vertices (aiProcess_PreTransformVertices), polygons are
+// triangulated, points and lines are dropped. <up_axis> is not applied: as
+// RViz, MoveIt's geometric_shapes and Gazebo do, the file's coordinates are
+// the link's coordinates (ROS meshes exported Y_UP, like the PR2 fingers in
+// urdf_tutorial, are modelled in the link frame regardless). Identical
+// positions are welded, as for binary STL.
+TriangleMesh ReadDae(const std::string& path, uint64_t size,
+                     const MeshLimits& limits) {
+  if (!LooksLikeCollada(path)) {
+    Fail(ErrorCode::kBadMesh, path,
+         "not a COLLADA file (no <COLLADA> element at the start)");
+  }
+  CheckColladaLists(path, ReadAll(path, size));
+  Assimp::Importer importer;
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // Only geometry is wanted; skip what the importer would otherwise keep.
+  importer.SetPropertyInteger(
+      AI_CONFIG_PP_RVC_FLAGS,
+      aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
+          aiComponent_COLORS | aiComponent_TEXCOORDS |
+          aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+          aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS |
+          aiComponent_MATERIALS);
+  const unsigned flags = aiProcess_ValidateDataStructure |
+                         aiProcess_RemoveComponent | aiProcess_Triangulate |
+                         aiProcess_PreTransformVertices |
+                         aiProcess_SortByPType;
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (scene == nullptr) {
+    Fail(ErrorCode::kBadMesh, path,
+         std::string("malformed COLLADA: ") + importer.GetErrorString());
+  }
+  uint64_t num_triangles = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      if (mesh->mFaces[f].mNumIndices == 3) ++num_triangles;
+    }
+  }
+  CheckTriangleCount(num_triangles, path, limits,
+                     "COLLADA file has no triangles (" +
+                         std::to_string(scene->mNumMeshes) + " meshes)");
+  struct KeyHash {
+    size_t operator()(const std::array<double, 3>& k) const {
+      size_t h = 0;
+      for (double c : k) h = h * 1000003u ^ std::hash<double>()(c);
+      return h;
+    }
+  };
+  std::unordered_map<std::array<double, 3>, uint32_t, KeyHash> index;
+  TriangleMesh out;
+  out.triangles.reserve(num_triangles);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    std::vector<uint32_t> welded(mesh->mNumVertices);
+    for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
+      const aiVector3D& v = mesh->mVertices[i];
+      // + 0.0 folds -0 into 0 so that both weld.
+      const std::array<double, 3> p = {double{v.x} + 0.0, double{v.y} + 0.0,
+                                       double{v.z} + 0.0};
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) ||
+          !std::isfinite(p[2])) {
+        std::ostringstream os;
+        os << "mesh " << m << " vertex " << i << " is not finite: [" << p[0]
+           << ", " << p[1] << ", " << p[2] << "]";
+        Fail(ErrorCode::kBadMesh, path, os.str());
+      }
+      auto [it, inserted] =
+          index.emplace(p, static_cast<uint32_t>(out.vertices.size()));
+      if (inserted) out.vertices.emplace_back(p[0], p[1], p[2]);
+      welded[i] = it->second;
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // a point or a line
+      std::array<uint32_t, 3> tri;
+      for (int k = 0; k < 3; ++k) {
+        // aiProcess_ValidateDataStructure has checked the range.
+        tri[k] = welded[face.mIndices[k]];
+      }
+      out.triangles.push_back(tri);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 TriangleMesh ReadMeshFile(const std::string& path, const MeshLimits& limits) {
   namespace fs = std::filesystem;
   const std::string ext = Lower(fs::path(path).extension().string());
-  if (ext == ".dae") {
-    Fail(ErrorCode::kUnsupported, path,
-         "COLLADA (.dae) meshes are not supported; convert to STL, OBJ, PLY "
-         "or OFF");
-  }
-  if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off") {
+  if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off" &&
+      ext != ".dae") {
     Fail(ErrorCode::kUnsupported, path,
          "unsupported mesh extension \"" + ext +
-             "\" (expected .stl, .obj, .ply or .off)");
+             "\" (expected .stl, .obj, .ply, .off or .dae)");
   }
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -433,7 +722,8 @@ TriangleMesh ReadMeshFile(const std::string& path, const MeshLimits& limits) {
   try {
     if (ext == ".stl") return ReadStl(path, size, limits);
     if (ext == ".obj") return ReadObj(path, size, limits);
-    if (ext == ".ply") return ReadPly(path, limits);
+    if (ext == ".ply") return ReadPly(path, size, limits);
+    if (ext == ".dae") return ReadDae(path, size, limits);
     return ReadOff(path, size, limits);
   } catch (const Error&) {
     throw;
