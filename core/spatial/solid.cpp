@@ -3,10 +3,9 @@
 // axis-aligned boxes (exact), the separating-axis test for oriented boxes,
 // half-space classification for hulls (exact orientation with a filtered
 // fast path), GJK for the distance between convex kinds, libccd's MPR for
-// "do the interiors overlap", and the combination rules for closed body
-// meshes, whose heavy queries live in solid_mesh.cpp. An open body mesh
-// (some edge not shared by exactly two consistently oriented triangles) is
-// the solid of its convex hull: it behaves exactly as hull3d.
+// "do the interiors overlap", and the combination rules for body meshes
+// (the union of their components, closed or open; docs/tests.md), whose
+// heavy queries live in solid_mesh.cpp.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -885,7 +884,7 @@ bool EqualsConvex(const ConvexView& a, const ConvexView& b) {
 }
 
 // ---------------------------------------------------------------------------
-// 3D operands: a convex view, or a closed body.
+// 3D operands: a convex view, or a body mesh.
 
 struct Solid {
   std::optional<ConvexView> convex;
@@ -931,7 +930,7 @@ Solid MakeSolid(const Operand& op) {
         BadOperand(op, "has no body mesh");
       }
       out.body.set = &s;
-      out.body.mesh = FindClosedMesh(s);
+      out.body.mesh = FindBodyMesh(s);
       if (out.body.mesh == nullptr) {
         if (s.hull3.mesh.empty()) BadOperand(op, "has an empty hull");
         out.convex.emplace(ConvexView::Hull(s.hull3.mesh, &s));
@@ -977,7 +976,7 @@ Aabb3 BoxOf(std::span<const Vec3> v) {
   return b;
 }
 
-// Body (closed) against a convex view.
+// Body against a convex view.
 Proximity BodyConvexProximity(const BodyView& b, const ConvexView& c) {
   Vec3 common;
   const Vec3 v0 = c.vertices()[0];
@@ -1013,7 +1012,7 @@ Proximity BodyBodyProximity(const BodyView& a, const BodyView& b) {
   return SurfaceDistance(a, b);
 }
 
-// Convex view covered by / inside a closed body.
+// Convex view covered by / inside a body.
 bool ConvexInBody(const ConvexView& c, const BodyView& b, bool strict) {
   if (IsPoint(c)) {
     const Side s = SideOfBody(b, c.vertices()[0]);
@@ -1025,7 +1024,7 @@ bool ConvexInBody(const ConvexView& c, const BodyView& b, bool strict) {
     if (s == Side::kOutside) return false;
     any_inside |= s == Side::kInside;
   }
-  if (SurfacesCross(b, c)) return false;
+  if (SurfacesCross(b, c, /*exits=*/true)) return false;
   if (!strict || c.dim() == 3 || any_inside) return true;
   return SideOfBody(b, Centroid(c.vertices())) == Side::kInside;
 }
@@ -1039,7 +1038,7 @@ bool BodyInBody(const BodyView& a, const BodyView& b) {
   for (const Vec3& v : a.set->body->vertices) {
     if (SideOfBody(b, a.X() * v) == Side::kOutside) return false;
   }
-  return !SurfacesCross(a, b);
+  return !SurfacesCross(a, b, /*exits=*/true);
 }
 
 bool InteriorsMeetBodyConvex(const BodyView& b, const ConvexView& c) {
@@ -1056,7 +1055,7 @@ bool InteriorsMeetBodyConvex(const BodyView& b, const ConvexView& c) {
   for (const Vec3& v : b.set->hull3.mesh.vertices) {
     if (SideOfConvex(c, v) == Side::kInside) return true;
   }
-  if (SurfacesCross(b, c)) return true;
+  if (SurfacesCross(b, c, /*exits=*/false)) return true;
   return SideOfBody(b, Centroid(c.vertices())) == Side::kInside;
 }
 
@@ -1074,7 +1073,7 @@ bool InteriorsMeetBodyBody(const BodyView& a, const BodyView& b) {
   for (const Vec3& v : b.set->body->vertices) {
     if (SideOfBody(a, b.X() * v) == Side::kInside) return true;
   }
-  return SurfacesCross(a, b);
+  return SurfacesCross(a, b, /*exits=*/false);
 }
 
 Proximity ComputeProximity(const Solid& a, const Solid& b) {
@@ -1158,7 +1157,7 @@ bool Inside3d(const Operand& subject, const Operand& object) {
   const Solid b = MakeSolid(object);
   if (!a.is_body() && !b.is_body()) return InsideConvex(*a.convex, *b.convex);
   if (a.is_body() && b.is_body()) return BodyInBody(a.body, b.body);
-  // A closed body is inside a convex set exactly when its hull is.
+  // A body is inside a convex set exactly when its hull is.
   if (a.is_body()) return InsideConvex(HullOf(a.body), *b.convex);
   return ConvexInBody(*a.convex, b.body, /*strict=*/true);
 }

@@ -1,18 +1,24 @@
 // SPDX-License-Identifier: Apache-2.0
-// Closed body meshes for the 3D tests: the per-mesh cache (FCL
-// BVHModel<OBBRSS>, CGAL AABB tree with Side_of_triangle_mesh, one seed
-// vertex per connected component), built once per shared body mesh in the
-// body's own frame and queried through X_body; FCL distance and collision
-// between a body and a convex shape or another body; exact strict-crossing
-// tests between surfaces; CGAL's exact orientation predicate. This is the
-// only file of core/spatial that includes FCL or CGAL.
+// Body meshes for the 3D tests: the per-mesh cache (welded vertices, the
+// connected components, each with its box and a seed vertex; CGAL's
+// Side_of_triangle_mesh for every component that is a closed 2-manifold
+// surface, the generalised winding number for the others; a CGAL AABB tree
+// and an FCL BVHModel<OBBRSS> over all triangles), built once per shared
+// body mesh in the body's own frame and queried through X_body; the side of
+// a point with respect to the union of the components; FCL distance and
+// collision between a body's surface and a convex shape or another body;
+// exact strict-crossing tests between surfaces; CGAL's exact orientation
+// predicate. This is the only file of core/spatial that includes FCL or CGAL.
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numbers>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -20,6 +26,7 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
@@ -38,17 +45,39 @@ namespace semap::internal {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Kernel::Point_3;
+using Triangle3 = Kernel::Triangle_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point3>;
 using SideOfMesh = CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>;
 using MeshTree = SideOfMesh::AABB_tree;
+using SoupPrimitive =
+    CGAL::AABB_triangle_primitive<Kernel,
+                                  std::vector<Triangle3>::const_iterator>;
+using SoupTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, SoupPrimitive>>;
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
-struct MeshData {
-  SurfaceMesh surface;
+// One connected component of the welded triangles (body frame).
+struct Component {
+  Aabb3 box;
+  std::vector<uint32_t> triangles;  // indices into MeshData::triangles
+  Vec3 seed = Vec3::Zero();
+  // Set when the component is a closed 2-manifold surface (every edge
+  // shared by two consistently oriented triangles, accepted by CGAL): ray
+  // parity decides its inside. Other components use the winding number.
+  std::unique_ptr<SurfaceMesh> surface;
   std::unique_ptr<MeshTree> tree;
   std::unique_ptr<SideOfMesh> side;
+  bool closed() const { return side != nullptr; }
+};
+
+struct MeshData {
+  std::vector<Vec3> vertices;                     // welded
+  std::vector<std::array<uint32_t, 3>> triangles;  // three distinct vertices
+  std::vector<uint32_t> component_of;             // per triangle
+  std::vector<Component> components;
+  double scale = 0.0;            // largest absolute vertex coordinate
+  std::vector<Triangle3> soup;  // the triangles, same order
+  std::unique_ptr<SoupTree> soup_tree;
   std::shared_ptr<Bvh> bvh;
-  std::vector<Vec3> seeds;  // body frame, one per connected component
 };
 
 namespace {
@@ -59,95 +88,246 @@ namespace {
 constexpr double kFclDistanceTolerance = 1e-12;
 // Expired cache entries are swept after this many insertions.
 constexpr size_t kCacheSweepInterval = 64;
+// A point on a face is inside the union when the points this far (times
+// 1 + the mesh's largest coordinate) on both sides of the face are: parts
+// thinner than that are not resolved.
+constexpr double kProbeOffset = 1e-7;
+// See InsideOwnPart.
+constexpr double kOwnPartWinding = 1.25;
+// Below this times the product of the vertex distances the sign of the
+// solid angle's numerator (a 3x3 determinant) is decided exactly.
+constexpr double kOrientFilter =
+    64.0 * std::numeric_limits<double>::epsilon();
 
 Point3 ToCgal(const Vec3& v) { return Point3(v.x(), v.y(), v.z()); }
 Vec3 FromCgal(const Point3& p) { return Vec3(p.x(), p.y(), p.z()); }
 
-int Find(std::vector<uint32_t>& parent, uint32_t i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return static_cast<int>(i);
+bool InBox(const Aabb3& b, const Vec3& p) {
+  return (p.array() >= b.min.array()).all() &&
+         (p.array() <= b.max.array()).all();
 }
 
-// Welds identical vertices, then tries to build a closed CGAL surface;
-// returns nullptr when the mesh is open, non-manifold or inconsistently
-// oriented.
-std::shared_ptr<const MeshData> BuildMeshData(const TriangleMesh& mesh) {
-  auto data = std::make_shared<MeshData>();
+uint32_t Find(std::vector<uint32_t>& parent, uint32_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Welds identical vertices and drops triangles that lose a vertex to it.
+void Weld(const TriangleMesh& mesh, MeshData* data) {
   std::map<std::array<double, 3>, uint32_t> index;
   std::vector<uint32_t> weld(mesh.vertices.size());
-  std::vector<Vec3> verts;
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Vec3& v = mesh.vertices[i];
     auto [it, inserted] = index.try_emplace(
-        {v.x(), v.y(), v.z()}, static_cast<uint32_t>(verts.size()));
-    if (inserted) verts.push_back(v);
+        {v.x(), v.y(), v.z()}, static_cast<uint32_t>(data->vertices.size()));
+    if (inserted) data->vertices.push_back(v);
     weld[i] = it->second;
   }
-  std::vector<std::array<uint32_t, 3>> tris;
   for (const auto& t : mesh.triangles) {
     const std::array<uint32_t, 3> w = {weld[t[0]], weld[t[1]], weld[t[2]]};
     if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) continue;
-    tris.push_back(w);
+    data->triangles.push_back(w);
   }
-  if (tris.size() < 4) return nullptr;
-  SurfaceMesh& sm = data->surface;
-  std::vector<SurfaceMesh::Vertex_index> vi;
-  vi.reserve(verts.size());
-  for (const Vec3& v : verts) vi.push_back(sm.add_vertex(ToCgal(v)));
-  for (const auto& t : tris) {
-    if (sm.add_face(vi[t[0]], vi[t[1]], vi[t[2]]) ==
-        SurfaceMesh::null_face()) {
-      return nullptr;
+}
+
+// Groups the triangles into components connected through shared vertices.
+void SplitComponents(MeshData* data) {
+  std::vector<uint32_t> parent(data->vertices.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  for (const auto& t : data->triangles) {
+    for (int k = 1; k < 3; ++k) {
+      const uint32_t a = Find(parent, t[0]);
+      const uint32_t b = Find(parent, t[k]);
+      if (a != b) parent[a] = b;
     }
   }
-  if (!CGAL::is_closed(sm)) return nullptr;
+  std::unordered_map<uint32_t, uint32_t> component_of_root;
+  data->component_of.resize(data->triangles.size());
+  for (uint32_t i = 0; i < data->triangles.size(); ++i) {
+    const auto& t = data->triangles[i];
+    const uint32_t root = Find(parent, t[0]);
+    auto [it, inserted] = component_of_root.try_emplace(
+        root, static_cast<uint32_t>(data->components.size()));
+    if (inserted) {
+      data->components.emplace_back();
+      data->components.back().seed = data->vertices[t[0]];
+    }
+    Component& c = data->components[it->second];
+    c.triangles.push_back(i);
+    for (uint32_t v : t) c.box.Extend(data->vertices[v]);
+    data->component_of[i] = it->second;
+  }
+}
 
-  data->tree = std::make_unique<MeshTree>(faces(sm).first, faces(sm).second,
-                                          sm);
-  data->tree->build();
-  data->tree->accelerate_distance_queries();
+// Builds CGAL's inside oracle when the component is a closed surface.
+void ClassifyComponent(const MeshData& data, Component* c) {
+  if (c->triangles.size() < 4) return;
+  auto sm = std::make_unique<SurfaceMesh>();
+  std::unordered_map<uint32_t, SurfaceMesh::Vertex_index> local;
+  for (uint32_t t : c->triangles) {
+    std::array<SurfaceMesh::Vertex_index, 3> vi;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = data.triangles[t][k];
+      auto it = local.find(v);
+      if (it == local.end()) {
+        it = local.emplace(v, sm->add_vertex(ToCgal(data.vertices[v]))).first;
+      }
+      vi[k] = it->second;
+    }
+    if (sm->add_face(vi[0], vi[1], vi[2]) == SurfaceMesh::null_face()) return;
+  }
+  if (!CGAL::is_closed(*sm)) return;
+  c->tree = std::make_unique<MeshTree>(faces(*sm).first, faces(*sm).second,
+                                       *sm);
+  c->tree->build();
+  c->surface = std::move(sm);
+  c->side = std::make_unique<SideOfMesh>(*c->tree);
+}
+
+void BuildSurfaceQueries(MeshData* data) {
+  for (const Vec3& v : data->vertices) {
+    data->scale = std::max(data->scale, v.cwiseAbs().maxCoeff());
+  }
+  data->soup.reserve(data->triangles.size());
+  for (const auto& t : data->triangles) {
+    data->soup.emplace_back(ToCgal(data->vertices[t[0]]),
+                            ToCgal(data->vertices[t[1]]),
+                            ToCgal(data->vertices[t[2]]));
+  }
+  data->soup_tree =
+      std::make_unique<SoupTree>(data->soup.cbegin(), data->soup.cend());
+  data->soup_tree->build();
+  data->soup_tree->accelerate_distance_queries();
   // Force the lazily built search structure now, so that later queries are
   // read-only and may run concurrently.
-  (void)data->tree->closest_point(ToCgal(verts[0]));
-  data->side = std::make_unique<SideOfMesh>(*data->tree);
+  (void)data->soup_tree->closest_point(ToCgal(data->vertices[0]));
 
-  std::vector<fcl::Vector3d> fv(verts.begin(), verts.end());
+  std::vector<fcl::Vector3d> fv(data->vertices.begin(), data->vertices.end());
   std::vector<fcl::Triangle> ft;
-  ft.reserve(tris.size());
-  for (const auto& t : tris) ft.emplace_back(t[0], t[1], t[2]);
+  ft.reserve(data->triangles.size());
+  for (const auto& t : data->triangles) ft.emplace_back(t[0], t[1], t[2]);
   data->bvh = std::make_shared<Bvh>();
   data->bvh->beginModel(static_cast<int>(ft.size()),
                         static_cast<int>(fv.size()));
   data->bvh->addSubModel(fv, ft);
   data->bvh->endModel();
   data->bvh->computeLocalAABB();
+}
 
-  std::vector<uint32_t> parent(verts.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  for (const auto& t : tris) {
-    for (int k = 1; k < 3; ++k) {
-      const int a = Find(parent, t[0]);
-      const int b = Find(parent, t[k]);
-      if (a != b) parent[a] = static_cast<uint32_t>(b);
-    }
-  }
-  std::vector<bool> used(verts.size(), false);
-  for (const auto& t : tris) used[t[0]] = true;
-  std::vector<bool> seen(verts.size(), false);
-  for (uint32_t i = 0; i < verts.size(); ++i) {
-    if (!used[i]) continue;
-    const int r = Find(parent, i);
-    if (!seen[r]) {
-      seen[r] = true;
-      data->seeds.push_back(verts[i]);
-    }
-  }
+// nullptr when no triangle keeps three distinct vertices.
+std::shared_ptr<const MeshData> BuildMeshData(const TriangleMesh& mesh) {
+  auto data = std::make_shared<MeshData>();
+  Weld(mesh, data.get());
+  if (data->triangles.empty()) return nullptr;
+  SplitComponents(data.get());
+  for (Component& c : data->components) ClassifyComponent(*data, &c);
+  BuildSurfaceQueries(data.get());
   return data;
+}
+
+// The signed solid angle triangle (u, v, w) subtends at p (Van Oosterom and
+// Strackee's formula). A triangle whose plane holds p subtends nothing; that
+// is decided exactly, since the formula jumps by 4 pi across the triangle.
+double SolidAngle(const Vec3& u, const Vec3& v, const Vec3& w,
+                  const Vec3& p) {
+  const Vec3 a = u - p, b = v - p, c = w - p;
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  double num = a.dot(b.cross(c));
+  if (std::abs(num) <= kOrientFilter * la * lb * lc) {
+    // det[a, b, c] = -det[v - u, w - u, p - u]
+    const int side = ExactOrientation(u, v, w, p);
+    if (side == 0) return 0.0;
+    num = -side * std::max(std::abs(num), std::numeric_limits<double>::min());
+  }
+  const double den =
+      la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+  return 2.0 * std::atan2(num, den);
+}
+
+// The generalised winding number of a component at p (body frame), the
+// solid angle its triangles subtend over 4 pi, unsigned: 1 inside a closed
+// surface, 0 outside, 1/2 on a face, fractions for open surfaces.
+double WindingNumber(const MeshData& m, const Component& c, const Vec3& p) {
+  double sum = 0.0;
+  for (uint32_t t : c.triangles) {
+    const auto& tri = m.triangles[t];
+    sum += SolidAngle(m.vertices[tri[0]], m.vertices[tri[1]],
+                      m.vertices[tri[2]], p);
+  }
+  return std::abs(sum) / (4.0 * std::numbers::pi);
+}
+
+// Strictly inside component c, for a point off c's surface.
+bool InsidePart(const MeshData& m, const Component& c, const Vec3& p) {
+  if (!InBox(c.box, p)) return false;  // outside its hull: winding <= 1/2
+  if (c.closed()) return (*c.side)(ToCgal(p)) == CGAL::ON_BOUNDED_SIDE;
+  return WindingNumber(m, c, p) > 0.5;
+}
+
+// A point q on the surface of component c (up to rounding) inside c's own
+// volume: c is not a closed 2-manifold, and q on one of c's parts lies
+// inside another (welded boxes that overlap). The winding number there is
+// 1/2 for the part q is on plus 1 per part around it; rounding q off the
+// surface moves it by at most 1/2.
+bool InsideOwnPart(const MeshData& m, const Component& c, const Vec3& q) {
+  return !c.closed() && InBox(c.box, q) &&
+         WindingNumber(m, c, q) > kOwnPartWinding;
+}
+
+// Strictly inside some component whose surface does not pass through p.
+bool InsideSomePart(const MeshData& m, const Vec3& p,
+                    const std::vector<uint32_t>& through_p) {
+  for (uint32_t i = 0; i < m.components.size(); ++i) {
+    if (std::find(through_p.begin(), through_p.end(), i) != through_p.end()) {
+      continue;
+    }
+    if (InsidePart(m, m.components[i], p)) return true;
+  }
+  return false;
+}
+
+// The components whose triangles hold p (exact); *first is one of those
+// triangles.
+std::vector<uint32_t> PartsThrough(const MeshData& m, const Vec3& p,
+                                   size_t* first) {
+  std::vector<SoupTree::Primitive_id> hits;
+  m.soup_tree->all_intersected_primitives(ToCgal(p), std::back_inserter(hits));
+  std::vector<uint32_t> out;
+  for (auto id : hits) {
+    *first = static_cast<size_t>(id - m.soup.cbegin());
+    const uint32_t c = m.component_of[*first];
+    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+  }
+  return out;
+}
+
+// p lies on triangle f (up to rounding): is the union of the components on
+// both sides of f there (the shared face of two stacked parts, a wall of a
+// part inside another)? Probed kProbeOffset times the mesh's scale away.
+bool BothSidesInside(const MeshData& m, size_t f, const Vec3& p) {
+  const auto& t = m.triangles[f];
+  const Vec3 n = (m.vertices[t[1]] - m.vertices[t[0]])
+                     .cross(m.vertices[t[2]] - m.vertices[t[0]])
+                     .normalized();
+  const double delta = kProbeOffset * (1.0 + m.scale);
+  for (const Vec3& q : {Vec3(p + delta * n), Vec3(p - delta * n)}) {
+    if (!InsideSomePart(m, q, {})) return false;
+  }
+  return true;
+}
+
+// Side of p (body frame) with respect to the union of the components.
+Side SideInMesh(const MeshData& m, const Vec3& p) {
+  size_t f = 0;
+  const std::vector<uint32_t> through = PartsThrough(m, p, &f);
+  if (InsideSomePart(m, p, through)) return Side::kInside;
+  if (through.empty()) return Side::kOutside;
+  return BothSidesInside(m, f, p) ? Side::kInside : Side::kBoundary;
 }
 
 struct CacheEntry {
   std::weak_ptr<const TriangleMesh> owner;
-  std::shared_ptr<const MeshData> data;  // null: the mesh is open
+  std::shared_ptr<const MeshData> data;  // null: no usable triangle
 };
 
 struct MeshCache {
@@ -295,49 +475,84 @@ HullBvhPose HullBvh(const ConvexView& c) {
   return out;
 }
 
-bool SegmentCrossesTriangle(const Point3& p, const Point3& q, const Point3& a,
-                            const Point3& b, const Point3& c) {
+// Where segment pq passes strictly through the inside of triangle abc, if
+// it does (exact decision; the point itself is rounded).
+std::optional<Vec3> SegmentCrossing(const Point3& p, const Point3& q,
+                                    const Point3& a, const Point3& b,
+                                    const Point3& c) {
   const auto o1 = CGAL::orientation(a, b, c, p);
   const auto o2 = CGAL::orientation(a, b, c, q);
-  if (o1 == CGAL::COPLANAR || o2 == CGAL::COPLANAR || o1 == o2) return false;
+  if (o1 == CGAL::COPLANAR || o2 == CGAL::COPLANAR || o1 == o2) {
+    return std::nullopt;
+  }
   const auto s1 = CGAL::orientation(p, q, a, b);
   const auto s2 = CGAL::orientation(p, q, b, c);
   const auto s3 = CGAL::orientation(p, q, c, a);
-  return s1 != CGAL::COPLANAR && s1 == s2 && s2 == s3;
+  if (s1 == CGAL::COPLANAR || s1 != s2 || s2 != s3) return std::nullopt;
+  const Vec3 vp = FromCgal(p), vq = FromCgal(q), va = FromCgal(a);
+  const Vec3 n = (FromCgal(b) - va).cross(FromCgal(c) - va);
+  const double s = n.dot(va - vp) / n.dot(vq - vp);
+  return vp + std::clamp(s, 0.0, 1.0) * (vq - vp);
 }
 
-bool TrianglesCross(const std::array<Point3, 3>& t,
-                    const std::array<Point3, 3>& u) {
-  for (int i = 0; i < 3; ++i) {
-    if (SegmentCrossesTriangle(t[i], t[(i + 1) % 3], u[0], u[1], u[2])) {
-      return true;
+std::array<Point3, 3> SoupPoints(const MeshData& m, size_t f) {
+  return {m.soup[f].vertex(0), m.soup[f].vertex(1), m.soup[f].vertex(2)};
+}
+
+// Does a crossing at x leave the union of m's components? With `exits`
+// false every crossing counts. Otherwise the crossing edge is probed on
+// both sides of x: an edge of the other surface leaves when either probe
+// is outside the union; an edge of m's triangle f leaves unless a probe is
+// strictly inside another component (a wall inside another part).
+bool Leaves(const MeshData& m, const Vec3& x, const Vec3& along,
+            std::optional<size_t> f, bool exits) {
+  if (!exits) return true;
+  const Vec3 d = kProbeOffset * (1.0 + m.scale) * along.normalized();
+  if (f) {
+    const uint32_t c = m.component_of[*f];
+    const std::vector<uint32_t> own = {c};
+    for (const Vec3& q : {Vec3(x + d), Vec3(x - d)}) {
+      if (InsideSomePart(m, q, own) || InsideOwnPart(m, m.components[c], q)) {
+        return false;
+      }
     }
-    if (SegmentCrossesTriangle(u[i], u[(i + 1) % 3], t[0], t[1], t[2])) {
-      return true;
+    return true;
+  }
+  return SideInMesh(m, x + d) == Side::kOutside ||
+         SideInMesh(m, x - d) == Side::kOutside;
+}
+
+// Does an edge of t (the other surface, in m's body frame) or of m's
+// triangle f cross the other triangle strictly, leaving the union?
+bool TrianglesCross(const MeshData& m, const std::array<Point3, 3>& t,
+                    size_t f, bool exits) {
+  const std::array<Point3, 3> u = SoupPoints(m, f);
+  for (int i = 0; i < 3; ++i) {
+    const Point3& p = t[i];
+    const Point3& q = t[(i + 1) % 3];
+    if (auto x = SegmentCrossing(p, q, u[0], u[1], u[2])) {
+      const Vec3 along = FromCgal(q) - FromCgal(p);
+      if (Leaves(m, *x, along, std::nullopt, exits)) return true;
+    }
+    const Point3& r = u[i];
+    const Point3& w = u[(i + 1) % 3];
+    if (auto x = SegmentCrossing(r, w, t[0], t[1], t[2])) {
+      if (Leaves(m, *x, FromCgal(w) - FromCgal(r), f, exits)) return true;
     }
   }
   return false;
 }
 
-std::array<Point3, 3> FacePoints(const SurfaceMesh& sm,
-                                 SurfaceMesh::Face_index f) {
-  std::array<Point3, 3> out;
-  int k = 0;
-  for (auto v : vertices_around_face(sm.halfedge(f), sm)) {
-    if (k < 3) out[k] = sm.point(v);
-    ++k;
-  }
-  return out;
-}
-
 // Does triangle t (in the body frame of m) strictly cross m's surface?
-bool TriangleCrossesMesh(const MeshData& m, const std::array<Point3, 3>& t) {
-  std::vector<MeshTree::Primitive_id> hits;
+bool TriangleCrossesMesh(const MeshData& m, const std::array<Point3, 3>& t,
+                         bool exits) {
+  std::vector<SoupTree::Primitive_id> hits;
   if (!CGAL::collinear(t[0], t[1], t[2])) {
-    m.tree->all_intersected_primitives(Kernel::Triangle_3(t[0], t[1], t[2]),
-                                       std::back_inserter(hits));
-    for (auto f : hits) {
-      if (TrianglesCross(t, FacePoints(m.surface, f))) return true;
+    m.soup_tree->all_intersected_primitives(Triangle3(t[0], t[1], t[2]),
+                                            std::back_inserter(hits));
+    for (auto id : hits) {
+      const size_t f = static_cast<size_t>(id - m.soup.cbegin());
+      if (TrianglesCross(m, t, f, exits)) return true;
     }
     return false;
   }
@@ -347,11 +562,14 @@ bool TriangleCrossesMesh(const MeshData& m, const std::array<Point3, 3>& t) {
     const Point3& q = t[(i + 1) % 3];
     if (p == q) continue;
     hits.clear();
-    m.tree->all_intersected_primitives(Kernel::Segment_3(p, q),
-                                       std::back_inserter(hits));
-    for (auto f : hits) {
-      const auto u = FacePoints(m.surface, f);
-      if (SegmentCrossesTriangle(p, q, u[0], u[1], u[2])) return true;
+    m.soup_tree->all_intersected_primitives(Kernel::Segment_3(p, q),
+                                            std::back_inserter(hits));
+    for (auto id : hits) {
+      const auto u = SoupPoints(m, static_cast<size_t>(id - m.soup.cbegin()));
+      const auto x = SegmentCrossing(p, q, u[0], u[1], u[2]);
+      if (x && Leaves(m, *x, FromCgal(q) - FromCgal(p), std::nullopt, exits)) {
+        return true;
+      }
     }
   }
   return false;
@@ -371,7 +589,7 @@ int ExactOrientation(const Vec3& a, const Vec3& b, const Vec3& c,
   }
 }
 
-std::shared_ptr<const MeshData> FindClosedMesh(const GeometrySet& set) {
+std::shared_ptr<const MeshData> FindBodyMesh(const GeometrySet& set) {
   const std::shared_ptr<const TriangleMesh>& body = set.body;
   if (body == nullptr) return nullptr;
   MeshCache& cache = Cache();
@@ -397,21 +615,13 @@ std::shared_ptr<const MeshData> FindClosedMesh(const GeometrySet& set) {
 }
 
 Side SideOfBody(const BodyView& b, const Vec3& p_W) {
-  const Vec3 p_B = b.X().inverse() * p_W;
-  switch ((*b.mesh->side)(ToCgal(p_B))) {
-    case CGAL::ON_BOUNDED_SIDE:
-      return Side::kInside;
-    case CGAL::ON_BOUNDARY:
-      return Side::kBoundary;
-    default:
-      return Side::kOutside;
-  }
+  return SideInMesh(*b.mesh, b.X().inverse() * p_W);
 }
 
 std::vector<Vec3> ComponentSeeds(const BodyView& b) {
   std::vector<Vec3> out;
-  out.reserve(b.mesh->seeds.size());
-  for (const Vec3& s : b.mesh->seeds) out.push_back(b.X() * s);
+  out.reserve(b.mesh->components.size());
+  for (const Component& c : b.mesh->components) out.push_back(b.X() * c.seed);
   return out;
 }
 
@@ -419,7 +629,9 @@ bool SurfacesIntersect(const BodyView& b, const ConvexView& c, Vec3* common) {
   if (c.type() == ConvexView::Type::kPoint ||
       (c.type() == ConvexView::Type::kHull && c.dim() == 0)) {
     const Vec3& p = c.vertices()[0];
-    if (SideOfBody(b, p) != Side::kBoundary) return false;
+    if (!b.mesh->soup_tree->do_intersect(ToCgal(b.X().inverse() * p))) {
+      return false;
+    }
     *common = p;
     return true;
   }
@@ -452,14 +664,13 @@ bool SurfacesIntersect(const BodyView& a, const BodyView& b, Vec3* common) {
 
 Proximity SurfaceDistance(const BodyView& b, const Vec3& p) {
   const Transform X_BW = b.X().inverse();
-  const Point3 q = b.mesh->tree->closest_point(ToCgal(X_BW * p));
+  const Point3 q = b.mesh->soup_tree->closest_point(ToCgal(X_BW * p));
   Proximity out;
   out.on_a = b.X() * FromCgal(q);
   out.on_b = p;
   out.distance = (out.on_a - p).norm();
   return out;
 }
-
 Proximity SurfaceDistance(const BodyView& b, const ConvexView& c) {
   if (c.type() == ConvexView::Type::kPoint ||
       (c.type() == ConvexView::Type::kHull && c.dim() == 0)) {
@@ -501,26 +712,25 @@ Proximity SurfaceDistance(const BodyView& a, const BodyView& b) {
   return out;
 }
 
-bool SurfacesCross(const BodyView& b, const ConvexView& c) {
+bool SurfacesCross(const BodyView& b, const ConvexView& c, bool exits) {
   if (c.dim() == 0) return false;
   const Transform X_BW = b.X().inverse();
   for (const auto& t : c.Triangles()) {
     const std::array<Point3, 3> tb = {ToCgal(X_BW * t[0]), ToCgal(X_BW * t[1]),
                                       ToCgal(X_BW * t[2])};
-    if (TriangleCrossesMesh(*b.mesh, tb)) return true;
+    if (TriangleCrossesMesh(*b.mesh, tb, exits)) return true;
   }
   return false;
 }
 
-bool SurfacesCross(const BodyView& a, const BodyView& b) {
+bool SurfacesCross(const BodyView& a, const BodyView& b, bool exits) {
   const Transform X_BA = b.X().inverse() * a.X();
-  const SurfaceMesh& sa = a.mesh->surface;
-  for (auto f : faces(sa)) {
-    const auto t = FacePoints(sa, f);
-    const std::array<Point3, 3> tb = {ToCgal(X_BA * FromCgal(t[0])),
-                                      ToCgal(X_BA * FromCgal(t[1])),
-                                      ToCgal(X_BA * FromCgal(t[2]))};
-    if (TriangleCrossesMesh(*b.mesh, tb)) return true;
+  const MeshData& ma = *a.mesh;
+  for (const auto& t : ma.triangles) {
+    const std::array<Point3, 3> tb = {ToCgal(X_BA * ma.vertices[t[0]]),
+                                      ToCgal(X_BA * ma.vertices[t[1]]),
+                                      ToCgal(X_BA * ma.vertices[t[2]])};
+    if (TriangleCrossesMesh(*b.mesh, tb, exits)) return true;
   }
   return false;
 }

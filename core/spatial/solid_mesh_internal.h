@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // What solid.cpp (convex kinds, dispatch of the 3D tests) and solid_mesh.cpp
-// (closed body meshes through FCL and CGAL, exact orientation) share: the
-// convex view of a 3D operand, the three-valued side of a point, and the
-// queries on a closed body mesh. Private to core/spatial; no FCL or CGAL
+// (body meshes through FCL and CGAL, exact orientation) share: the convex
+// view of a 3D operand, the three-valued side of a point, and the queries on
+// a body mesh (the union of its connected components, closed or open). Private to core/spatial; no FCL or CGAL
 // types appear here, so only solid_mesh.cpp pays for those includes.
 #pragma once
 
@@ -20,7 +20,8 @@ enum class Side { kInside, kBoundary, kOutside };
 
 /**
  * A convex 3D operand in world coordinates: a point, an axis-aligned box, an
- * oriented box or a convex hull (also the hull an open body falls back to).
+ * oriented box or a convex hull (also the hull a body without a usable
+ * triangle falls back to).
  * `dim` is the affine dimension (0 point, 1 segment, 2 flat, 3 solid).
  * Not copyable: `vertices()` may point into `corners_`.
  */
@@ -89,13 +90,14 @@ struct Proximity {
 };
 
 /**
- * Per-mesh acceleration data (FCL BVH, CGAL AABB tree and side-of-mesh
- * oracle, connected components), built once per shared body mesh and kept
- * in a thread-safe cache in solid_mesh.cpp. Only closed meshes get one.
+ * Per-mesh data (welded vertices, connected components with CGAL's
+ * side-of-mesh oracle for the closed ones, a CGAL AABB tree and an FCL BVH
+ * over all triangles), built once per shared body mesh and kept in a
+ * thread-safe cache in solid_mesh.cpp.
  */
 struct MeshData;
 
-/** A closed body in world coordinates: its cached mesh data and pose. */
+/** A body in world coordinates: its cached mesh data and pose. */
 struct BodyView {
   const GeometrySet* set = nullptr;
   std::shared_ptr<const MeshData> mesh;  // never null in a BodyView
@@ -103,14 +105,21 @@ struct BodyView {
 };
 
 /**
- * The cached data of set.body when that mesh is closed (every edge shared
- * by exactly two consistently oriented triangles after welding identical
- * vertices, and accepted by CGAL as a closed surface); nullptr when it is
- * open. Thread-safe; builds on first use.
+ * The cached data of set.body; nullptr when no triangle keeps three distinct
+ * vertices after welding identical ones (the body is then its hull).
+ * Thread-safe; builds on first use.
  */
-std::shared_ptr<const MeshData> FindClosedMesh(const GeometrySet& set);
+std::shared_ptr<const MeshData> FindBodyMesh(const GeometrySet& set);
 
-/** Side of p_W with respect to the solid the body bounds (ray parity). */
+/**
+ * Side of p_W with respect to the solid the body bounds: the union of its
+ * components, each the solid its closed surface bounds (ray parity) or, for
+ * a component that is not a closed 2-manifold, the points around which it
+ * winds more than half a turn (generalised winding number). A point on the
+ * surface is inside when the components' winding numbers there add up to
+ * more than 1/2 (the shared face of two stacked boxes), else on the
+ * boundary.
+ */
 Side SideOfBody(const BodyView& b, const Vec3& p_W);
 
 /**
@@ -132,9 +141,12 @@ Proximity SurfaceDistance(const BodyView& a, const BodyView& b);
 /**
  * True when an edge of one surface passes strictly through the inside of a
  * triangle of the other (a transversal crossing; touching, sharing a face
- * or an edge lying on a triangle is not a crossing). Exact predicates.
+ * or an edge lying on a triangle is not a crossing). Exact predicates. With
+ * `exits`, a crossing of the body b's surface counts only where it leaves
+ * the union of b's components: not where b's triangle lies strictly inside
+ * another component of b.
  */
-bool SurfacesCross(const BodyView& b, const ConvexView& c);
-bool SurfacesCross(const BodyView& a, const BodyView& b);
+bool SurfacesCross(const BodyView& b, const ConvexView& c, bool exits);
+bool SurfacesCross(const BodyView& a, const BodyView& b, bool exits);
 
 }  // namespace semap::internal
