@@ -39,6 +39,7 @@ semap_core_part(semap_core_spatial
   spatial/metric.cpp
   spatial/topology.cpp
   spatial/planar.cpp
+  spatial/planar_exact.cpp
   spatial/solid.cpp
   spatial/solid_mesh.cpp
   spatial/relation_test.cpp

@@ -63,7 +63,8 @@ semap_test(NAME semap_qsr_tests PARTS common qsr
   LIBS nlohmann_json::nlohmann_json)
 
 semap_test(NAME semap_spatial_tests PARTS common geometry spatial qsr
-  SOURCES core/planar_test.cpp core/solid_test.cpp core/solid_parts_test.cpp
+  SOURCES core/planar_test.cpp core/planar_union_test.cpp core/solid_test.cpp
+    core/solid_parts_test.cpp
     core/relation_test_test.cpp
     core/test_catalogue_test.cpp
   LIBS CGAL::CGAL Boost::boost fcl)

@@ -7,7 +7,10 @@
 // Boost's); the exact footprint (kFootprint2d, the union of the body's
 // projected triangles, possibly concave, with holes or in several parts) goes
 // through Boost.Geometry's relate and distance. Footprints are computed once
-// per body mesh in the body frame (cascaded bg::union_) and kept in a
+// per body mesh in the body frame (cascaded bg::union_, checked with
+// bg::is_valid; when Boost throws or returns an invalid set, CGAL's exact
+// union in planar_exact.cpp, and a kBadMesh error naming the operand and
+// the triangles when even that does not round to a valid set) and kept in a
 // thread-safe cache keyed by the shared mesh; a small per-thread cache keeps
 // them mapped into world coordinates for the poses in use. This is the only
 // file that includes Boost.Geometry.
@@ -22,6 +25,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <unordered_map>
@@ -231,31 +235,103 @@ bool IsClosedOriented(const std::vector<std::array<uint32_t, 3>>& tris) {
 // extent) are dropped from footprints.
 constexpr double kSliverArea = 1e-12;
 
-// bg::union_ that survives Boost's overlay failures on nearly degenerate
-// input: on an exception the operands are corrected and simplified by the
-// rounding scale and the union tried again; as a last resort the larger
-// operand's area keeps the whole of both through their convex union.
-MultiPolygon RobustUnion(const MultiPolygon& a, const MultiPolygon& b) {
-  MultiPolygon u;
-  try {
-    bg::union_(a, b, u);
-    if (!u.empty()) return u;
-  } catch (const std::exception&) {
+using TrianglePart = std::array<Vec2, 3>;
+
+// Boost.Geometry's cascaded union, neighbours first (the parts come sorted
+// by their lowest vertex); nullopt when Boost throws or its result is not
+// valid (Boost 1.74 can return overlapping or empty polygons for nearly
+// degenerate input without an error).
+std::optional<MultiPolygon> BoostUnion(const std::vector<TrianglePart>& parts) {
+  std::vector<MultiPolygon> level;
+  level.reserve(parts.size());
+  for (const auto& p : parts) {
+    Polygon poly;
+    poly.outer() = {p[0], p[1], p[2], p[0]};
+    level.push_back(MultiPolygon{std::move(poly)});
   }
-  MultiPolygon ca = a, cb = b;
-  bg::correct(ca);
-  bg::correct(cb);
-  u.clear();
   try {
-    bg::union_(ca, cb, u);
-    if (!u.empty()) return u;
+    while (level.size() > 1) {
+      std::vector<MultiPolygon> next;
+      next.reserve((level.size() + 1) / 2);
+      for (size_t i = 0; i + 1 < level.size(); i += 2) {
+        MultiPolygon u;
+        bg::union_(level[i], level[i + 1], u);
+        next.push_back(std::move(u));
+      }
+      if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
+      level = std::move(next);
+    }
   } catch (const std::exception&) {
+    return std::nullopt;  // the exact union below answers instead
   }
-  // Keep both parts as separate polygons: the footprint stays a cover of
-  // the projection (their overlap is counted once by the predicates).
-  u = ca;
-  for (const Polygon& p : cb) u.push_back(p);
-  return u;
+  if (level.empty() || level.front().empty() || !bg::is_valid(level.front())) {
+    return std::nullopt;
+  }
+  return std::move(level.front());
+}
+
+MultiPolygon ToBoost(const std::vector<PlanePolygon>& polygons) {
+  MultiPolygon out;
+  for (const PlanePolygon& rings : polygons) {
+    Polygon poly;
+    for (size_t r = 0; r < rings.size(); ++r) {
+      Polygon::ring_type ring(rings[r].begin(), rings[r].end());
+      if (!ring.empty()) ring.push_back(ring.front());
+      if (r == 0) {
+        poly.outer() = std::move(ring);
+      } else {
+        poly.inners().push_back(std::move(ring));
+      }
+    }
+    out.push_back(std::move(poly));
+  }
+  bg::correct(out);
+  return out;
+}
+
+std::vector<PlanePolygon> FromBoost(const MultiPolygon& area) {
+  std::vector<PlanePolygon> out;
+  auto open_ring = [](const Polygon::ring_type& ring) {
+    PlaneRing r(ring.begin(), ring.end());
+    if (r.size() > 1 && r.front() == r.back()) r.pop_back();
+    return r;
+  };
+  for (const Polygon& poly : area) {
+    PlanePolygon rings = {open_ring(poly.outer())};
+    for (const auto& inner : poly.inners()) rings.push_back(open_ring(inner));
+    out.push_back(std::move(rings));
+  }
+  return out;
+}
+
+// The first triangles with every digit, for the error message.
+std::string DescribeParts(const std::vector<TrianglePart>& parts) {
+  constexpr size_t kShown = 4;
+  std::ostringstream os;
+  os.precision(17);
+  for (size_t i = 0; i < std::min(parts.size(), kShown); ++i) {
+    os << (i ? ", " : "") << "((" << parts[i][0].x() << " " << parts[i][0].y()
+       << ", " << parts[i][1].x() << " " << parts[i][1].y() << ", "
+       << parts[i][2].x() << " " << parts[i][2].y() << "))";
+  }
+  if (parts.size() > kShown) os << ", ... (" << parts.size() << " in all)";
+  return os.str();
+}
+
+// The union of counter-clockwise triangles: Boost.Geometry's, or else
+// CGAL's exact union rounded to doubles (kept when the rounding moved no
+// vertex or Boost accepts the rounded set as valid).
+MultiPolygon UnionParts(const std::vector<TrianglePart>& parts) {
+  if (std::optional<MultiPolygon> u = BoostUnion(parts)) return *std::move(u);
+  ExactUnion exact = ExactUnionOfTriangles(parts);
+  MultiPolygon u = ToBoost(exact.polygons);
+  if (exact.exact || bg::is_valid(u)) return u;
+  throw Error(ErrorCode::kBadMesh, "",
+              "the union of " + std::to_string(parts.size()) +
+                  " projected triangles has no valid polygon set in double "
+                  "precision (Boost.Geometry failed and CGAL's exact union "
+                  "does not survive rounding); triangles " +
+                  DescribeParts(parts));
 }
 
 // The union of the xy projections of the triangles, vertices already mapped.
@@ -266,7 +342,7 @@ Footprint ComputeFootprint(const std::vector<Vec3>& vertices,
   const bool closed = IsClosedOriented(tris);
   // Non-degenerate projected triangles, counter-clockwise, deduplicated (the
   // floor and roof of an extruded polygon project onto the same triangles).
-  std::vector<std::array<Vec2, 3>> parts;
+  std::vector<TrianglePart> parts;
   double extent = 0.0;
   for (const Vec2& p : xy) extent = std::max(extent, p.cwiseAbs().maxCoeff());
   const double min_area = kSliverArea * (1.0 + extent) * (1.0 + extent);
@@ -305,24 +381,7 @@ Footprint ComputeFootprint(const std::vector<Vec3>& vertices,
   };
   std::sort(parts.begin(), parts.end(), key_less);
   parts.erase(std::unique(parts.begin(), parts.end()), parts.end());
-  // Cascaded union, neighbours first (sorted by the lowest vertex's x).
-  std::vector<MultiPolygon> level;
-  level.reserve(parts.size());
-  for (const auto& p : parts) {
-    Polygon poly;
-    poly.outer() = {p[0], p[1], p[2], p[0]};
-    level.push_back(MultiPolygon{std::move(poly)});
-  }
-  while (level.size() > 1) {
-    std::vector<MultiPolygon> next;
-    next.reserve((level.size() + 1) / 2);
-    for (size_t i = 0; i + 1 < level.size(); i += 2) {
-      next.push_back(RobustUnion(level[i], level[i + 1]));
-    }
-    if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
-    level = std::move(next);
-  }
-  MultiPolygon area = std::move(level.front());
+  MultiPolygon area = UnionParts(parts);
   for (Polygon& poly : area) {
     RemoveCollinear(&poly.outer());
     for (auto& inner : poly.inners()) RemoveCollinear(&inner);
@@ -413,6 +472,31 @@ bool KeepsZAxis(const Mat3& R) {
          std::abs(R(2, 1)) <= kYawOnlyTolerance;
 }
 
+// The footprint of *set.body mapped through set.X_body, uncached.
+// @throws Error kBadMesh when its triangles have no valid union.
+std::shared_ptr<const Footprint> FootprintInFrame(const GeometrySet& set) {
+  std::shared_ptr<const Footprint> fp;
+  const Mat3 R = set.X_body.linear();
+  if (KeepsZAxis(R)) {
+    std::shared_ptr<const Footprint> local = BodyCache().Get(set.body);
+    const Eigen::Matrix2d A = R.topLeftCorner<2, 2>();
+    const Vec2 t = set.X_body.translation().head<2>();
+    if (A == Eigen::Matrix2d::Identity() && t == Vec2::Zero()) {
+      fp = std::move(local);
+    } else {
+      fp = std::make_shared<const Footprint>(MapFootprint(*local, A, t));
+    }
+  } else {
+    std::vector<Vec3> mapped(set.body->vertices.size());
+    for (size_t i = 0; i < mapped.size(); ++i) {
+      mapped[i] = set.X_body * set.body->vertices[i];
+    }
+    fp = std::make_shared<const Footprint>(
+        ComputeFootprint(mapped, set.body->triangles));
+  }
+  return fp;
+}
+
 // The footprint of *set.body mapped through set.X_body. When X_body keeps the
 // z axis the body-frame footprint is mapped; otherwise (a tilted body) it is
 // computed from the mapped triangles. Either way the result is kept in a
@@ -447,23 +531,13 @@ std::shared_ptr<const Footprint> WorldFootprint(const GeometrySet& set,
     return slot.footprint;
   }
   std::shared_ptr<const Footprint> fp;
-  const Mat3 R = set.X_body.linear();
-  if (KeepsZAxis(R)) {
-    std::shared_ptr<const Footprint> local = BodyCache().Get(set.body);
-    const Eigen::Matrix2d A = R.topLeftCorner<2, 2>();
-    const Vec2 t = set.X_body.translation().head<2>();
-    if (A == Eigen::Matrix2d::Identity() && t == Vec2::Zero()) {
-      fp = std::move(local);
-    } else {
-      fp = std::make_shared<const Footprint>(MapFootprint(*local, A, t));
-    }
-  } else {
-    std::vector<Vec3> mapped(set.body->vertices.size());
-    for (size_t i = 0; i < mapped.size(); ++i) {
-      mapped[i] = set.X_body * set.body->vertices[i];
-    }
-    fp = std::make_shared<const Footprint>(
-        ComputeFootprint(mapped, set.body->triangles));
+  try {
+    fp = FootprintInFrame(set);
+  } catch (const Error& e) {
+    throw Error(e.code(), name,
+                "footprint2d of " +
+                    (name.empty() ? std::string("the operand") : name) +
+                    ": " + e.info().message);
   }
   slot = Slot{set.body, X, fp};
   return fp;
@@ -950,6 +1024,22 @@ Vec2 CommonPoint(const Prepared& a, const Prepared& b) {
 }
 
 }  // namespace
+
+std::vector<PlanePolygon> UnionOfTriangles(
+    const std::vector<std::array<Vec2, 3>>& triangles) {
+  std::vector<TrianglePart> parts;
+  for (TrianglePart t : triangles) {
+    // The plain determinant, not Boost's side (which calls triangles a few
+    // ulp wide collinear).
+    const Vec2 u = t[1] - t[0], w = t[2] - t[0];
+    const double det = u.x() * w.y() - u.y() * w.x();
+    if (det == 0.0) continue;
+    if (det < 0.0) std::swap(t[1], t[2]);
+    parts.push_back(t);
+  }
+  if (parts.empty()) return {};
+  return FromBoost(UnionParts(parts));
+}
 
 double MinDistance2d(const Operand& a, const Operand& b) {
   const Prepared pa = Prepare(a), pb = Prepare(b);
