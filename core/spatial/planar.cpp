@@ -318,6 +318,22 @@ std::string DescribeParts(const std::vector<TrianglePart>& parts) {
   return os.str();
 }
 
+// A rounded polygon set with vertices closer than a tolerance (1e-9 of its
+// extent) to the line through their neighbours removed, if that is valid.
+std::optional<MultiPolygon> SnapRounded(const MultiPolygon& u) {
+  bg::model::box<Vec2> box;
+  bg::envelope(u, box);
+  const double extent =
+      std::max(box.max_corner().x() - box.min_corner().x(),
+               box.max_corner().y() - box.min_corner().y());
+  if (!std::isfinite(extent) || extent <= 0) return std::nullopt;
+  MultiPolygon v;
+  bg::simplify(u, v, 1e-9 * extent);
+  bg::correct(v);
+  if (v.empty() || !bg::is_valid(v)) return std::nullopt;
+  return v;
+}
+
 // The union of counter-clockwise triangles: Boost.Geometry's, or else
 // CGAL's exact union rounded to doubles (kept when the rounding moved no
 // vertex or Boost accepts the rounded set as valid).
@@ -326,6 +342,10 @@ MultiPolygon UnionParts(const std::vector<TrianglePart>& parts) {
   ExactUnion exact = ExactUnionOfTriangles(parts);
   MultiPolygon u = ToBoost(exact.polygons);
   if (exact.exact || bg::is_valid(u)) return u;
+  // Rounding can leave slivers and spikes a few ulp wide (near-collinear
+  // vertices of nearly parallel edges): drop vertices within 1e-9 of the
+  // extent of their neighbours' line, and keep the result when it is valid.
+  if (std::optional<MultiPolygon> v = SnapRounded(u)) return *std::move(v);
   throw Error(ErrorCode::kBadMesh, "",
               "the union of " + std::to_string(parts.size()) +
                   " projected triangles has no valid polygon set in double "

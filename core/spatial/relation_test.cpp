@@ -185,9 +185,15 @@ Rcc8 Rcc8FromRelate(const std::string& m) {
   auto f = [&](int i) { return m[i] == 'F'; };
   const bool intersects = !(f(0) && f(1) && f(3) && f(4));
   if (!intersects) return Rcc8::kDc;
-  if (f(0)) return Rcc8::kEc;
   const bool a_in_b = f(2) && f(5);  // a's interior and boundary miss b's ext
   const bool b_in_a = f(6) && f(7);
+  if (f(0)) {
+    // Interiors apart: externally connected, unless one side has no area
+    // (a point, a segment) and lies on the other's border: tpp / tppi.
+    if (a_in_b && !b_in_a) return Rcc8::kTpp;
+    if (b_in_a && !a_in_b) return Rcc8::kTppi;
+    return Rcc8::kEc;
+  }
   const bool boundaries_meet = !f(4);
   if (a_in_b && b_in_a) return Rcc8::kEq;
   if (a_in_b) return boundaries_meet ? Rcc8::kTpp : Rcc8::kNtpp;
@@ -217,7 +223,12 @@ Rcc8 ComputeRcc8(const Operand& s, const Operand& o) {
          s, o);
   }
   if (!Intersects(s, o)) return Rcc8::kDc;
-  if (Touches(s, o)) return Rcc8::kEc;
+  if (Touches(s, o)) {
+    // A point touching a set lies on its surface, so in its closure.
+    if (s.kind == GeometryKind::kPosition3d) return Rcc8::kTpp;
+    if (o.kind == GeometryKind::kPosition3d) return Rcc8::kTppi;
+    return Rcc8::kEc;
+  }
   const bool s_in_o = Inside(s, o, Mode::kStrict);
   const bool o_in_s = Inside(o, s, Mode::kStrict);
   if (s_in_o && o_in_s) return Rcc8::kEq;

@@ -467,11 +467,6 @@ void CompareCalculus(const std::vector<Subject>& boxes, GeometryKind ka,
     for (const Subject& b : boxes) {
       const Box& bb = IsPosition(kb) ? b.point : b.box;
       const std::string want = oracle::Rcc8(ab, bb, dims);
-      if ((IsPosition(ka) && want == "tpp") ||
-          (IsPosition(kb) && want == "tppi")) {
-        tally.Skip();  // DISABLED_Rcc8OfAPointOnABoxBoundaryIsTpp
-        continue;
-      }
       const std::string got = Label(TestKind::kRcc8, a, ka, b, kb);
       auto describe = [&] {
         return std::string("rcc8 ") + ToString(ka) + " " + Text(ab) + " / " +
@@ -547,10 +542,10 @@ TEST(BoxOracle, CardinalOnTheGrid) {
 // ---- Discrepancies between the code and the definitions ---------------------
 
 // docs/qsr.md: "a point on a border is tpp, strictly inside ntpp" (and the
-// semap extensions "reuse the same boundary conventions"); aabb2d of a
-// zero-size box says tpp. The position kinds go through DE-9IM, where a
-// point on the boundary has no interior in common with the box: ec.
-TEST(BoxOracle, DISABLED_Rcc8OfAPointOnABoxBoundaryIsTpp) {
+// semap extensions "reuse the same boundary conventions"), as for aabb2d of
+// a zero-size box; through DE-9IM a point on the boundary has no interior
+// in common with the box, which alone would read ec.
+TEST(BoxOracle, Rcc8OfAPointOnABoxBoundaryIsTpp) {
   const Subject point = MakeSubject(Box{{0.25, 0.75, 0}, {0.75, 1.25, 0.5}});
   const Subject box = MakeSubject(Box{{0, 0, 0}, {1, 1, 1}});
   // The point (0.5, 1, 0) lies on the box's edge y = 1 (and on its floor).
