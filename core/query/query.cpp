@@ -23,7 +23,6 @@
 #include <deque>
 #include <functional>
 #include <limits>
-#include <numeric>
 #include <queue>
 #include <string>
 #include <string_view>

@@ -86,10 +86,15 @@ TEST(RoundHook, InitialGroundingIsTheFixpoint) {
   EXPECT_EQ(engine.seq(), 0u);
 }
 
-TEST(RoundHook, MembershipChangesMoveThePartiesUnderOneSeq) {
+// The crates with `a` made Hot by the initial rounds (a touches b).
+Engine EngineWithAHot() {
   Script init;
   init.rounds = {{{"a", "Hot", true}}};
-  Engine engine(Crates(), HotTouch(), init.Hook());
+  return Engine(Crates(), HotTouch(), init.Hook());
+}
+
+TEST(RoundHook, MembershipChangesMoveThePartiesUnderOneSeq) {
+  Engine engine = EngineWithAHot();
 
   // c moves onto a's and b's edge: round 0 sees `+ hot_touch a c`; the
   // hook then makes c Hot and a not, so round 1 sees a's facts go and c's
@@ -114,9 +119,7 @@ TEST(RoundHook, MembershipChangesMoveThePartiesUnderOneSeq) {
 }
 
 TEST(RoundHook, ARemovalUndoneInALaterRoundIsNoLine) {
-  Script init;
-  init.rounds = {{{"a", "Hot", true}}};
-  Engine engine(Crates(), HotTouch(), init.Hook());
+  Engine engine = EngineWithAHot();
   Script script;
   script.rounds = {{{"a", "Hot", false}}, {{"a", "Hot", true}}};
   UpdateBatch batch;
@@ -131,9 +134,7 @@ TEST(RoundHook, ARemovalUndoneInALaterRoundIsNoLine) {
 }
 
 TEST(RoundHook, ClassChangesOfRemovedInstancesAreIgnored) {
-  Script init;
-  init.rounds = {{{"a", "Hot", true}}};
-  Engine engine(Crates(), HotTouch(), init.Hook());
+  Engine engine = EngineWithAHot();
   Script script;
   script.rounds = {{{"a", "Hot", false}, {"b", "Hot", true}}};
   UpdateBatch batch;
@@ -145,9 +146,7 @@ TEST(RoundHook, ClassChangesOfRemovedInstancesAreIgnored) {
 }
 
 TEST(RoundHook, AHookThatThrowsRollsTheWholeBatchBack) {
-  Script init;
-  init.rounds = {{{"a", "Hot", true}}};
-  Engine engine(Crates(), HotTouch(), init.Hook());
+  Engine engine = EngineWithAHot();
   UpdateBatch batch;
   batch.Pose("c", Translation(0, 1, 0));
   int calls = 0;
@@ -177,9 +176,7 @@ TEST(RoundHook, AHookThatThrowsRollsTheWholeBatchBack) {
 }
 
 TEST(RoundHook, RoundsThatDoNotSettleAreAnErrorAndChangeNothing) {
-  Script init;
-  init.rounds = {{{"a", "Hot", true}}};
-  Engine engine(Crates(), HotTouch(), init.Hook());
+  Engine engine = EngineWithAHot();
   bool hot = true;
   const RoundHook flip = [&](const std::vector<ChangeLine>&,
                              const std::vector<ChangeLine>&) {
