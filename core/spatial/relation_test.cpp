@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <sstream>
 #include <vector>
 
@@ -22,6 +24,9 @@ namespace {
 // Points within this distance (relative to the object's size) of a face
 // plane count as lying on it when telling tpp from ntpp on convex solids.
 constexpr double kTangentTolerance = 1e-9;
+// The up axis of an object whose top face can carry things points above
+// the horizon by more than rounding (the culling box of `on` uses the same).
+constexpr double kFacesUp = 1e-9;
 
 [[noreturn]] void Fail(const std::string& what, const Operand& s,
                        const Operand& o) {
@@ -82,24 +87,47 @@ TestOutcome Directional(TestKind kind, const TestParams& p,
   return {SubjectInRegion(subject, region, p.mode), std::nullopt, {}};
 }
 
-// on: strict above the object's top face, with the subject's bottom at most
-// `gap` above the object's top. The projection box is made tall enough to
-// hold the subject, so tall things (monitors on desks) are on too.
+// The subject's extent along a unit direction: its body's hull vertices
+// (exact for any kind, the gap is measured on the body), else its box.
+bool IsWorldUp(const Vec3& u) { return u.x() == 0 && u.y() == 0 && u.z() > 0; }
+
+std::pair<double, double> ExtentAlong(const GeometrySet& s, const Vec3& u) {
+  if (IsWorldUp(u)) {
+    return {s.aabb3.min.z(), s.aabb3.max.z()};  // world up: the box is exact
+  }
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  auto add = [&](const Vec3& v) {
+    lo = std::min(lo, u.dot(v));
+    hi = std::max(hi, u.dot(v));
+  };
+  if (!s.hull3.mesh.vertices.empty()) {
+    for (const Vec3& v : s.hull3.mesh.vertices) add(v);
+  } else {
+    for (const Vec3& v : MakeObb3(s.aabb3).Corners()) add(v);
+  }
+  return {lo, hi};
+}
+
+// on: strict above the reference box's top face, with the gap along the
+// box's up axis (world z for an upright object) at most `gap`. The
+// projection box is made tall enough to hold the subject, so tall things
+// (monitors on desks) are on too. An object turned over (its up axis at or
+// below the horizon) has no top face to carry anything: on never holds.
 TestOutcome On(const TestParams& p, const Operand& subject,
                const Operand& object) {
   if (subject.is_2d() || object.is_2d()) {
     Fail("on needs 3D operands", subject, object);
   }
-  const double gap = subject.set->aabb3.min.z() - object.set->aabb3.max.z();
-  TestOutcome out{false, gap, {}};
-  if (gap > p.gap) return out;
   const Obb3 box = ReferenceBox(object, p.frame);
+  const Vec3 up = box.axes.col(2);
   const double height = 2.0 * box.half_extents.z();
-  const double needed =
-      subject.set->aabb3.max.z() - object.set->aabb3.max.z() + p.gap;
-  const double scale =
-      height > 0 ? std::max(p.scale, needed / height) : p.scale;
-  if (height <= 0) return out;
+  const double top = IsWorldUp(up) ? object.set->aabb3.max.z()
+                                   : up.dot(box.center) + box.half_extents.z();
+  const auto [low, high] = ExtentAlong(*subject.set, up);
+  TestOutcome out{false, low - top, {}};
+  if (*out.value > p.gap || !(height > 0) || !(up.z() > kFacesUp)) return out;
+  const double scale = std::max(p.scale, (high - top + p.gap) / height);
   out.holds = SubjectInRegion(subject, ProjectionBox(box, Direction::kAbove,
                                                      scale),
                               Mode::kStrict);

@@ -1085,13 +1085,26 @@ Proximity ComputeProximity(const Solid& a, const Solid& b) {
   return p;
 }
 
+// Rounding room of a contact between two solids: a face of a turned box
+// meets a body's face up to a few ulps of the coordinates (the box test
+// SatBoxes allows the same).
+double ContactSlack(const Solid& a, const Solid& b) {
+  double magnitude = 1.0;
+  for (const Solid* s : {&a, &b}) {
+    for (const Vec3& p : s->extreme()) {
+      magnitude = std::max(magnitude, p.cwiseAbs().maxCoeff());
+    }
+  }
+  return kRoundingSlack * magnitude;
+}
+
 bool SolidsIntersect(const Solid& a, const Solid& b) {
   if (!a.is_body() && !b.is_body()) return IntersectsConvex(*a.convex, *b.convex);
   if (a.is_body() && b.is_body() &&
       !AabbsOverlapOrTouch(a.body.set->aabb3, b.body.set->aabb3)) {
     return false;
   }
-  return ComputeProximity(a, b).distance == 0.0;
+  return ComputeProximity(a, b).distance <= ContactSlack(a, b);
 }
 
 bool InteriorsMeet(const Solid& a, const Solid& b) {

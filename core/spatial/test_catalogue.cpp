@@ -22,7 +22,9 @@ constexpr ParamSet kContainment = P(Param::kMode) | kSpecParams;
 constexpr ParamSet kDirectional = P(Param::kMode) | P(Param::kModel) |
                                   P(Param::kScale) | P(Param::kFrame) |
                                   kSpecParams;
-constexpr ParamSet kOn = kDirectional | P(Param::kGap) | kValueParams;
+// on is strict and a projection by definition: mode and model do not apply.
+constexpr ParamSet kOn = P(Param::kScale) | P(Param::kFrame) | P(Param::kGap) |
+                         kValueParams | kSpecParams;
 constexpr ParamSet kCalculus = kSpecParams;
 
 constexpr KindSet K(GeometryKind k) { return KindBit(k); }
@@ -351,7 +353,7 @@ Aabb3 OnRegion(const GeometrySet& object, const TestParams& p, double z_max) {
   const Obb3 box = ReferenceBox(object, p.frame);
   if (!(2.0 * box.half_extents.z() > 0)) return Aabb3{};  // On never holds
   const Vec3 up = box.axes.col(2);
-  if (!(up.z() > 1e-9)) return kEverything;
+  if (!(up.z() > 1e-9)) return Aabb3{};  // turned over: On never holds
   const Obb3 face = ProjectionBox(box, Direction::kAbove, 0.0);
   Aabb3 b;
   double min_z = std::numeric_limits<double>::infinity();

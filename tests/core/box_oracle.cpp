@@ -147,11 +147,15 @@ bool Directional(const Box& subject, const PosedBox& object, Dir d,
   return InRegion(subject, DirectionalRegion(object, d, p), p.strict, dims);
 }
 
-OnAnswer On(const Box& subject, double bottom, const PosedBox& object,
+OnAnswer On(const Box& subject, const Box& body, const PosedBox& object,
             double max_gap, double scale, bool literal) {
   const Box w = WorldBox(object);
+  // The object's up axis (body axis z) is world axis a, pointing along s.
+  const int a = object.turn.axis[2];
+  const double s = object.turn.sign[2];
   OnAnswer out;
-  out.gap = bottom - w.hi[2];
+  out.gap = s > 0 ? body.lo[a] - w.hi[a] : w.lo[a] - body.hi[a];
+  if (a != 2 || s < 0) return out;  // turned over: no top face faces up
   Box prism = w;
   prism.lo[2] = w.hi[2];
   prism.hi[2] = literal ? w.hi[2] + scale * (w.hi[2] - w.lo[2])

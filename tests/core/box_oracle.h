@@ -75,18 +75,19 @@ bool Directional(const Box& subject, const PosedBox& object, Dir d,
 
 struct OnAnswer {
   bool holds = false;
-  double gap = 0.0;  // subject bottom - object top
+  double gap = 0.0;  // subject bottom - object top, along the object's up
 };
 
 /**
- * `on` for an object whose up axis is world up: strictly inside the prism
- * above the object's top face (the projection of `above` made tall enough
- * for the subject) with the vertical gap at most `max_gap`. `bottom` is the
- * lowest z of the subject's body (the gap is measured on it whatever the
- * kind). With `literal`, the projection keeps the height `scale` times the
- * object's (DESIGN's text read word for word).
+ * `on` in the object's own frame: when its up axis is world up, strictly
+ * inside the prism above the object's top face (the projection of `above`
+ * made tall enough for the subject) with the gap at most `max_gap`; an
+ * object turned over (its up axis sideways or down) carries nothing. The
+ * gap is measured along the object's up axis on `body`, the subject's body
+ * box, whatever the kind. With `literal`, the projection keeps the height
+ * `scale` times the object's (DESIGN's text read word for word).
  */
-OnAnswer On(const Box& subject, double bottom, const PosedBox& object,
+OnAnswer On(const Box& subject, const Box& body, const PosedBox& object,
             double max_gap, double scale, bool literal);
 
 /** RCC8 of closed boxes (dims 2: footprints), QSRlib labels. */

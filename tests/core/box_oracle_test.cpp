@@ -125,8 +125,7 @@ std::string Text(const DirParams& p) {
          std::to_string(p.scale) + (p.extrinsic ? " extrinsic" : " intrinsic");
 }
 
-// Counts comparisons and keeps the first few disagreements; cases of a
-// known discrepancy (each has a DISABLED_ test) are counted apart.
+// Counts comparisons and keeps the first few disagreements.
 class Tally {
  public:
   template <class T>
@@ -136,14 +135,9 @@ class Tally {
     if (want == got) return;
     if (++failed_ <= 12) report_ += describe() + "\n";
   }
-  void Skip() { ++skipped_; }
   long checked() const { return checked_; }
   void Expect(const char* what) const {
-    std::printf("%s: %ld configurations compared", what, checked_);
-    if (skipped_ > 0) {
-      std::printf(" (%ld known discrepancies left out)", skipped_);
-    }
-    std::printf("\n");
+    std::printf("%s: %ld configurations compared\n", what, checked_);
     EXPECT_EQ(failed_, 0) << failed_ << " of " << checked_
                           << " disagree with the oracle, e.g.\n"
                           << report_;
@@ -153,7 +147,6 @@ class Tally {
  private:
   long checked_ = 0;
   long failed_ = 0;
-  long skipped_ = 0;
   std::string report_;
 };
 
@@ -261,15 +254,6 @@ std::vector<std::pair<PosedBox, DirParams>> DirectionalConfigs() {
   return out;
 }
 
-// The subject meets the region only on its boundary (a face, edge or
-// corner contact).
-bool Touching(const Box& subject, const PosedBox& object, Dir d,
-              const DirParams& p) {
-  const int c = oracle::ContactDimension(
-      subject, oracle::DirectionalRegion(object, d, p), 3);
-  return c >= 0 && c < 3;
-}
-
 // Compares one kind pair over the subjects (every `stride`-th).
 void CompareDirectional(const std::vector<Subject>& subjects,
                         const std::vector<Dir>& dirs, GeometryKind sk,
@@ -284,11 +268,6 @@ void CompareDirectional(const std::vector<Subject>& subjects,
       const Box& sb = IsPosition(sk) ? s.point : s.box;
       const Operand so{&s.set, sk, "subject"};
       for (Dir d : dirs) {
-        if (sk == GeometryKind::kBody && !p.strict &&
-            Touching(sb, object, d, p)) {
-          tally.Skip();  // DISABLED_BodyTouchingATurnedRegionMeetsIt
-          continue;
-        }
         const bool want = oracle::Directional(sb, object, d, p, dims);
         const bool got = Evaluate(KindOf(d), tp, so, oo).holds;
         tally.Compare(want, got, [&] {
@@ -388,9 +367,6 @@ TEST(BoxOracle, DirectionalFootprintsOnTheGrid2d) {
 // ---- on
 // ----------------------------------------------------------------------
 
-// Objects turned about z only (their up is world up).
-const std::vector<AxisTurn> kYawTurns = {kTurns[0], kTurns[1], kTurns[2]};
-
 // (gap, scale) pairs: zero gap, the default gap, a gap of a grid step, and
 // a flatter projection.
 const std::vector<std::pair<double, double>> kGapScales = {
@@ -401,7 +377,7 @@ TEST(BoxOracle, OnOnTheGrid) {
   Tally tally;
   long literal_differs = 0;
   std::string literal_example;
-  for (const AxisTurn& turn : kYawTurns) {
+  for (const AxisTurn& turn : kTurns) {
     const PosedBox object = TurnedObject(turn);
     const GeometrySet oset = SetOf(object);
     for (size_t k = 0; k < k3d.size(); ++k) {
@@ -418,7 +394,7 @@ TEST(BoxOracle, OnOnTheGrid) {
           const Box& sb = IsPosition(sk) ? s.point : s.box;
           const Operand so{&s.set, sk, "subject"};
           const oracle::OnAnswer want =
-              oracle::On(sb, s.box.lo[2], object, gap, scale, false);
+              oracle::On(sb, s.box, object, gap, scale, false);
           const TestOutcome got = Evaluate(TestKind::kOn, tp, so, oo);
           auto describe = [&] {
             return std::string("on ") + ToString(sk) + " subject " + Text(sb) +
@@ -431,7 +407,7 @@ TEST(BoxOracle, OnOnTheGrid) {
           tally.Compare(want.holds, got.holds, describe);
           tally.Compare(std::optional<double>(want.gap), got.value, describe);
           const bool literal =
-              oracle::On(sb, s.box.lo[2], object, gap, scale, true).holds;
+              oracle::On(sb, s.box, object, gap, scale, true).holds;
           if (literal != want.holds && ++literal_differs == 1) {
             literal_example = describe();
           }
@@ -560,10 +536,11 @@ TEST(BoxOracle, Rcc8OfAPointOnABoxBoundaryIsTpp) {
             "tppi");
 }
 
-// Relaxed directional tests of a closed body against the region of an
-// object turned by a quarter turn miss contacts on the region's boundary
-// (faces, edges, corners); aabb3d, obb3d and hull3d subjects see them.
-TEST(BoxOracle, DISABLED_BodyTouchingATurnedRegionMeetsIt) {
+// A relaxed directional test of a closed body against the region of an
+// object turned by a quarter turn sees a contact on the region's boundary,
+// as the box and hull subjects do (the turned region's faces lie a few ulps
+// off the grid; the body test once asked for an exact zero distance).
+TEST(BoxOracle, BodyTouchingATurnedRegionMeetsIt) {
   const PosedBox object = TurnedObject(kTurns[1]);  // yaw 90: front is +y
   const GeometrySet oset = SetOf(object);
   // The half-space region in front is x [-1, 5], y [2, 4], z [-1, 4]; the
@@ -581,17 +558,19 @@ TEST(BoxOracle, DISABLED_BodyTouchingATurnedRegionMeetsIt) {
   }
 }
 
-// `on` of an upside-down object (intrinsic frame): its `above` region lies
-// below it in the world while the gap is measured along world z, so a box
-// hanging under the object is `on` it with a negative gap.
-TEST(BoxOracle, DISABLED_OnNeverHoldsWithANegativeGap) {
+// `on` of an upside-down object (intrinsic frame): its top face faces the
+// floor, so nothing is on it; the gap is measured along its own up axis (a
+// box hanging under it once was `on` it with a negative world-z gap).
+TEST(BoxOracle, OnNeverHoldsWithANegativeGap) {
   const PosedBox object = TurnedObject(kTurns[3]);  // roll 180
   const GeometrySet oset = SetOf(object);
   const Subject s = MakeSubject(Box{{1.5, 1.25, 0.5}, {2.5, 1.75, 1}});
   const TestOutcome on =
       Evaluate(TestKind::kOn, {}, Operand{&s.set, GeometryKind::kAabb3d, "s"},
                Operand{&oset, GeometryKind::kAabb3d, "o"});
-  EXPECT_FALSE(on.holds && *on.value < 0) << "on holds with gap " << *on.value;
+  EXPECT_FALSE(on.holds) << "on holds with gap " << *on.value;
+  ASSERT_TRUE(on.value.has_value());
+  EXPECT_DOUBLE_EQ(*on.value, 0.0);  // it hangs against the (down) top face
 }
 
 // ---- Random yawed boxes

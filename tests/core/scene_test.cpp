@@ -533,6 +533,13 @@ TEST(SceneErrors, RelationParametersAreValidated) {
   e = LoadError(Edit("gap: 0.02", "range: 0.02"));
   EXPECT_EQ(e.code(), ErrorCode::kBadValue);
   EXPECT_THAT(e.info().message, HasSubstr("takes no `range`"));
+  // on is strict and a projection by definition.
+  e = LoadError(Edit("gap: 0.02", "mode: relaxed"));
+  EXPECT_EQ(e.code(), ErrorCode::kBadValue);
+  EXPECT_THAT(e.info().message, HasSubstr("takes no `mode`"));
+  e = LoadError(Edit("gap: 0.02", "model: halfspace"));
+  EXPECT_EQ(e.code(), ErrorCode::kBadValue);
+  EXPECT_THAT(e.info().message, HasSubstr("takes no `model`"));
   e = LoadError(Edit("mode: relaxed", "mode: loose"));
   EXPECT_EQ(e.code(), ErrorCode::kBadValue);
   EXPECT_THAT(e.info().message, HasSubstr("strict | relaxed"));
