@@ -28,6 +28,16 @@ all=(fuzz_scene_yaml fuzz_scene_json fuzz_urdf fuzz_mesh_stl fuzz_mesh_obj
 harnesses=("$@")
 [[ ${#harnesses[@]} -eq 0 ]] && harnesses=("${all[@]}")
 
+# The README's packages (scripts/setup.sh) plus clang with libFuzzer.
+for p in clang-14 libclang-rt-14-dev; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    echo "fuzz: installing $p" >&2
+    sudo=""
+    [[ $(id -u) -eq 0 ]] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$p" || exit 2
+  fi
+done
 if ! command -v clang++-14 >/dev/null; then
   echo "fuzz: clang++-14 is missing (apt-get install clang-14 libclang-rt-14-dev)" >&2
   exit 2

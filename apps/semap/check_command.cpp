@@ -149,7 +149,7 @@ Aabb3 StreamedBounds(const World& world, Progress* progress) {
       if (!g) continue;
       const Transform& X_WL =
           world.frame_tree().world_pose(inst.link_frame(static_cast<int>(l)));
-      for (const Vec3& p_LV : g->hull3.mesh.vertices) box.Extend(X_WL * p_LV);
+      for (const Vec3& p_LV : g->hull3.support()) box.Extend(X_WL * p_LV);
     }
     if ((++done & 0xfff) == 0) progress->Count(done, n);
   }

@@ -326,10 +326,10 @@ int Main(int argc, char** argv) {
         << Polygon2({oc.begin(), oc.end()}) << "',\n '"
         << Polygon2(g->hull2.points) << "',\n '"
         << FootprintTriangles(body, g->body->triangles) << "', NULL,\n '"
-        << BoxSurface(MakeObb3(g->aabb3)) << "',\n '" << BoxSurface(g->obb3)
+        << BoxSurface(MakeObb3(g->aabb3)) << "',\n '" << BoxSurface(g->obb3.get())
         << "',\n '"
-        << MeshWkt("POLYHEDRALSURFACE", g->hull3.mesh.vertices,
-                   g->hull3.mesh.triangles)
+        << MeshWkt("POLYHEDRALSURFACE", g->hull3.get().mesh.vertices,
+                   g->hull3.get().mesh.triangles)
         << "',\n '" << MeshWkt("TIN", body, g->body->triangles) << "');\n";
   }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 #include <utility>
 
@@ -188,11 +189,43 @@ double Volume(const Obb3& b) {
   return 8.0 * b.half_extents.prod();
 }
 
+// Optimal box of the vertices of a full-dimensional hull; the axis-aligned
+// box when it is not larger (CGAL's search is heuristic).
+Obb3 SearchObb3(const std::vector<Vec3>& vertices) {
+  const Obb3 aabb_box = FitBox(vertices, Mat3::Identity());
+  if (vertices.size() < 4) return aabb_box;
+  // The search costs time linear in its points; it only picks the axes,
+  // and FitBox below encloses every hull vertex.
+  std::vector<Point3> search;
+  const size_t n = std::min(vertices.size(), kObbSearchPoints);
+  search.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    search.push_back(ToCgal(vertices[i * vertices.size() / n]));
+  }
+  Kernel::Aff_transformation_3 X;
+  CGAL::oriented_bounding_box(
+      search, X,
+      CGAL::parameters::use_convex_hull(false).random_seed(kObbRandomSeed));
+  Mat3 R;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) R(a, b) = X.m(a, b);
+  }
+  // X maps points into the box frame, so the box axes are the rows of X.
+  Mat3 axes = R.transpose();
+  if (!axes.allFinite()) return aabb_box;
+  // Re-orthonormalise and make right-handed.
+  Eigen::JacobiSVD<Mat3> svd(axes, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  axes = svd.matrixU() * svd.matrixV().transpose();
+  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  const Obb3 candidate = FitBox(vertices, axes);
+  return Volume(candidate) < Volume(aabb_box) ? candidate : aabb_box;
+}
+
 // Hull and oriented box of a point set, with the affine dimension of the set
 // decided by CGAL's exact predicates.
 struct Hull3Result {
   ConvexHull3 hull;
-  Obb3 obb;
+  LazyObb3 obb;
 };
 
 Hull3Result ComputeHull3AndObb3(const std::vector<Vec3>& pts) {
@@ -206,7 +239,9 @@ Hull3Result ComputeHull3AndObb3(const std::vector<Vec3>& pts) {
   }
   if (i1 == n) {  // a single point
     r.hull.mesh.vertices = {pts[0]};
-    r.obb.center = pts[0];
+    Obb3 point;
+    point.center = pts[0];
+    r.obb = point;
     return r;
   }
   for (i2 = i1 + 1; i2 < n && CGAL::collinear(cp[0], cp[i1], cp[i2]); ++i2) {
@@ -290,42 +325,24 @@ Hull3Result ComputeHull3AndObb3(const std::vector<Vec3>& pts) {
     }
   }
   std::sort(m.triangles.begin(), m.triangles.end());
-  // Optimal box of the hull vertices; the axis-aligned box when it is not
-  // larger (CGAL's search is heuristic).
-  Obb3 aabb_box = FitBox(m.vertices, Mat3::Identity());
-  r.obb = aabb_box;
-  if (hv.size() >= 4) {
-    Kernel::Aff_transformation_3 X;
-    // The search costs time linear in its points; it only picks the axes,
-    // and FitBox below encloses every hull vertex.
-    std::vector<Point3> sample;
-    const std::vector<Point3>* search = &hv;
-    if (hv.size() > kObbSearchPoints) {
-      for (size_t i = 0; i < kObbSearchPoints; ++i) {
-        sample.push_back(hv[i * hv.size() / kObbSearchPoints]);
-      }
-      search = &sample;
-    }
-    CGAL::oriented_bounding_box(
-        *search, X,
-        CGAL::parameters::use_convex_hull(false).random_seed(kObbRandomSeed));
-    Mat3 R;
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < 3; ++b) R(a, b) = X.m(a, b);
-    }
-    // X maps points into the box frame, so the box axes are the rows of X.
-    Mat3 axes = R.transpose();
-    if (axes.allFinite()) {
-      // Re-orthonormalise and make right-handed.
-      Eigen::JacobiSVD<Mat3> svd(axes,
-                                 Eigen::ComputeFullU | Eigen::ComputeFullV);
-      axes = svd.matrixU() * svd.matrixV().transpose();
-      if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
-      const Obb3 candidate = FitBox(m.vertices, axes);
-      if (Volume(candidate) < Volume(aabb_box)) r.obb = candidate;
-    }
-  }
+  r.obb = LazyObb3::Search(m.vertices);
   return r;
+}
+
+// obb3d of a union of parts (the links of an articulated object in one
+// configuration): of the boxes around the parts' points along each part's
+// obb3d axes and along the frame's axes, the smallest. A few microseconds
+// per configuration where a search costs milliseconds; each part's own
+// search runs once per model link.
+Obb3 BestPartAlignedBox(const std::vector<const GeometrySet*>& parts,
+                        const std::vector<Vec3>& points) {
+  Obb3 best = FitBox(points, Mat3::Identity());
+  for (const GeometrySet* part : parts) {
+    if (part == nullptr || part->hull3.support().empty()) continue;
+    const Obb3 box = FitBox(points, part->obb3.get().axes);
+    if (Volume(box) < Volume(best)) best = box;
+  }
+  return best;
 }
 
 // Every kind that follows from a point set (not position, body, X_body).
@@ -333,12 +350,13 @@ void FillFromPoints(const std::vector<Vec3>& pts, GeometrySet* set) {
   Hull3Result r = ComputeHull3AndObb3(pts);
   set->hull3 = std::move(r.hull);
   set->obb3 = r.obb;
-  set->aabb3 = ComputeAabb(set->hull3.mesh.vertices);
+  const std::vector<Vec3>& vertices = set->hull3.support();
+  set->aabb3 = ComputeAabb(vertices);
   set->aabb2.min = set->aabb3.min.head<2>();
   set->aabb2.max = set->aabb3.max.head<2>();
   std::vector<Vec2> xy;
-  xy.reserve(set->hull3.mesh.vertices.size());
-  for (const Vec3& v : set->hull3.mesh.vertices) xy.push_back(v.head<2>());
+  xy.reserve(vertices.size());
+  for (const Vec3& v : vertices) xy.push_back(v.head<2>());
   set->hull2.points = ComputeHull2Points(xy);
   set->obb2 = MinAreaRectangle(set->hull2.points);
 }
@@ -452,6 +470,110 @@ Obb3 Obb3::Transformed(const Transform& X) const {
   return out;
 }
 
+struct LazyObb3::Pending {
+  std::once_flag once;
+  std::vector<Vec3> vertices;  // released once searched
+  Obb3 found;
+};
+
+LazyObb3 LazyObb3::Search(std::vector<Vec3> hull_vertices) {
+  LazyObb3 out;
+  out.pending_ = std::make_shared<Pending>();
+  out.pending_->vertices = std::move(hull_vertices);
+  return out;
+}
+
+Obb3 LazyObb3::get() const {
+  if (pending_ == nullptr) return box_;
+  Pending& p = *pending_;
+  std::call_once(p.once, [&p] {
+    p.found = SearchObb3(p.vertices);
+    std::vector<Vec3>().swap(p.vertices);
+  });
+  Obb3 out;
+  out.center = box_.axes * p.found.center + box_.center;
+  out.axes = box_.axes * p.found.axes;
+  out.half_extents = p.found.half_extents;
+  return out;
+}
+
+LazyObb3 LazyObb3::Transformed(const Transform& X) const {
+  LazyObb3 out = *this;
+  out.box_ = box_.Transformed(X);  // the box, or the map composed with X
+  return out;
+}
+
+bool LazyObb3::known() const { return pending_ == nullptr; }
+
+struct LazyHull3::Source {
+  std::once_flag once;
+  std::shared_ptr<const std::vector<Vec3>> points;
+  ConvexHull3 hull;
+};
+
+struct LazyHull3::Materialized {
+  std::once_flag once;
+  ConvexHull3 hull;
+};
+
+LazyHull3::LazyHull3() = default;
+LazyHull3::LazyHull3(ConvexHull3 hull) : hull_(std::move(hull)) {}
+
+LazyHull3 LazyHull3::Of(std::vector<Vec3> points) {
+  LazyHull3 out;
+  out.source_ = std::make_shared<Source>();
+  out.source_->points =
+      std::make_shared<const std::vector<Vec3>>(std::move(points));
+  out.support_ = out.source_->points;
+  out.materialized_ = std::make_unique<Materialized>();
+  return out;
+}
+
+LazyHull3::LazyHull3(const LazyHull3& other)
+    : hull_(other.hull_),
+      source_(other.source_),
+      map_(other.map_),
+      support_(other.support_),
+      materialized_(other.source_ ? std::make_unique<Materialized>()
+                                  : nullptr) {}
+
+LazyHull3& LazyHull3::operator=(const LazyHull3& other) {
+  if (this != &other) *this = LazyHull3(other);
+  return *this;
+}
+
+LazyHull3::LazyHull3(LazyHull3&& other) noexcept = default;
+LazyHull3& LazyHull3::operator=(LazyHull3&& other) noexcept = default;
+LazyHull3::~LazyHull3() = default;
+
+const ConvexHull3& LazyHull3::get() const {
+  if (source_ == nullptr) return hull_;
+  Source& src = *source_;
+  std::call_once(src.once, [&src] {
+    src.hull = ComputeHull3AndObb3(*src.points).hull;
+  });
+  Materialized& m = *materialized_;
+  std::call_once(m.once, [&] { m.hull.mesh = src.hull.mesh.Transformed(map_); });
+  return m.hull;
+}
+
+const std::vector<Vec3>& LazyHull3::support() const {
+  return source_ == nullptr ? hull_.mesh.vertices : *support_;
+}
+
+LazyHull3 LazyHull3::Transformed(const Transform& X) const {
+  if (source_ == nullptr) return LazyHull3(ConvexHull3{hull_.mesh.Transformed(X)});
+  LazyHull3 out;
+  out.source_ = source_;
+  out.map_ = X * map_;
+  auto mapped = std::make_shared<std::vector<Vec3>>();
+  mapped->reserve(support_->size());
+  for (const Vec3& p : *support_) mapped->push_back(X * p);
+  out.support_ = std::move(mapped);
+  out.materialized_ = std::make_unique<Materialized>();
+  return out;
+}
+
 std::array<Vec2, 4> Obb2::Corners() const {
   const Vec2 a = axes.col(0) * half_extents.x();
   const Vec2 b = axes.col(1) * half_extents.y();
@@ -529,15 +651,16 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
                                  const Transform& X_WB) {
   GeometrySet out;
   out.position = X_WB * set.position;
-  out.hull3.mesh = set.hull3.mesh.Transformed(X_WB);
+  out.hull3 = set.hull3.Transformed(X_WB);
   out.obb3 = set.obb3.Transformed(X_WB);
   out.frame_box = set.frame_box.Transformed(X_WB);
-  out.aabb3 = ComputeAabb(out.hull3.mesh.vertices);
+  const std::vector<Vec3>& support = out.hull3.support();
+  out.aabb3 = ComputeAabb(support);
   out.aabb2.min = out.aabb3.min.head<2>();
   out.aabb2.max = out.aabb3.max.head<2>();
   std::vector<Vec2> xy;
-  xy.reserve(out.hull3.mesh.vertices.size());
-  for (const Vec3& v : out.hull3.mesh.vertices) xy.push_back(v.head<2>());
+  xy.reserve(support.size());
+  for (const Vec3& v : support) xy.push_back(v.head<2>());
   out.hull2.points = ComputeHull2Points(xy);
   out.obb2 = MinAreaRectangle(out.hull2.points);
   out.body = set.body;
@@ -551,8 +674,8 @@ GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
   auto body = std::make_shared<TriangleMesh>();
   for (const GeometrySet* s : sets) {
     if (s == nullptr) continue;
-    pts.insert(pts.end(), s->hull3.mesh.vertices.begin(),
-               s->hull3.mesh.vertices.end());
+    const std::vector<Vec3>& support = s->hull3.support();
+    pts.insert(pts.end(), support.begin(), support.end());
     if (s->body != nullptr) body->Append(*s->body, s->X_body);
   }
   GeometrySet out;
@@ -562,7 +685,18 @@ GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
                 "cannot merge " + std::to_string(sets.size()) +
                     " geometry sets: none has any vertex");
   }
-  FillFromPoints(pts, &out);
+  // Every kind but hull3d from the parts' points (the same boxes and
+  // footprint hull as from the union's hull vertices); hull3d on first read.
+  out.aabb3 = ComputeAabb(pts);
+  out.aabb2.min = out.aabb3.min.head<2>();
+  out.aabb2.max = out.aabb3.max.head<2>();
+  std::vector<Vec2> xy;
+  xy.reserve(pts.size());
+  for (const Vec3& v : pts) xy.push_back(v.head<2>());
+  out.hull2.points = ComputeHull2Points(xy);
+  out.obb2 = MinAreaRectangle(out.hull2.points);
+  out.obb3 = BestPartAlignedBox(sets, pts);
+  out.hull3 = LazyHull3::Of(std::move(pts));
   out.frame_box = MakeObb3(out.aabb3);
   if (!body->empty()) out.body = std::move(body);
   return out;

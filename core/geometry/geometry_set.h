@@ -58,6 +58,39 @@ struct Obb3 {
 };
 
 /**
+ * obb3d, searched on first use. CGAL's optimal box search costs about a
+ * millisecond per hull and most specs never read obb3d, so a set computed
+ * here keeps the hull vertices to search, and every mapping of it
+ * (TransformGeometrySet) and every copy shares that one search and maps its
+ * result: the box is the one an eager search would have given, mapped.
+ * Safe to read from several threads (the search runs once).
+ */
+class LazyObb3 {
+ public:
+  /** The zero box at the origin. */
+  LazyObb3() = default;
+  /** A known box. */
+  LazyObb3(const Obb3& box) : box_(box) {}  // NOLINT: a box is its value
+  /** A box to search (ComputeGeometrySet's search) on these hull vertices. */
+  static LazyObb3 Search(std::vector<Vec3> hull_vertices);
+
+  /** The box (searched now when it is the first read). */
+  Obb3 get() const;
+  /** The same box seen through X: known boxes are mapped now, a pending
+   * search stays pending (its result is mapped when read). */
+  LazyObb3 Transformed(const Transform& X) const;
+  /** Whether the box is known without a search. */
+  bool known() const;
+
+ private:
+  struct Pending;
+  std::shared_ptr<Pending> pending_;
+  // The box; while a search is pending, its axes and center hold the map
+  // (rotation, translation) applied to the search's result.
+  Obb3 box_;
+};
+
+/**
  * Oriented rectangle on the xy plane: axes columns are unit and orthogonal
  * (right-handed when computed here), half extents along them.
  */
@@ -79,6 +112,52 @@ struct Obb2 {
  */
 struct ConvexHull3 {
   TriangleMesh mesh;
+};
+
+/**
+ * hull3d, computed on first read for a union of parts (MergeGeometrySets):
+ * quickhull over an articulated object's links costs about half a
+ * millisecond per configuration, while its boxes and footprint hull follow
+ * from the parts' hull vertices (`support`). The mappings of a set share its
+ * one computation and map the result once per copy, on first read. Safe to
+ * read from several threads.
+ */
+class LazyHull3 {
+ public:
+  LazyHull3();
+  /** A known hull. */
+  LazyHull3(ConvexHull3 hull);  // NOLINT: a hull is its value
+  /** The hull of these points, computed on first read (a copy is pending
+   * again and maps the shared result when read). */
+  static LazyHull3 Of(std::vector<Vec3> points);
+  LazyHull3(const LazyHull3& other);
+  LazyHull3& operator=(const LazyHull3& other);
+  LazyHull3(LazyHull3&& other) noexcept;
+  LazyHull3& operator=(LazyHull3&& other) noexcept;
+  ~LazyHull3();
+
+  /** The hull (computed now when it is the first read). */
+  const ConvexHull3& get() const;
+  /** Points whose convex hull this is: the hull's vertices when known, else
+   * a superset of them (the parts' hull vertices), in this frame. Reading
+   * them computes nothing. */
+  const std::vector<Vec3>& support() const;
+  /** The same hull seen through X. */
+  LazyHull3 Transformed(const Transform& X) const;
+  /** Whether the hull is known without a computation. */
+  bool known() const { return source_ == nullptr; }
+
+ private:
+  struct Source;
+  struct Materialized;
+  // Known: hull_ holds the hull. Pending: source_ computes it in its frame,
+  // map_ takes it here, support_ are the source's points mapped here and
+  // materialized_ the mapped hull once read.
+  ConvexHull3 hull_;
+  std::shared_ptr<Source> source_;
+  Transform map_ = Transform::Identity();
+  std::shared_ptr<const std::vector<Vec3>> support_;
+  std::unique_ptr<Materialized> materialized_;
 };
 
 /** Convex polygon, counter-clockwise, no repeated closing point. */
@@ -144,9 +223,9 @@ struct GeometrySet {
   Vec3 position = Vec3::Zero();
   Aabb3 aabb3;
   Aabb2 aabb2;
-  Obb3 obb3;
+  LazyObb3 obb3;
   Obb2 obb2;
-  ConvexHull3 hull3;
+  LazyHull3 hull3;
   ConvexHull2 hull2;
   /** Shared: a body is immutable and used by every instance of its model. */
   std::shared_ptr<const TriangleMesh> body;
@@ -167,7 +246,8 @@ ConvexHull2 ComputeConvexHull2(const std::vector<Vec2>& points);
  * Computes every kind from a body mesh given in the body frame.
  * hull3d: CGAL's quickhull (convex_hull_3). hull2d: Andrew's monotone chain on
  * the xy projection of the hull vertices. obb3d: CGAL's optimal oriented
- * bounding box (its search runs on at most 256 evenly picked hull vertices
+ * bounding box, searched on first read (LazyObb3; its search runs on at
+ * most 256 evenly picked hull vertices
  * with a fixed seed; the box is then fitted to all of them, and the AABB is
  * taken instead when it is not larger, so volume(obb3) <= volume(aabb3)).
  * obb2d: the minimum-area rectangle of hull2d (rotating calipers). Degenerate
@@ -190,7 +270,9 @@ GeometrySet TransformGeometrySet(const GeometrySet& set, const Transform& X_WB);
 /**
  * Union of several sets already in one frame (e.g. the links of an object):
  * hull3d of the union of their hull3d vertices and every other kind from
- * that; body = the bodies concatenated, each mapped through its X_body (so
+ * that, except obb3d: the smallest of the boxes around that hull along each
+ * set's obb3d axes and along the frame's axes (no search per configuration,
+ * so an articulated object's box follows its links); body = the bodies concatenated, each mapped through its X_body (so
  * X_body is the identity; null when no set has a body); `position` as given.
  * Null entries are skipped.
  * @throws Error kBadMesh when no set has any hull vertex.

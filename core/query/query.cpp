@@ -261,10 +261,10 @@ Convex OwnConvex(const GeometrySet& s, GeometryKind kind) {
     case GeometryKind::kPosition2d:
       return Convex{{Vec3(s.position.x(), s.position.y(), 0.0)}, {}};
     case GeometryKind::kAabb3d: return BoxConvex(MakeObb3(s.aabb3));
-    case GeometryKind::kObb3d: return BoxConvex(s.obb3);
+    case GeometryKind::kObb3d: return BoxConvex(s.obb3.get());
     case GeometryKind::kHull3d:
     case GeometryKind::kBody:  // its convex hull
-      return HullConvex(s.hull3);
+      return HullConvex(s.hull3.get());
     case GeometryKind::kAabb2d: {
       const Vec2& lo = s.aabb2.min;
       const Vec2& hi = s.aabb2.max;
@@ -295,7 +295,7 @@ Proxies MakeProxies(const GeometrySet& s, GeometryKind kind) {
   Proxies p;
   p.hull = OwnConvex(s, kind);
   if (kind == GeometryKind::kBody) {
-    p.supersets.push_back(BoxConvex(s.obb3));
+    p.supersets.push_back(BoxConvex(s.obb3.get()));
   } else if (kind == GeometryKind::kFootprint2d) {
     p.supersets.push_back(Obb2Convex(s.obb2));
   }

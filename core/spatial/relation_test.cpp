@@ -101,8 +101,8 @@ std::pair<double, double> ExtentAlong(const GeometrySet& s, const Vec3& u) {
     lo = std::min(lo, u.dot(v));
     hi = std::max(hi, u.dot(v));
   };
-  if (!s.hull3.mesh.vertices.empty()) {
-    for (const Vec3& v : s.hull3.mesh.vertices) add(v);
+  if (!s.hull3.support().empty()) {
+    for (const Vec3& v : s.hull3.support()) add(v);
   } else {
     for (const Vec3& v : MakeObb3(s.aabb3).Corners()) add(v);
   }
@@ -143,10 +143,10 @@ std::vector<Vec3> ConvexVertices(const Operand& op) {
       return {c.begin(), c.end()};
     }
     case GeometryKind::kObb3d: {
-      const auto c = s.obb3.Corners();
+      const auto c = s.obb3.get().Corners();
       return {c.begin(), c.end()};
     }
-    case GeometryKind::kHull3d: return s.hull3.mesh.vertices;
+    case GeometryKind::kHull3d: return s.hull3.support();
     default: return {};
   }
 }
@@ -169,9 +169,9 @@ std::vector<Plane> ConvexPlanes(const Operand& op) {
   };
   switch (op.kind) {
     case GeometryKind::kAabb3d: box_planes(MakeObb3(op.set->aabb3)); break;
-    case GeometryKind::kObb3d: box_planes(op.set->obb3); break;
+    case GeometryKind::kObb3d: box_planes(op.set->obb3.get()); break;
     case GeometryKind::kHull3d: {
-      const TriangleMesh& m = op.set->hull3.mesh;
+      const TriangleMesh& m = op.set->hull3.get().mesh;
       for (const auto& t : m.triangles) {
         const Vec3 n = (m.vertices[t[1]] - m.vertices[t[0]])
                            .cross(m.vertices[t[2]] - m.vertices[t[0]]);

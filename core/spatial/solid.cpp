@@ -893,7 +893,7 @@ struct Solid {
   /** Extreme points (for a body, its hull's vertices). */
   std::span<const Vec3> extreme() const {
     if (is_body()) {
-      const auto& v = body.set->hull3.mesh.vertices;
+      const auto& v = body.set->hull3.support();
       return {v.data(), v.size()};
     }
     return convex->vertices();
@@ -919,11 +919,11 @@ Solid MakeSolid(const Operand& op) {
       out.convex.emplace(ConvexView::Box(s.aabb3));
       return out;
     case GeometryKind::kObb3d:
-      out.convex.emplace(ConvexView::Box(s.obb3));
+      out.convex.emplace(ConvexView::Box(s.obb3.get()));
       return out;
     case GeometryKind::kHull3d:
-      if (s.hull3.mesh.empty()) BadOperand(op, "has an empty hull");
-      out.convex.emplace(ConvexView::Hull(s.hull3.mesh, &s));
+      if (s.hull3.support().empty()) BadOperand(op, "has an empty hull");
+      out.convex.emplace(ConvexView::Hull(s.hull3.get().mesh, &s));
       return out;
     case GeometryKind::kBody:
       if (s.body == nullptr || s.body->empty()) {
@@ -932,8 +932,8 @@ Solid MakeSolid(const Operand& op) {
       out.body.set = &s;
       out.body.mesh = FindBodyMesh(s);
       if (out.body.mesh == nullptr) {
-        if (s.hull3.mesh.empty()) BadOperand(op, "has an empty hull");
-        out.convex.emplace(ConvexView::Hull(s.hull3.mesh, &s));
+        if (s.hull3.support().empty()) BadOperand(op, "has an empty hull");
+        out.convex.emplace(ConvexView::Hull(s.hull3.get().mesh, &s));
       }
       return out;
     default:
@@ -942,7 +942,7 @@ Solid MakeSolid(const Operand& op) {
 }
 
 ConvexView HullOf(const BodyView& b) {
-  return ConvexView::Hull(b.set->hull3.mesh, b.set);
+  return ConvexView::Hull(b.set->hull3.get().mesh, b.set);
 }
 
 Vec3 Centroid(std::span<const Vec3> v) {
@@ -1052,7 +1052,7 @@ bool InteriorsMeetBodyConvex(const BodyView& b, const ConvexView& c) {
   for (const Vec3& v : c.vertices()) {
     if (SideOfBody(b, v) == Side::kInside) return true;
   }
-  for (const Vec3& v : b.set->hull3.mesh.vertices) {
+  for (const Vec3& v : b.set->hull3.support()) {
     if (SideOfConvex(c, v) == Side::kInside) return true;
   }
   if (SurfacesCross(b, c, /*exits=*/false)) return true;

@@ -322,7 +322,7 @@ Aabb3 ExtentBox(const GeometrySet& s, GeometryKind kind) {
     }
     case GeometryKind::kObb3d: {
       Aabb3 b;
-      for (const Vec3& c : s.obb3.Corners()) b.Extend(c);
+      for (const Vec3& c : s.obb3.get().Corners()) b.Extend(c);
       return b;
     }
     case GeometryKind::kObb2d: {

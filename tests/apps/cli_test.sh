@@ -593,8 +593,11 @@ EOF
     expect_bad_input "small.yaml" "above" "footprint2d" "[bad_value]"
     run query "$scene" --test left_of --subject Box --object Box --scale -1
     expect_bad_input "small.yaml" "--scale" "-1" "[bad_value]"
-    run query "$scene" --test on --subject Box --object Box --mode sideways
+    run query "$scene" --test above --subject Box --object Box --mode sideways
     expect_bad_input "small.yaml" "--mode" '"sideways"' "strict | relaxed"
+    # on is strict by definition: it takes no mode.
+    run query "$scene" --test on --subject Box --object Box --mode relaxed
+    expect_bad_input "small.yaml" "--mode" 'takes no `mode`' "inside"
     run query "$scene" --subject Box --nearest-to no_such_thing
     expect_bad_input "small.yaml" "no_such_thing" "[unknown_frame]"
     run query "$WORK/no_such_scene.yaml" --test on --subject Box --object Box

@@ -91,8 +91,8 @@ void ExpectContains(const GeometrySet& set, const std::vector<Vec3>& pts) {
   const double tol = Tolerance(pts);
   double hull3 = -1, obb3 = -1, hull2 = -1, obb2 = -1;
   for (const Vec3& p : pts) {
-    hull3 = std::max(hull3, OutsideHull3(set.hull3, p));
-    obb3 = std::max(obb3, OutsideObb3(set.obb3, p));
+    hull3 = std::max(hull3, OutsideHull3(set.hull3.get(), p));
+    obb3 = std::max(obb3, OutsideObb3(set.obb3.get(), p));
     hull2 = std::max(hull2, OutsideHull2(set.hull2, p.head<2>()));
     obb2 = std::max(obb2, OutsideObb2(set.obb2, p.head<2>()));
     EXPECT_TRUE((p.array() >= set.aabb3.min.array()).all());
@@ -103,9 +103,9 @@ void ExpectContains(const GeometrySet& set, const std::vector<Vec3>& pts) {
   EXPECT_LE(hull2, tol);
   EXPECT_LE(obb2, tol);
   // Axes are orthonormal and right-handed.
-  EXPECT_TRUE((set.obb3.axes.transpose() * set.obb3.axes)
+  EXPECT_TRUE((set.obb3.get().axes.transpose() * set.obb3.get().axes)
                   .isApprox(Mat3::Identity(), 1e-9));
-  EXPECT_NEAR(set.obb3.axes.determinant(), 1.0, 1e-9);
+  EXPECT_NEAR(set.obb3.get().axes.determinant(), 1.0, 1e-9);
   EXPECT_TRUE((set.obb2.axes.transpose() * set.obb2.axes)
                   .isApprox(Eigen::Matrix2d::Identity(), 1e-9));
   EXPECT_GE(PolygonArea(set.hull2.points), 0.0);
@@ -276,11 +276,11 @@ TEST(ComputeGeometrySet, UnitBoxKinds) {
   EXPECT_EQ(set.position, Vec3::Zero());
   EXPECT_TRUE(set.aabb3.min.isApprox(Vec3(-0.5, -1, -1.5)));
   EXPECT_TRUE(set.aabb2.max.isApprox(Vec2(0.5, 1)));
-  EXPECT_NEAR(SignedVolume(set.hull3.mesh), 6.0, 1e-12);
-  EXPECT_EQ(set.hull3.mesh.num_vertices(), 8u);
+  EXPECT_NEAR(SignedVolume(set.hull3.get().mesh), 6.0, 1e-12);
+  EXPECT_EQ(set.hull3.get().mesh.num_vertices(), 8u);
   EXPECT_NEAR(PolygonArea(set.hull2.points), 2.0, 1e-12);
   EXPECT_EQ(set.hull2.points.size(), 4u);
-  EXPECT_NEAR(8.0 * set.obb3.half_extents.prod(), 6.0, 1e-9);
+  EXPECT_NEAR(8.0 * set.obb3.get().half_extents.prod(), 6.0, 1e-9);
   EXPECT_NEAR(4.0 * set.obb2.half_extents.prod(), 2.0, 1e-9);
   EXPECT_EQ(set.body, body);
   ExpectContains(set, body->vertices);
@@ -294,14 +294,14 @@ TEST(ComputeGeometrySet, HullIsClosedAndOutward) {
   const GeometrySet set =
       ComputeGeometrySet(std::make_shared<const TriangleMesh>(m));
   std::map<std::pair<uint32_t, uint32_t>, int> edges;
-  for (const auto& t : set.hull3.mesh.triangles) {
+  for (const auto& t : set.hull3.get().mesh.triangles) {
     for (int i = 0; i < 3; ++i) ++edges[{t[i], t[(i + 1) % 3]}];
   }
   for (const auto& [e, n] : edges) {
     EXPECT_EQ(n, 1);
     EXPECT_EQ(edges.count({e.second, e.first}), 1u);
   }
-  EXPECT_GT(SignedVolume(set.hull3.mesh), 0.0);
+  EXPECT_GT(SignedVolume(set.hull3.get().mesh), 0.0);
   ExpectContains(set, m.vertices);
 }
 
@@ -315,7 +315,7 @@ TEST(ComputeGeometrySet, RandomMeshesAndTransformsContainEveryVertex) {
     auto body = std::make_shared<const TriangleMesh>(RandomMesh(&rng));
     const GeometrySet set = ComputeGeometrySet(body);
     ExpectContains(set, body->vertices);
-    EXPECT_LE(8.0 * set.obb3.half_extents.prod(),
+    EXPECT_LE(8.0 * set.obb3.get().half_extents.prod(),
               set.aabb3.size().prod() * (1.0 + 1e-12));
     for (int k = 0; k < 3; ++k) {
       const Transform X = RandomTransform(&rng);
@@ -349,7 +349,7 @@ TEST(ComputeGeometrySet, ObbIsSmallerThanAabbForRotatedBoxes) {
     s.origin = RandomTransform(&rng);
     const GeometrySet set =
         ComputeGeometrySet(std::make_shared<const TriangleMesh>(Tessellate(s)));
-    const double obb = 8.0 * set.obb3.half_extents.prod();
+    const double obb = 8.0 * set.obb3.get().half_extents.prod();
     EXPECT_LE(obb, set.aabb3.size().prod());
     // CGAL's search finds the box itself (up to its optimiser's accuracy).
     EXPECT_LT(obb, 1.05 * s.size.prod());
@@ -403,7 +403,7 @@ TEST(ComputeGeometrySet, DegenerateInputsDoNotCrash) {
     const GeometrySet set =
         ComputeGeometrySet(std::make_shared<const TriangleMesh>(m));
     ExpectContains(set, m.vertices);
-    EXPECT_NEAR(set.obb3.half_extents.minCoeff(), 0.0, 1e-12);
+    EXPECT_NEAR(set.obb3.get().half_extents.minCoeff(), 0.0, 1e-12);
     const GeometrySet w = TransformGeometrySet(
         set, MakeTransformRpy(Vec3(1, 2, 3), {0.3, 0.2, 0.1}));
     std::vector<Vec3> mapped;
@@ -417,18 +417,18 @@ TEST(ComputeGeometrySet, DegenerateInputsDoNotCrash) {
   floor.vertices = cases.back();
   const GeometrySet f =
       ComputeGeometrySet(std::make_shared<const TriangleMesh>(floor));
-  EXPECT_EQ(f.hull3.mesh.num_vertices(), 4u);
-  EXPECT_EQ(f.hull3.mesh.num_triangles(), 4u);
-  EXPECT_NEAR(f.obb3.half_extents.prod(), 0.0, 1e-15);
+  EXPECT_EQ(f.hull3.get().mesh.num_vertices(), 4u);
+  EXPECT_EQ(f.hull3.get().mesh.num_triangles(), 4u);
+  EXPECT_NEAR(f.obb3.get().half_extents.prod(), 0.0, 1e-15);
   EXPECT_NEAR(4.0 * f.obb2.half_extents.prod(), 1.0, 1e-12);
   // The segment has its two end points and no triangles.
   TriangleMesh seg;
   seg.vertices = cases[3];
   const GeometrySet s =
       ComputeGeometrySet(std::make_shared<const TriangleMesh>(seg));
-  EXPECT_EQ(s.hull3.mesh.num_vertices(), 2u);
-  EXPECT_EQ(s.hull3.mesh.num_triangles(), 0u);
-  EXPECT_NEAR(s.obb3.half_extents.maxCoeff(), std::sqrt(3.0), 1e-12);
+  EXPECT_EQ(s.hull3.get().mesh.num_vertices(), 2u);
+  EXPECT_EQ(s.hull3.get().mesh.num_triangles(), 0u);
+  EXPECT_NEAR(s.obb3.get().half_extents.maxCoeff(), std::sqrt(3.0), 1e-12);
   // The plane.obj of bullet3 (2 triangles, zero thickness).
   auto plane = std::make_shared<const TriangleMesh>(
       ReadMeshFile(std::string(SEMAP_TEST_DATA) + "/urdf/bullet3/plane.obj"));
@@ -478,17 +478,65 @@ TEST(MergeGeometrySets, UnionOfTwoBoxes) {
   EXPECT_THROW(MergeGeometrySets({}, Vec3::Zero()), Error);
 }
 
+TEST(MergeGeometrySets, BoxFollowsItsTurnedParts) {
+  // One 1 x 2 x 3 box turned about z, merged with a small box beside it:
+  // the merged box lies along the turned part, not along the frame axes.
+  Shape s;
+  s.kind = ShapeKind::kBox;
+  s.size = Vec3(1, 2, 3);
+  const GeometrySet part =
+      ComputeGeometrySet(std::make_shared<const TriangleMesh>(Tessellate(s)));
+  const GeometrySet turned = TransformGeometrySet(
+      part, MakeTransformRpy(Vec3(0, 0, 0), {0.0, 0.0, 0.6}));
+  const GeometrySet m = MergeGeometrySets({&turned}, Vec3::Zero());
+  EXPECT_TRUE(m.obb3.known());  // no search per configuration
+  EXPECT_NEAR(8.0 * m.obb3.get().half_extents.prod(), 6.0, 1e-9);
+  const Vec3 size = m.aabb3.max - m.aabb3.min;
+  EXPECT_GT(size.prod(), 7.0);  // the frame-aligned box is larger
+  ExpectContains(m, turned.hull3.get().mesh.vertices);
+}
+
 TEST(ComputeGeometrySet, IsRepeatable) {
   // CGAL's hull order depends on allocation; the set must not.
   auto body = std::make_shared<const TriangleMesh>(ReadMeshFile(
       std::string(SEMAP_TEST_DATA) + "/urdf/bullet3/husky/meshes/wheel.stl"));
   const GeometrySet a = ComputeGeometrySet(body);
   const GeometrySet b = ComputeGeometrySet(body);
-  EXPECT_EQ(a.hull3.mesh.vertices, b.hull3.mesh.vertices);
-  EXPECT_EQ(a.hull3.mesh.triangles, b.hull3.mesh.triangles);
-  EXPECT_EQ(a.obb3.axes, b.obb3.axes);
-  EXPECT_EQ(a.obb3.half_extents, b.obb3.half_extents);
+  EXPECT_EQ(a.hull3.get().mesh.vertices, b.hull3.get().mesh.vertices);
+  EXPECT_EQ(a.hull3.get().mesh.triangles, b.hull3.get().mesh.triangles);
+  EXPECT_EQ(a.obb3.get().axes, b.obb3.get().axes);
+  EXPECT_EQ(a.obb3.get().half_extents, b.obb3.get().half_extents);
   EXPECT_EQ(a.hull2.points, b.hull2.points);
+}
+
+TEST(ComputeGeometrySet, ObbSearchIsDeferredAndSharedByMappings) {
+  auto body = std::make_shared<const TriangleMesh>(ReadMeshFile(
+      std::string(SEMAP_TEST_DATA) + "/urdf/bullet3/husky/meshes/wheel.stl"));
+  const GeometrySet set = ComputeGeometrySet(body);
+  EXPECT_FALSE(set.obb3.known());  // nothing read it yet
+  const Transform X = MakeTransformRpy(Vec3(1, -2, 0.5), {0.3, -0.2, 0.7});
+  const GeometrySet mapped = TransformGeometrySet(set, X);
+  const GeometrySet twice = TransformGeometrySet(mapped, X.inverse());
+  EXPECT_FALSE(mapped.obb3.known());
+  // Read through the mappings first: the search runs in the body frame.
+  const Obb3 m = mapped.obb3.get();
+  const Obb3 eager = set.obb3.get().Transformed(X);
+  EXPECT_LT((m.center - eager.center).norm(), 1e-12);
+  EXPECT_LT((m.axes - eager.axes).norm(), 1e-12);
+  EXPECT_EQ(m.half_extents, eager.half_extents);
+  EXPECT_LT((twice.obb3.get().center - set.obb3.get().center).norm(), 1e-12);
+  // Every hull vertex lies in the mapped box.
+  const Mat3 R = m.axes.transpose();
+  for (const Vec3& v : mapped.hull3.get().mesh.vertices) {
+    const Vec3 q = R * (v - m.center);
+    EXPECT_TRUE((q.cwiseAbs().array() <= m.half_extents.array() + 1e-9).all());
+  }
+  // Flat and degenerate sets know their box at once.
+  TriangleMesh flat;
+  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  flat.triangles = {{0, 1, 2}, {0, 2, 3}};
+  EXPECT_TRUE(ComputeGeometrySet(std::make_shared<const TriangleMesh>(flat))
+                  .obb3.known());
 }
 
 TEST(ComputeGeometrySet, LargeMeshFromData) {
@@ -501,7 +549,7 @@ TEST(ComputeGeometrySet, LargeMeshFromData) {
   const auto t1 = std::chrono::steady_clock::now();
   std::cout << "[ info ] ComputeGeometrySet on " << body->num_triangles()
             << " triangles (" << body->num_vertices() << " vertices, "
-            << set.hull3.mesh.num_vertices() << " hull vertices): "
+            << set.hull3.get().mesh.num_vertices() << " hull vertices): "
             << std::chrono::duration<double, std::milli>(t1 - t0).count()
             << " ms\n";
   ExpectContains(set, body->vertices);

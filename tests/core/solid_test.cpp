@@ -535,11 +535,11 @@ TEST(SolidRandomized, ObbSatMatchesHullReference) {
     const auto tb = WorldTriangles(*b.body, b.X_body);
     const double brute = BruteSurfaceDistance(ta, tb);
     bool contained = false;
-    for (const Vec3& v : a.hull3.mesh.vertices) {
-      contained |= InHullRef(b.hull3.mesh, v, 0);
+    for (const Vec3& v : a.hull3.get().mesh.vertices) {
+      contained |= InHullRef(b.hull3.get().mesh, v, 0);
     }
-    for (const Vec3& v : b.hull3.mesh.vertices) {
-      contained |= InHullRef(a.hull3.mesh, v, 0);
+    for (const Vec3& v : b.hull3.get().mesh.vertices) {
+      contained |= InHullRef(a.hull3.get().mesh, v, 0);
     }
     const double ref = contained ? 0.0 : brute;
     const Operand oa = Op(a, K::kObb3d), ob = Op(b, K::kObb3d);
@@ -553,8 +553,8 @@ TEST(SolidRandomized, ObbSatMatchesHullReference) {
     const ShortestLine l =
         ComputeShortestLine(Op(a, K::kHull3d), Op(b, K::kHull3d));
     EXPECT_NEAR(l.length(), ref, 1e-9);
-    EXPECT_TRUE(InHullRef(a.hull3.mesh, l.from, 1e-9));
-    EXPECT_TRUE(InHullRef(b.hull3.mesh, l.to, 1e-9));
+    EXPECT_TRUE(InHullRef(a.hull3.get().mesh, l.from, 1e-9));
+    EXPECT_TRUE(InHullRef(b.hull3.get().mesh, l.to, 1e-9));
   }
 }
 
@@ -571,14 +571,14 @@ TEST(SolidRandomized, GjkDistanceMatchesBruteForceOnSmallHulls) {
     };
     const GeometrySet a = SetOf(cloud(), RandomPose(rng, 0.8));
     const GeometrySet b = SetOf(cloud(), RandomPose(rng, 0.8));
-    const auto ta = WorldTriangles(a.hull3.mesh, Transform::Identity());
-    const auto tb = WorldTriangles(b.hull3.mesh, Transform::Identity());
+    const auto ta = WorldTriangles(a.hull3.get().mesh, Transform::Identity());
+    const auto tb = WorldTriangles(b.hull3.get().mesh, Transform::Identity());
     bool contained = false;
-    for (const Vec3& v : a.hull3.mesh.vertices) {
-      contained |= InHullRef(b.hull3.mesh, v, 0);
+    for (const Vec3& v : a.hull3.get().mesh.vertices) {
+      contained |= InHullRef(b.hull3.get().mesh, v, 0);
     }
-    for (const Vec3& v : b.hull3.mesh.vertices) {
-      contained |= InHullRef(a.hull3.mesh, v, 0);
+    for (const Vec3& v : b.hull3.get().mesh.vertices) {
+      contained |= InHullRef(a.hull3.get().mesh, v, 0);
     }
     const double ref = contained ? 0.0 : BruteSurfaceDistance(ta, tb);
     const Operand ha = Op(a, K::kHull3d), hb = Op(b, K::kHull3d);
@@ -587,21 +587,21 @@ TEST(SolidRandomized, GjkDistanceMatchesBruteForceOnSmallHulls) {
     // Point-vs-hull half-spaces against the plain reference.
     for (int k = 0; k < 5; ++k) {
       GeometrySet p = a;
-      p.position = Vec3(u(rng), u(rng), u(rng)) * 2.0 + a.hull3.mesh.vertices[0];
-      const bool in = InHullRef(b.hull3.mesh, p.position, 0);
+      p.position = Vec3(u(rng), u(rng), u(rng)) * 2.0 + a.hull3.get().mesh.vertices[0];
+      const bool in = InHullRef(b.hull3.get().mesh, p.position, 0);
       EXPECT_EQ(Intersects(Op(p, K::kPosition3d), hb), in);
       EXPECT_EQ(Inside(Op(p, K::kPosition3d), hb, Mode::kStrict), in);
     }
     // Hull-in-hull containment against vertices in the reference hull.
     bool all_in = true;
-    for (const Vec3& v : a.hull3.mesh.vertices) {
-      all_in &= InHullRef(b.hull3.mesh, v, 0);
+    for (const Vec3& v : a.hull3.get().mesh.vertices) {
+      all_in &= InHullRef(b.hull3.get().mesh, v, 0);
     }
     EXPECT_EQ(Inside(ha, hb, Mode::kStrict), all_in);
     // Max distance over vertex pairs.
     double maxd = 0;
-    for (const Vec3& v : a.hull3.mesh.vertices) {
-      for (const Vec3& w : b.hull3.mesh.vertices) {
+    for (const Vec3& v : a.hull3.get().mesh.vertices) {
+      for (const Vec3& w : b.hull3.get().mesh.vertices) {
         maxd = std::max(maxd, (v - w).norm());
       }
     }
@@ -638,7 +638,7 @@ TEST(SolidRandomized, MeshDistanceMatchesBruteForceTriangles) {
     }
     // Convex shapes against a closed body: FCL shape-mesh distance.
     const double brute_hull = BruteSurfaceDistance(
-        WorldTriangles(a.hull3.mesh, Transform::Identity()),
+        WorldTriangles(a.hull3.get().mesh, Transform::Identity()),
         WorldTriangles(*b.body, b.X_body));
     if (brute_hull > 1e-9) {
       EXPECT_NEAR(MinDistance(Op(a, K::kHull3d), ob), brute_hull, 1e-7);
@@ -646,7 +646,7 @@ TEST(SolidRandomized, MeshDistanceMatchesBruteForceTriangles) {
     // The oriented box as its own twelve triangles (neither the 0.6 m box
     // nor the L can hold the other).
     const double brute_obb = BruteSurfaceDistance(
-        WorldTriangles(ObbMesh(a.obb3), Transform::Identity()),
+        WorldTriangles(ObbMesh(a.obb3.get()), Transform::Identity()),
         WorldTriangles(*b.body, b.X_body));
     if (brute_obb > 1e-9) {
       EXPECT_NEAR(MinDistance(Op(a, K::kObb3d), ob), brute_obb, 1e-7);

@@ -161,16 +161,16 @@ void ExpectSameGeometry(const GeometrySet& a, const GeometrySet& b) {
   EXPECT_LT((a.aabb3.max - b.aabb3.max).norm(), kTolerance);
   EXPECT_LT((a.aabb2.min - b.aabb2.min).norm(), kTolerance);
   EXPECT_LT((a.aabb2.max - b.aabb2.max).norm(), kTolerance);
-  EXPECT_LT((a.obb3.center - b.obb3.center).norm(), 1e-6);
-  EXPECT_NEAR(a.obb3.half_extents.prod(), b.obb3.half_extents.prod(), 1e-6);
+  EXPECT_LT((a.obb3.get().center - b.obb3.get().center).norm(), 1e-6);
+  EXPECT_NEAR(a.obb3.get().half_extents.prod(), b.obb3.get().half_extents.prod(), 1e-6);
   // Hull vertex counts may differ by nearly coplanar points whose poses
   // differ by rounding; compare what the hulls span instead.
-  EXPECT_LT((ComputeAabb(a.hull3.mesh.vertices).min -
-             ComputeAabb(b.hull3.mesh.vertices).min)
+  EXPECT_LT((ComputeAabb(a.hull3.get().mesh.vertices).min -
+             ComputeAabb(b.hull3.get().mesh.vertices).min)
                 .norm(),
             kTolerance);
-  EXPECT_LT((ComputeAabb(a.hull3.mesh.vertices).max -
-             ComputeAabb(b.hull3.mesh.vertices).max)
+  EXPECT_LT((ComputeAabb(a.hull3.get().mesh.vertices).max -
+             ComputeAabb(b.hull3.get().mesh.vertices).max)
                 .norm(),
             kTolerance);
   EXPECT_EQ(a.body == nullptr, b.body == nullptr);

@@ -372,9 +372,8 @@ TEST(WriteRdf, NTriplesHasOneDistinctTriplePerLine) {
   //   classes: 7 x (owl:Class, rdfs:Class, label) + 4 subClassOf      = 25
   //   instances: 5 x (2 types, name, model, parentFrame, 7 pose)     = 60
   //   links of cab: 2 x (type, name, linkName, linkOf, parent, 7)    = 24
-  //   specs: 9 each (2 types, label, subPropertyOf, test, 2 classes,
-  //     2 geometries) + on: gap; in: mode; intersects: mode and 2
-  //     perLink; rcc8: none                                          = 41
+  //   specs: 4 x the common triples plus their parameters (on: gap,
+  //     scale, frame; in: mode; intersects: perLink; rcc8: none)    = 39
   //   facts, see below.
   size_t facts = 0, values = 0;
   for (const std::string& name : engine.spec_names()) {
@@ -388,7 +387,7 @@ TEST(WriteRdf, NTriplesHasOneDistinctTriplePerLine) {
     }
   }
   // object_in_room shares nothing with other specs, so no triple repeats.
-  EXPECT_EQ(lines.size(), 25u + 60u + 24u + 41u + facts + values);
+  EXPECT_EQ(lines.size(), 25u + 60u + 24u + 39u + facts + values);
 }
 
 TEST(WriteRdf, ReportsAFailedStream) {
