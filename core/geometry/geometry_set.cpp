@@ -345,20 +345,25 @@ Obb3 BestPartAlignedBox(const std::vector<const GeometrySet*>& parts,
   return best;
 }
 
+// aabb3d, aabb2d, hull2d and obb2d of the points (hull vertices, or a
+// superset of them: the same kinds).
+void FillBoxes(const std::vector<Vec3>& pts, GeometrySet* set) {
+  set->aabb3 = ComputeAabb(pts);
+  set->aabb2.min = set->aabb3.min.head<2>();
+  set->aabb2.max = set->aabb3.max.head<2>();
+  std::vector<Vec2> xy;
+  xy.reserve(pts.size());
+  for (const Vec3& v : pts) xy.push_back(v.head<2>());
+  set->hull2.points = ComputeHull2Points(xy);
+  set->obb2 = MinAreaRectangle(set->hull2.points);
+}
+
 // Every kind that follows from a point set (not position, body, X_body).
 void FillFromPoints(const std::vector<Vec3>& pts, GeometrySet* set) {
   Hull3Result r = ComputeHull3AndObb3(pts);
   set->hull3 = std::move(r.hull);
   set->obb3 = r.obb;
-  const std::vector<Vec3>& vertices = set->hull3.support();
-  set->aabb3 = ComputeAabb(vertices);
-  set->aabb2.min = set->aabb3.min.head<2>();
-  set->aabb2.max = set->aabb3.max.head<2>();
-  std::vector<Vec2> xy;
-  xy.reserve(vertices.size());
-  for (const Vec3& v : vertices) xy.push_back(v.head<2>());
-  set->hull2.points = ComputeHull2Points(xy);
-  set->obb2 = MinAreaRectangle(set->hull2.points);
+  FillBoxes(set->hull3.support(), set);
 }
 
 void CheckScale(double scale, const char* what) {
@@ -654,15 +659,7 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
   out.hull3 = set.hull3.Transformed(X_WB);
   out.obb3 = set.obb3.Transformed(X_WB);
   out.frame_box = set.frame_box.Transformed(X_WB);
-  const std::vector<Vec3>& support = out.hull3.support();
-  out.aabb3 = ComputeAabb(support);
-  out.aabb2.min = out.aabb3.min.head<2>();
-  out.aabb2.max = out.aabb3.max.head<2>();
-  std::vector<Vec2> xy;
-  xy.reserve(support.size());
-  for (const Vec3& v : support) xy.push_back(v.head<2>());
-  out.hull2.points = ComputeHull2Points(xy);
-  out.obb2 = MinAreaRectangle(out.hull2.points);
+  FillBoxes(out.hull3.support(), &out);
   out.body = set.body;
   out.X_body = X_WB * set.X_body;
   return out;
@@ -687,14 +684,7 @@ GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
   }
   // Every kind but hull3d from the parts' points (the same boxes and
   // footprint hull as from the union's hull vertices); hull3d on first read.
-  out.aabb3 = ComputeAabb(pts);
-  out.aabb2.min = out.aabb3.min.head<2>();
-  out.aabb2.max = out.aabb3.max.head<2>();
-  std::vector<Vec2> xy;
-  xy.reserve(pts.size());
-  for (const Vec3& v : pts) xy.push_back(v.head<2>());
-  out.hull2.points = ComputeHull2Points(xy);
-  out.obb2 = MinAreaRectangle(out.hull2.points);
+  FillBoxes(pts, &out);
   out.obb3 = BestPartAlignedBox(sets, pts);
   out.hull3 = LazyHull3::Of(std::move(pts));
   out.frame_box = MakeObb3(out.aabb3);
