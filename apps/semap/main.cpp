@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
 
 #include "apps/semap/check_command.h"
 #include "apps/semap/export_command.h"
@@ -12,6 +13,26 @@
 #include "apps/semap/query_command.h"
 #include "apps/semap/replay_command.h"
 #include "apps/semap/why_command.h"
+
+namespace {
+
+// "semap" or "semap query": the subcommand being parsed, if any.
+std::string CommandName(const CLI::App& app) {
+  std::string name = "semap";
+  for (const CLI::App* sub : app.get_subcommands()) name += " " + sub->get_name();
+  return name;
+}
+
+// The message on one line (CLI11's may hold a newline).
+std::string OneLine(std::string text) {
+  for (char& c : text) {
+    if (c == '\n') c = ' ';
+  }
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   try {
@@ -29,10 +50,13 @@ int main(int argc, char** argv) {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       // RuntimeError carries a command's own exit status (already
-      // reported); help and version exit 0; other parse errors are usage
-      // errors, which CLI11 prints.
-      const int status = app.exit(e);
-      if (e.get_name() == "RuntimeError" || status == 0) return status;
+      // reported); help and version exit 0. Any other parse error is bad
+      // input, reported like every other: one line, exit 2.
+      if (e.get_name() == "RuntimeError" || e.get_exit_code() == 0) {
+        return app.exit(e);
+      }
+      std::fprintf(stderr, "%s: error: %s (--help lists the options)\n",
+                   CommandName(app).c_str(), OneLine(e.what()).c_str());
       return semap::apps::kExitBadInput;
     }
   } catch (const std::bad_alloc&) {

@@ -102,8 +102,6 @@ foreach(case scene_nan_pose scene_bad_quaternion scene_missing_mesh
              query_bad_input query_bad_option_one_line)
   cli_test(NAME cli_${case} CASE ${case} LABELS scene)
 endforeach()
-# Fails until an unknown option or a missing option value gives one line.
-set_tests_properties(cli_query_bad_option_one_line PROPERTIES DISABLED TRUE)
 
 if(Python3_Interpreter_FOUND)
   foreach(case office_text office_json office_bounds_match_world_geometry

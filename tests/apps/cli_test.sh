@@ -605,8 +605,8 @@ EOF
     ;;
 
   query_bad_option_one_line)
-    # An unknown option and an option without its value are bad input too
-    # (registered DISABLED: the option parser prints two lines of its own).
+    # An unknown option and an option without its value are bad input too:
+    # one line, exit 2.
     run query "$SRC/examples/office/office.yaml" --test on --subject Mug --object Table --bogus
     expect_bad_input "--bogus"
     run query "$SRC/examples/office/office.yaml" --test on --subject Mug --object Table --gap
