@@ -21,6 +21,9 @@ option(SEMAP_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
 # Sanitizers go on every target, third-party generated code (idlc) included,
 # so that instrumented and plain code never mix in one binary. A sanitizer
 # report ends the process (-fno-sanitize-recover), so ctest sees it fail.
+# The vptr check alone stays recoverable so that .ci/ubsan.supp can name a
+# third-party header; UBSAN_OPTIONS=halt_on_error=1 still ends the process
+# on every other vptr report.
 if(SEMAP_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SEMAP_BUILD_FUZZ needs clang (libFuzzer), e.g. "
@@ -33,7 +36,8 @@ if(SEMAP_BUILD_FUZZ)
 endif()
 if(SEMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined
-    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    -fno-sanitize-recover=undefined -fsanitize-recover=vptr
+    -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -19,10 +19,10 @@ if [[ "${SEMAP_SANITIZE:-0}" == 1 ]]; then
   # CXXFLAGS when it first configures the build dir.
   export CFLAGS="${CFLAGS:--O1 -g1 -DNDEBUG}" CXXFLAGS="${CXXFLAGS:--O1 -g1 -DNDEBUG}"
   export SEMAP_CMAKE_ARGS="-DSEMAP_SANITIZE=ON -DCMAKE_BUILD_TYPE=None ${SEMAP_CMAKE_ARGS:-}"
-  # Every report fails its test; third-party leaks are listed, with the
-  # reason, in .ci/lsan.supp.
+  # Every report fails its test; third-party leaks and vptr reports are
+  # listed, with the reason, in .ci/lsan.supp and .ci/ubsan.supp.
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}"
-  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$(pwd)/.ci/ubsan.supp}"
   export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$(pwd)/.ci/lsan.supp:print_suppressions=0}"
 fi
 scripts/setup.sh

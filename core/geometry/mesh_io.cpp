@@ -31,6 +31,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -498,7 +500,19 @@ OffCounts CheckOffHeader(const std::string& path, uint64_t size,
   uint64_t nv = 0, nf = 0;
   const bool binary = next() && token == "BINARY";
   if (binary) {
-    in.get();  // the single whitespace after BINARY
+    // Geomview's binary header is the line "OFF BINARY" (any of the
+    // variants' letters before OFF); CGAL's reader parses any other layout
+    // differently from this check, so refuse it.
+    std::ifstream raw(path, std::ios::binary);
+    std::string first;
+    std::getline(raw, first);
+    if (first.size() < 10 ||
+        first.compare(first.size() - 10, 10, "OFF BINARY") != 0 ||
+        first.find_first_of(" \t#") != first.size() - 7) {
+      Fail(ErrorCode::kBadMesh, path,
+           "binary OFF must start with the line \"OFF BINARY\"");
+    }
+    in.seekg(static_cast<std::streamoff>(first.size() + 1));
     unsigned char b[8];
     in.read(reinterpret_cast<char*>(b), 8);
     if (in.gcount() != 8) Fail(ErrorCode::kBadMesh, path, "truncated OFF");
@@ -605,6 +619,56 @@ void CheckColladaLists(const std::string& path, const std::string& xml) {
   }
 }
 
+// The value of attribute `name` inside the tag text, if present.
+std::optional<std::string> Attribute(const std::string& tag,
+                                     const std::string& name) {
+  for (size_t pos = tag.find(name + "=\""); pos != std::string::npos;
+       pos = tag.find(name + "=\"", pos + 1)) {
+    if (pos == 0 || !std::isspace(static_cast<unsigned char>(tag[pos - 1]))) {
+      continue;
+    }
+    const size_t v = pos + name.size() + 2;
+    const size_t end = tag.find('"', v);
+    if (end == std::string::npos) return std::nullopt;
+    return tag.substr(v, end - v);
+  }
+  return std::nullopt;
+}
+
+// assimp 5.2.5 follows an <instance_geometry>, <instance_node>,
+// <instance_controller> or <instance_visual_scene> without a url="#id"
+// through a null pointer (found by fuzz_mesh_dae): each must name an id of
+// the document.
+void CheckColladaReferences(const std::string& path, const std::string& xml) {
+  std::set<std::string> ids;
+  for (size_t pos = xml.find("id=\""); pos != std::string::npos;
+       pos = xml.find("id=\"", pos + 1)) {
+    if (pos == 0 || !std::isspace(static_cast<unsigned char>(xml[pos - 1]))) {
+      continue;
+    }
+    const size_t end = xml.find('"', pos + 4);
+    if (end != std::string::npos) ids.insert(xml.substr(pos + 4, end - pos - 4));
+  }
+  for (const char* name : {"<instance_geometry", "<instance_node",
+                           "<instance_controller", "<instance_visual_scene"}) {
+    for (size_t pos = xml.find(name); pos != std::string::npos;
+         pos = xml.find(name, pos + 1)) {
+      const size_t end = xml.find('>', pos);
+      const std::string tag = xml.substr(pos, end == std::string::npos
+                                                  ? std::string::npos
+                                                  : end - pos);
+      const std::optional<std::string> url = Attribute(tag, "url");
+      if (!url || url->size() < 2 || (*url)[0] != '#' ||
+          ids.count(url->substr(1)) == 0) {
+        Fail(ErrorCode::kBadMesh, path,
+             std::string("malformed COLLADA: ") + (name + 1) + " at byte " +
+                 std::to_string(pos) +
+                 " must have url=\"#id\" naming an element of the file");
+      }
+    }
+  }
+}
+
 // COLLADA through assimp: node transforms and <unit meter="..."> are baked
 // into the vertices (aiProcess_PreTransformVertices), polygons are
 // triangulated, points and lines are dropped. <up_axis> is not applied: as
@@ -618,7 +682,9 @@ TriangleMesh ReadDae(const std::string& path, uint64_t size,
     Fail(ErrorCode::kBadMesh, path,
          "not a COLLADA file (no <COLLADA> element at the start)");
   }
-  CheckColladaLists(path, ReadAll(path, size));
+  const std::string xml = ReadAll(path, size);
+  CheckColladaLists(path, xml);
+  CheckColladaReferences(path, xml);
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // Only geometry is wanted; skip what the importer would otherwise keep.

@@ -1097,7 +1097,33 @@ ShortestLine ShortestLine2d(const Operand& a, const Operand& b) {
   return line;
 }
 
+namespace {
+
+// A box with area on both axes (the test Prepare uses to keep it a
+// rectangle); nullptr for any other operand.
+const Aabb2* BoxWithArea(const Operand& op) {
+  if (op.kind != GeometryKind::kAabb2d || op.set == nullptr) return nullptr;
+  const Aabb2& b = op.set->aabb2;
+  if (b.is_empty() || !b.min.allFinite() || !b.max.allFinite()) return nullptr;
+  const double tol = FlatTolerance(b.min.cwiseAbs().cwiseMax(b.max.cwiseAbs()));
+  if (!(b.max.x() - b.min.x() > tol && b.max.y() - b.min.y() > tol)) {
+    return nullptr;
+  }
+  return &b;
+}
+
+}  // namespace
+
 bool Inside2d(const Operand& subject, const Operand& object) {
+  // Rooms against boxes (DESIGN section 6): a rectangle with area lies
+  // within another exactly when its corners do, and then their interiors
+  // meet; no polygon is built.
+  if (const Aabb2* s = BoxWithArea(subject)) {
+    if (const Aabb2* o = BoxWithArea(object)) {
+      return (s->min.array() >= o->min.array()).all() &&
+             (s->max.array() <= o->max.array()).all();
+    }
+  }
   const Prepared a = Prepare(subject), b = Prepare(object);
   if (!a.box.InsideOf(b.box)) return false;
   if (a.convex && b.convex) return ConvexWithin(a.c, b.c);

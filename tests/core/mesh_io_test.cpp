@@ -628,6 +628,13 @@ TEST(ReadMeshFile, FuzzFoundInputsFailCleanly) {
       {"off_huge_corner_count.off", "line 10: vertex index \"0???"},
       // assimp's <p> parser stopped at 'w' and appended indices forever.
       {"dae_letter_in_index_list.dae", "must hold indices only, found 'w'"},
+      // assimp followed an <instance_geometry> without url through null.
+      {"dae_instance_without_url.dae",
+       "instance_geometry at byte 1148 must have url=\"#id\""},
+      // CGAL's OFF header reader overflowed an int on "BINARY" on a line
+      // of its own (UBSan: 2 * 1229865298).
+      {"off_binary_header_on_its_own_line.off",
+       "binary OFF must start with the line \"OFF BINARY\""},
   };
   for (const auto& [file, needle] : cases) {
     SCOPED_TRACE(file);
