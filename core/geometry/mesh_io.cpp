@@ -31,7 +31,6 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -503,16 +502,16 @@ OffCounts CheckOffHeader(const std::string& path, uint64_t size,
     // Geomview's binary header is the line "OFF BINARY" (any of the
     // variants' letters before OFF); CGAL's reader parses any other layout
     // differently from this check, so refuse it.
-    std::ifstream raw(path, std::ios::binary);
+    in.clear();
+    in.seekg(0);
     std::string first;
-    std::getline(raw, first);
+    std::getline(in, first);  // leaves `in` at the counts
     if (first.size() < 10 ||
         first.compare(first.size() - 10, 10, "OFF BINARY") != 0 ||
         first.find_first_of(" \t#") != first.size() - 7) {
       Fail(ErrorCode::kBadMesh, path,
            "binary OFF must start with the line \"OFF BINARY\"");
     }
-    in.seekg(static_cast<std::streamoff>(first.size() + 1));
     unsigned char b[8];
     in.read(reinterpret_cast<char*>(b), 8);
     if (in.gcount() != 8) Fail(ErrorCode::kBadMesh, path, "truncated OFF");
@@ -619,20 +618,23 @@ void CheckColladaLists(const std::string& path, const std::string& xml) {
   }
 }
 
-// The value of attribute `name` inside the tag text, if present.
-std::optional<std::string> Attribute(const std::string& tag,
-                                     const std::string& name) {
-  for (size_t pos = tag.find(name + "=\""); pos != std::string::npos;
-       pos = tag.find(name + "=\"", pos + 1)) {
-    if (pos == 0 || !std::isspace(static_cast<unsigned char>(tag[pos - 1]))) {
+// The values of every attribute `name`="..." in the text (an attribute
+// name is preceded by whitespace, so `id` does not match `url_id`).
+std::vector<std::string> AttributeValues(const std::string& text,
+                                         const std::string& name) {
+  std::vector<std::string> values;
+  const std::string key = name + "=\"";
+  for (size_t pos = text.find(key); pos != std::string::npos;
+       pos = text.find(key, pos + 1)) {
+    if (pos == 0 || !std::isspace(static_cast<unsigned char>(text[pos - 1]))) {
       continue;
     }
-    const size_t v = pos + name.size() + 2;
-    const size_t end = tag.find('"', v);
-    if (end == std::string::npos) return std::nullopt;
-    return tag.substr(v, end - v);
+    const size_t v = pos + key.size();
+    const size_t end = text.find('"', v);
+    if (end == std::string::npos) break;
+    values.push_back(text.substr(v, end - v));
   }
-  return std::nullopt;
+  return values;
 }
 
 // assimp 5.2.5 follows an <instance_geometry>, <instance_node>,
@@ -640,15 +642,8 @@ std::optional<std::string> Attribute(const std::string& tag,
 // through a null pointer (found by fuzz_mesh_dae): each must name an id of
 // the document.
 void CheckColladaReferences(const std::string& path, const std::string& xml) {
-  std::set<std::string> ids;
-  for (size_t pos = xml.find("id=\""); pos != std::string::npos;
-       pos = xml.find("id=\"", pos + 1)) {
-    if (pos == 0 || !std::isspace(static_cast<unsigned char>(xml[pos - 1]))) {
-      continue;
-    }
-    const size_t end = xml.find('"', pos + 4);
-    if (end != std::string::npos) ids.insert(xml.substr(pos + 4, end - pos - 4));
-  }
+  const std::vector<std::string> id_list = AttributeValues(xml, "id");
+  const std::set<std::string> ids(id_list.begin(), id_list.end());
   for (const char* name : {"<instance_geometry", "<instance_node",
                            "<instance_controller", "<instance_visual_scene"}) {
     for (size_t pos = xml.find(name); pos != std::string::npos;
@@ -657,9 +652,9 @@ void CheckColladaReferences(const std::string& path, const std::string& xml) {
       const std::string tag = xml.substr(pos, end == std::string::npos
                                                   ? std::string::npos
                                                   : end - pos);
-      const std::optional<std::string> url = Attribute(tag, "url");
-      if (!url || url->size() < 2 || (*url)[0] != '#' ||
-          ids.count(url->substr(1)) == 0) {
+      const std::vector<std::string> url = AttributeValues(tag, "url");
+      if (url.empty() || url[0].size() < 2 || url[0][0] != '#' ||
+          ids.count(url[0].substr(1)) == 0) {
         Fail(ErrorCode::kBadMesh, path,
              std::string("malformed COLLADA: ") + (name + 1) + " at byte " +
                  std::to_string(pos) +

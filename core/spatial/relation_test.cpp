@@ -24,9 +24,6 @@ namespace {
 // Points within this distance (relative to the object's size) of a face
 // plane count as lying on it when telling tpp from ntpp on convex solids.
 constexpr double kTangentTolerance = 1e-9;
-// The up axis of an object whose top face can carry things points above
-// the horizon by more than rounding (the culling box of `on` uses the same).
-constexpr double kFacesUp = 1e-9;
 
 [[noreturn]] void Fail(const std::string& what, const Operand& s,
                        const Operand& o) {
@@ -126,7 +123,7 @@ TestOutcome On(const TestParams& p, const Operand& subject,
                                    : up.dot(box.center) + box.half_extents.z();
   const auto [low, high] = ExtentAlong(*subject.set, up);
   TestOutcome out{false, low - top, {}};
-  if (*out.value > p.gap || !(height > 0) || !(up.z() > kFacesUp)) return out;
+  if (*out.value > p.gap || !(height > 0) || !(up.z() > kOnMinUpZ)) return out;
   const double scale = std::max(p.scale, (high - top + p.gap) / height);
   out.holds = SubjectInRegion(subject, ProjectionBox(box, Direction::kAbove,
                                                      scale),

@@ -353,7 +353,7 @@ Aabb3 OnRegion(const GeometrySet& object, const TestParams& p, double z_max) {
   const Obb3 box = ReferenceBox(object, p.frame);
   if (!(2.0 * box.half_extents.z() > 0)) return Aabb3{};  // On never holds
   const Vec3 up = box.axes.col(2);
-  if (!(up.z() > 1e-9)) return Aabb3{};  // turned over: On never holds
+  if (!(up.z() > kOnMinUpZ)) return Aabb3{};  // turned over: On never holds
   const Obb3 face = ProjectionBox(box, Direction::kAbove, 0.0);
   Aabb3 b;
   double min_z = std::numeric_limits<double>::infinity();

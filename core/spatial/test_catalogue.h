@@ -143,11 +143,18 @@ Obb3 DirectionalRegion(const GeometrySet& object, TestKind kind,
                        const TestParams& params);
 
 /**
+ * `on` needs the object's top face to face up: the z component of the
+ * reference box's up axis above this (rounding). Otherwise `on` never holds
+ * (the test and OnRegion agree).
+ */
+inline constexpr double kOnMinUpZ = 1e-9;
+
+/**
  * A box holding the part of the region above the object's top face where a
  * subject of `on` can lie, given that the subject's box reaches no higher
  * than z_max (or, for a box-meets-region cull, that its lowest point is no
- * higher). An empty box: `on` holds for no subject; an unbounded box (all
- * coordinates infinite): no bound (the object's up axis is not up).
+ * higher). An empty box: `on` holds for no subject (also when the object is
+ * turned over, kOnMinUpZ).
  */
 Aabb3 OnRegion(const GeometrySet& object, const TestParams& params,
                double z_max);
