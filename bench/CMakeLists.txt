@@ -87,3 +87,18 @@ if(BUILD_TESTING)
   add_test(NAME semantic_map_bench_smoke
     COMMAND semap_semantic_map_bench --benchmark_filter=BM_MugNudged)
 endif()
+
+# Scene load (LoadScene + BuildWorld) of the office, and of the office with
+# every instance its own mesh, beside the eager load that computes every
+# geometry kind of every model.
+add_executable(semap_load_bench load_bench.cpp)
+target_link_libraries(semap_load_bench PRIVATE semap::core yaml-cpp
+  benchmark::benchmark)
+target_compile_definitions(semap_load_bench PRIVATE
+  SEMAP_OFFICE_YAML="${PROJECT_SOURCE_DIR}/examples/office/office.yaml")
+semap_warnings(semap_load_bench)
+if(BUILD_TESTING)
+  add_test(NAME load_bench_smoke
+    COMMAND semap_load_bench --benchmark_min_time=0.01
+            --benchmark_filter=BM_Load/)
+endif()

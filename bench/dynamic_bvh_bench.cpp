@@ -22,6 +22,8 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+
+#include "bench/bench_clock.h"
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision_object.h>
@@ -112,11 +114,7 @@ Aabb3 Grown(const Aabb3& b, double by) {
   return g;
 }
 
-double ThreadCpuNs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
-}
+using bench::ThreadCpuNs;
 
 // CPU ns per iteration of each baseline, by (name, n, run length).
 using BaselineKey = std::tuple<std::string, Args>;

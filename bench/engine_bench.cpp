@@ -36,6 +36,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_clock.h"
+
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
 #include "core/scene/scene_world.h"
@@ -63,17 +65,8 @@ using incremental::UpdateBatch;
 
 constexpr int kOfficeN = 300;  // the office scene itself
 
-double WallNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
-}
-
-double CpuNs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
-}
+using bench::WallNs;
+double CpuNs() { return bench::ThreadCpuNs(); }
 
 // VmRSS of this process in bytes (0 when /proc is unreadable).
 double RssBytes() {

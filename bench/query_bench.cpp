@@ -35,6 +35,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_clock.h"
+
 #include "core/query/query.h"
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
@@ -50,11 +52,7 @@ namespace {
 #define SEMAP_OFFICE_YAML "examples/office/office.yaml"
 #endif
 
-double ThreadCpuNs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
-}
+using bench::ThreadCpuNs;
 
 // The office world, loaded once, with every instance's world geometry
 // cached (the caches are what a running engine holds; filling them is not

@@ -35,6 +35,11 @@ using Point3 = Kernel::Point_3;
 constexpr unsigned int kObbRandomSeed = 0x5e3a9;
 // Most hull vertices CGAL's OBB search looks at (an even subsample).
 constexpr size_t kObbSearchPoints = 256;
+// Meshes of at most this many vertices keep them as hull3d's support and
+// compute the hull on first read: mapping them per move costs less than a
+// microsecond, the hull at load up to a millisecond (exact predicates on
+// coplanar faces).
+constexpr size_t kLazyHullMaxPoints = 1024;
 
 Point3 ToCgal(const Vec3& v) {
   return Point3(v.x(), v.y(), v.z());
@@ -333,13 +338,12 @@ Hull3Result ComputeHull3AndObb3(const std::vector<Vec3>& pts) {
 // configuration): of the boxes around the parts' points along each part's
 // obb3d axes and along the frame's axes, the smallest. A few microseconds
 // per configuration where a search costs milliseconds; each part's own
-// search runs once per model link.
-Obb3 BestPartAlignedBox(const std::vector<const GeometrySet*>& parts,
+// search runs once per model link, on the first read of a union's box.
+Obb3 BestPartAlignedBox(const std::vector<LazyObb3>& part_boxes,
                         const std::vector<Vec3>& points) {
   Obb3 best = FitBox(points, Mat3::Identity());
-  for (const GeometrySet* part : parts) {
-    if (part == nullptr || part->hull3.support().empty()) continue;
-    const Obb3 box = FitBox(points, part->obb3.get().axes);
+  for (const LazyObb3& part : part_boxes) {
+    const Obb3 box = FitBox(points, part.get().axes);
     if (Volume(box) < Volume(best)) best = box;
   }
   return best;
@@ -360,9 +364,14 @@ void FillBoxes(const std::vector<Vec3>& pts, GeometrySet* set) {
 
 // Every kind that follows from a point set (not position, body, X_body).
 void FillFromPoints(const std::vector<Vec3>& pts, GeometrySet* set) {
-  Hull3Result r = ComputeHull3AndObb3(pts);
-  set->hull3 = std::move(r.hull);
-  set->obb3 = r.obb;
+  if (pts.size() <= kLazyHullMaxPoints) {
+    set->hull3 = LazyHull3::Of(pts);
+    set->obb3 = set->hull3.SourceBox();
+  } else {
+    Hull3Result r = ComputeHull3AndObb3(pts);
+    set->hull3 = std::move(r.hull);
+    set->obb3 = r.obb;
+  }
   FillBoxes(set->hull3.support(), set);
 }
 
@@ -477,14 +486,18 @@ Obb3 Obb3::Transformed(const Transform& X) const {
 
 struct LazyObb3::Pending {
   std::once_flag once;
-  std::vector<Vec3> vertices;  // released once searched
+  std::function<Obb3()> compute;  // released once called
   Obb3 found;
 };
 
 LazyObb3 LazyObb3::Search(std::vector<Vec3> hull_vertices) {
+  return Deferred([v = std::move(hull_vertices)] { return SearchObb3(v); });
+}
+
+LazyObb3 LazyObb3::Deferred(std::function<Obb3()> compute) {
   LazyObb3 out;
   out.pending_ = std::make_shared<Pending>();
-  out.pending_->vertices = std::move(hull_vertices);
+  out.pending_->compute = std::move(compute);
   return out;
 }
 
@@ -492,8 +505,8 @@ Obb3 LazyObb3::get() const {
   if (pending_ == nullptr) return box_;
   Pending& p = *pending_;
   std::call_once(p.once, [&p] {
-    p.found = SearchObb3(p.vertices);
-    std::vector<Vec3>().swap(p.vertices);
+    p.found = p.compute();
+    p.compute = nullptr;
   });
   Obb3 out;
   out.center = box_.axes * p.found.center + box_.center;
@@ -514,6 +527,17 @@ struct LazyHull3::Source {
   std::once_flag once;
   std::shared_ptr<const std::vector<Vec3>> points;
   ConvexHull3 hull;
+  LazyObb3 box;  // ComputeHull3AndObb3's box of the points
+
+  // Computes the hull (and the box's search) on the first call.
+  const Source& Ready() {
+    std::call_once(once, [this] {
+      Hull3Result r = ComputeHull3AndObb3(*points);
+      hull = std::move(r.hull);
+      box = r.obb;
+    });
+    return *this;
+  }
 };
 
 struct LazyHull3::Materialized {
@@ -525,10 +549,13 @@ LazyHull3::LazyHull3() = default;
 LazyHull3::LazyHull3(ConvexHull3 hull) : hull_(std::move(hull)) {}
 
 LazyHull3 LazyHull3::Of(std::vector<Vec3> points) {
+  return Of(std::make_shared<const std::vector<Vec3>>(std::move(points)));
+}
+
+LazyHull3 LazyHull3::Of(std::shared_ptr<const std::vector<Vec3>> points) {
   LazyHull3 out;
   out.source_ = std::make_shared<Source>();
-  out.source_->points =
-      std::make_shared<const std::vector<Vec3>>(std::move(points));
+  out.source_->points = std::move(points);
   out.support_ = out.source_->points;
   out.materialized_ = std::make_unique<Materialized>();
   return out;
@@ -553,10 +580,7 @@ LazyHull3::~LazyHull3() = default;
 
 const ConvexHull3& LazyHull3::get() const {
   if (source_ == nullptr) return hull_;
-  Source& src = *source_;
-  std::call_once(src.once, [&src] {
-    src.hull = ComputeHull3AndObb3(*src.points).hull;
-  });
+  const Source& src = source_->Ready();
   Materialized& m = *materialized_;
   std::call_once(m.once, [&] { m.hull.mesh = src.hull.mesh.Transformed(map_); });
   return m.hull;
@@ -564,6 +588,12 @@ const ConvexHull3& LazyHull3::get() const {
 
 const std::vector<Vec3>& LazyHull3::support() const {
   return source_ == nullptr ? hull_.mesh.vertices : *support_;
+}
+
+LazyObb3 LazyHull3::SourceBox() const {
+  if (source_ == nullptr) return LazyObb3();
+  return LazyObb3::Deferred([src = source_] { return src->Ready().box.get(); })
+      .Transformed(map_);
 }
 
 LazyHull3 LazyHull3::Transformed(const Transform& X) const {
@@ -667,26 +697,33 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
 
 GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
                               const Vec3& position) {
-  std::vector<Vec3> pts;
+  auto pts = std::make_shared<std::vector<Vec3>>();
+  std::vector<LazyObb3> part_boxes;
   auto body = std::make_shared<TriangleMesh>();
   for (const GeometrySet* s : sets) {
     if (s == nullptr) continue;
     const std::vector<Vec3>& support = s->hull3.support();
-    pts.insert(pts.end(), support.begin(), support.end());
+    pts->insert(pts->end(), support.begin(), support.end());
+    if (!support.empty()) part_boxes.push_back(s->obb3);
     if (s->body != nullptr) body->Append(*s->body, s->X_body);
   }
   GeometrySet out;
   out.position = position;
-  if (pts.empty()) {
+  if (pts->empty()) {
     throw Error(ErrorCode::kBadMesh, "",
                 "cannot merge " + std::to_string(sets.size()) +
                     " geometry sets: none has any vertex");
   }
-  // Every kind but hull3d from the parts' points (the same boxes and
-  // footprint hull as from the union's hull vertices); hull3d on first read.
-  FillBoxes(pts, &out);
-  out.obb3 = BestPartAlignedBox(sets, pts);
-  out.hull3 = LazyHull3::Of(std::move(pts));
+  // Every kind but hull3d and obb3d from the parts' points (the same boxes
+  // and footprint hull as from the union's hull vertices); those two on
+  // first read.
+  FillBoxes(*pts, &out);
+  std::shared_ptr<const std::vector<Vec3>> points = std::move(pts);
+  out.obb3 = LazyObb3::Deferred(
+      [points, boxes = std::move(part_boxes)] {
+        return BestPartAlignedBox(boxes, *points);
+      });
+  out.hull3 = LazyHull3::Of(std::move(points));
   out.frame_box = MakeObb3(out.aabb3);
   if (!body->empty()) out.body = std::move(body);
   return out;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -73,6 +74,9 @@ class LazyObb3 {
   LazyObb3(const Obb3& box) : box_(box) {}  // NOLINT: a box is its value
   /** A box to search (ComputeGeometrySet's search) on these hull vertices. */
   static LazyObb3 Search(std::vector<Vec3> hull_vertices);
+  /** A box that `compute` gives on the first read (called once, then
+   * released); it must not throw. */
+  static LazyObb3 Deferred(std::function<Obb3()> compute);
 
   /** The box (searched now when it is the first read). */
   Obb3 get() const;
@@ -115,12 +119,13 @@ struct ConvexHull3 {
 };
 
 /**
- * hull3d, computed on first read for a union of parts (MergeGeometrySets):
- * quickhull over an articulated object's links costs about half a
- * millisecond per configuration, while its boxes and footprint hull follow
- * from the parts' hull vertices (`support`). The mappings of a set share its
- * one computation and map the result once per copy, on first read. Safe to
- * read from several threads.
+ * hull3d, computed on first read for a union of parts (MergeGeometrySets)
+ * and for a mesh of few vertices (ComputeGeometrySet): quickhull over an
+ * articulated object's links costs about half a millisecond per
+ * configuration, and most of a small model's load, while its boxes and
+ * footprint hull follow from a superset of the hull's vertices (`support`).
+ * The mappings of a set share its one computation and map the result once
+ * per copy, on first read. Safe to read from several threads.
  */
 class LazyHull3 {
  public:
@@ -130,6 +135,7 @@ class LazyHull3 {
   /** The hull of these points, computed on first read (a copy is pending
    * again and maps the shared result when read). */
   static LazyHull3 Of(std::vector<Vec3> points);
+  static LazyHull3 Of(std::shared_ptr<const std::vector<Vec3>> points);
   LazyHull3(const LazyHull3& other);
   LazyHull3& operator=(const LazyHull3& other);
   LazyHull3(LazyHull3&& other) noexcept;
@@ -146,6 +152,10 @@ class LazyHull3 {
   LazyHull3 Transformed(const Transform& X) const;
   /** Whether the hull is known without a computation. */
   bool known() const { return source_ == nullptr; }
+  /** For a pending hull: the oriented box that ComputeGeometrySet gives
+   * these points (found with the hull, searched when read), seen as this
+   * hull is. A known hull has none (the zero box). */
+  LazyObb3 SourceBox() const;
 
  private:
   struct Source;

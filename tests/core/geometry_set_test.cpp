@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -489,7 +490,9 @@ TEST(MergeGeometrySets, BoxFollowsItsTurnedParts) {
   const GeometrySet turned = TransformGeometrySet(
       part, MakeTransformRpy(Vec3(0, 0, 0), {0.0, 0.0, 0.6}));
   const GeometrySet m = MergeGeometrySets({&turned}, Vec3::Zero());
-  EXPECT_TRUE(m.obb3.known());  // no search per configuration
+  // Fitted on first read (along the parts' boxes: no search per
+  // configuration), not when merged: loading a model reads no box.
+  EXPECT_FALSE(m.obb3.known());
   EXPECT_NEAR(8.0 * m.obb3.get().half_extents.prod(), 6.0, 1e-9);
   const Vec3 size = m.aabb3.max - m.aabb3.min;
   EXPECT_GT(size.prod(), 7.0);  // the frame-aligned box is larger
@@ -531,12 +534,22 @@ TEST(ComputeGeometrySet, ObbSearchIsDeferredAndSharedByMappings) {
     const Vec3 q = R * (v - m.center);
     EXPECT_TRUE((q.cwiseAbs().array() <= m.half_extents.array() + 1e-9).all());
   }
-  // Flat and degenerate sets know their box at once.
+  // A mesh of few vertices defers its hull too, and its box with it (a flat
+  // one's box is its rectangle, found with the hull); its boxes and
+  // footprint come from its vertices at once.
   TriangleMesh flat;
-  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
-  flat.triangles = {{0, 1, 2}, {0, 2, 3}};
-  EXPECT_TRUE(ComputeGeometrySet(std::make_shared<const TriangleMesh>(flat))
-                  .obb3.known());
+  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}};
+  flat.triangles = {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+  const GeometrySet small =
+      ComputeGeometrySet(std::make_shared<const TriangleMesh>(flat));
+  EXPECT_FALSE(small.hull3.known());
+  EXPECT_FALSE(small.obb3.known());
+  EXPECT_EQ(small.hull2.points.size(), 4u);
+  EXPECT_EQ(small.aabb3.max, Vec3(1, 1, 0));
+  Vec3 half = small.obb3.get().half_extents;
+  std::sort(half.data(), half.data() + 3);
+  EXPECT_LT((half - Vec3(0, 0.5, 0.5)).norm(), 1e-12);
+  EXPECT_EQ(small.hull3.get().mesh.vertices.size(), 4u);  // not the center
 }
 
 TEST(ComputeGeometrySet, LargeMeshFromData) {
