@@ -1,25 +1,25 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Builds the libFuzzer harnesses of fuzz/ with clang-14 (ASan + UBSan,
-# ./build-fuzz) and runs each for SECONDS (default 60) on its corpus: the
-# seeds from the repository's data (tests/data, examples/, fuzz/seeds/) plus
-# what earlier runs found (build-fuzz/corpus/<harness>/, kept between runs).
+# Builds the libFuzzer harnesses of fuzz/ in the sanitizer build (clang-14,
+# ASan + UBSan, ./build-asan, scripts/sanitize-env.sh) and runs each for
+# SECONDS (default 60) on its corpus: the seeds from the repository's data
+# (tests/data, examples/, fuzz/seeds/) plus what earlier runs found
+# (build-asan/corpus/<harness>/, kept between runs).
 #
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]
 #
 # A crash, leak, timeout (60 s per input: the optimal oriented bounding box
 # of CGAL takes seconds per shape under ASan) or sanitizer report stops that
-# harness; its input is saved as build-fuzz/artifacts/<harness>/crash-*
+# harness; its input is saved as build-asan/artifacts/<harness>/crash-*
 # (or leak-*, timeout-*, oom-*), the others still run, and the exit status
-# is 1. Reproduce with: build-fuzz/fuzz/<harness> <that file>.
-# Environment: SEMAP_FUZZ_BUILD_DIR (default build-fuzz), SEMAP_JOBS
+# is 1. Reproduce with: build-asan/fuzz/<harness> <that file>.
+# Environment: SEMAP_FUZZ_BUILD_DIR (default build-asan), SEMAP_JOBS
 # (default: the number of cores).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
 seconds="${1:-60}"
 shift || true
-build_dir="${SEMAP_FUZZ_BUILD_DIR:-build-fuzz}"
 jobs="${SEMAP_JOBS:-$(nproc)}"
 
 all=(fuzz_scene_yaml fuzz_scene_json fuzz_urdf fuzz_mesh_stl fuzz_mesh_obj
@@ -28,27 +28,14 @@ all=(fuzz_scene_yaml fuzz_scene_json fuzz_urdf fuzz_mesh_stl fuzz_mesh_obj
 harnesses=("$@")
 [[ ${#harnesses[@]} -eq 0 ]] && harnesses=("${all[@]}")
 
-# The README's packages (scripts/setup.sh) plus clang with libFuzzer.
-for p in clang-14 libclang-rt-14-dev; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    echo "fuzz: installing $p" >&2
-    sudo=""
-    [[ $(id -u) -eq 0 ]] || sudo="sudo"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$p" || exit 2
-  fi
-done
-if ! command -v clang++-14 >/dev/null; then
-  echo "fuzz: clang++-14 is missing (apt-get install clang-14 libclang-rt-14-dev)" >&2
-  exit 2
-fi
-# -O1 with line tables keeps reports readable; NDEBUG is left undefined so
-# that SEMAP_ASSERT and library assertions check too.
-cmake -S . -B "$build_dir" -DCMAKE_C_COMPILER=clang-14 \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DSEMAP_BUILD_FUZZ=ON -DBUILD_TESTING=OFF \
-  -DSEMAP_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=None \
-  "-DCMAKE_C_FLAGS=-O1 -gline-tables-only" \
-  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" >/dev/null || exit 2
+# The sanitizer build of scripts/sanitize-env.sh (the one scripts/test.sh
+# runs the tests in with SEMAP_SANITIZE=1): configured by scripts/setup.sh,
+# which installs what is missing, clang with libFuzzer among it. Only the
+# harnesses are built here.
+source scripts/sanitize-env.sh
+build_dir="${SEMAP_FUZZ_BUILD_DIR:-$sanitize_build_dir}"
+SEMAP_BUILD_DIR="$build_dir" SEMAP_PACKAGES="${sanitize_packages[*]}" \
+  SEMAP_SETUP_CONFIGURE_ONLY=1 scripts/setup.sh "${sanitize_cmake_args[@]}" || exit 2
 targets=()
 for h in "${harnesses[@]}"; do targets+=(--target "$h"); done
 echo "== building ${harnesses[*]} in $build_dir"
@@ -91,9 +78,6 @@ seed_dir() {
   echo "$dir"
 }
 
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
-export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$root/.ci/ubsan.supp}"
-export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/.ci/lsan.supp:print_suppressions=0}"
 status=0
 summary=()
 for h in "${harnesses[@]}"; do

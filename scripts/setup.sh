@@ -2,6 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 # Installs the Debian 12 packages semap needs when they are missing, then
 # configures and builds semap into ./build (override with SEMAP_BUILD_DIR).
+#
+#   scripts/setup.sh [cmake args...]
+#
+# Environment: SEMAP_BUILD_DIR, SEMAP_JOBS (default: the number of cores),
+# SEMAP_CMAKE_ARGS (more cmake arguments, split on spaces), SEMAP_PACKAGES
+# (more Debian packages), SEMAP_SETUP_CONFIGURE_ONLY=1 (configure, do not
+# build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,6 +20,7 @@ packages=(
   libassimp-dev
   libserd-dev python3-rdflib python3-yaml
   iproute2 util-linux
+  ${SEMAP_PACKAGES:-}
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -29,5 +37,6 @@ fi
 
 build_dir="${SEMAP_BUILD_DIR:-build}"
 jobs="${SEMAP_JOBS:-$(nproc)}"
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${SEMAP_CMAKE_ARGS:-} >/dev/null
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${SEMAP_CMAKE_ARGS:-} "$@" >/dev/null
+[[ "${SEMAP_SETUP_CONFIGURE_ONLY:-0}" == 1 ]] && exit 0
 cmake --build "$build_dir" -j "$jobs"

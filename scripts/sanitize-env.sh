@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: Apache-2.0
+# The one sanitizer build of semap, sourced by scripts/test.sh
+# (SEMAP_SANITIZE=1) and scripts/fuzz.sh: clang-14 with AddressSanitizer +
+# UndefinedBehaviorSanitizer and libFuzzer's coverage on every library, so
+# the same ./build-asan holds the whole test suite and the fuzz harnesses.
+# -O1 with line tables keeps reports readable; NDEBUG is left undefined so
+# that SEMAP_ASSERT and the libraries' assertions check too. Every report
+# fails its test or harness; third-party leaks and vptr reports are listed,
+# with the reason, in .ci/lsan.supp and .ci/ubsan.supp.
+sanitize_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+sanitize_packages=(clang-14 libclang-rt-14-dev)
+sanitize_build_dir="${SEMAP_SANITIZE_BUILD_DIR:-build-asan}"
+sanitize_cmake_args=(
+  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
+  -DSEMAP_BUILD_FUZZ=ON -DSEMAP_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=None
+  "-DCMAKE_C_FLAGS=-O1 -gline-tables-only"
+  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only"
+)
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$sanitize_root/.ci/ubsan.supp}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$sanitize_root/.ci/lsan.supp:print_suppressions=0}"
