@@ -20,6 +20,8 @@
 // once inline, where feasible: brute force up to SEMAP_BENCH_BRUTE_MAX
 // instances (default 1000: at 10 k it takes ≈ 50 s, so it is opt-in there),
 // from-scratch grounding up to 10 k (BM_FullGrounding times it beyond).
+// BM_FullGrounding also reports where the memory goes, in heap bytes per
+// object (heap_world_B, heap_geometry_B, heap_engine_B; MeasureMemorySplit).
 #include <malloc.h>
 #include <time.h>
 
@@ -289,6 +291,37 @@ void BM_BruteAllSpecs(benchmark::State& state, int n) {
       static_cast<double>(d.engine->world().num_instances());
 }
 
+// Heap bytes in use (glibc's mallinfo2: allocated and not freed).
+double HeapBytes() { return static_cast<double>(mallinfo2().uordblks); }
+
+// Where the memory of a grounded scene goes, in heap bytes per object,
+// measured once outside the timed loop: the world (instances, frames,
+// names, models' shared geometry), then its world-frame geometry caches
+// (every instance's and link's geometry read once, as the engine reads
+// them), then the engine on top (parties, BVHs, facts, by-instance indexes).
+struct MemorySplit {
+  double world = 0, geometry = 0, engine = 0;
+};
+
+MemorySplit MeasureMemorySplit(const SceneDescription& scene) {
+  malloc_trim(0);
+  const double h0 = HeapBytes();
+  World world = BuildWorld(scene);
+  const double h1 = HeapBytes();
+  for (InstanceId id : world.instances()) {
+    benchmark::DoNotOptimize(world.geometry(id));
+    const int links = static_cast<int>(world.model(world.instance(id).model()).links.size());
+    for (int l = 0; links > 1 && l < links; ++l) {
+      benchmark::DoNotOptimize(world.link_geometry(id, l));
+    }
+  }
+  const double h2 = HeapBytes();
+  auto e = std::make_unique<Engine>(std::move(world), scene.relations);
+  const double h3 = HeapBytes();
+  const double n = static_cast<double>(scene.instances.size());
+  return {(h1 - h0) / n, (h2 - h1) / n, (h3 - h2) / n};
+}
+
 // BuildWorld + Engine construction (grounds every spec) + InitialGrounding.
 void BM_FullGrounding(benchmark::State& state, int n) {
   SizeData& d = GetSize(n);
@@ -330,6 +363,10 @@ void BM_FullGrounding(benchmark::State& state, int n) {
   state.counters["rss_MB"] = rss_delta / 1e6;
   state.counters["bytes_per_object"] = rss_delta / static_cast<double>(objects);
   state.counters["scene_load_s"] = d.load_s;
+  const MemorySplit split = MeasureMemorySplit(d.scene);
+  state.counters["heap_world_B"] = split.world;
+  state.counters["heap_geometry_B"] = split.geometry;
+  state.counters["heap_engine_B"] = split.engine;
   if (n > BruteMax() && d.brute_ns == 0.0) {
     state.counters["brute_skipped"] = 1;
   }

@@ -682,6 +682,29 @@ GeometrySet ComputeGeometrySet(std::shared_ptr<const TriangleMesh> body) {
   return set;
 }
 
+// Whether X turns about the z axis only (or not at all): the footprint then
+// turns with it.
+bool IsYawOnly(const Transform& X) {
+  const auto R = X.linear();
+  return R(0, 2) == 0.0 && R(1, 2) == 0.0 && R(2, 0) == 0.0 &&
+         R(2, 1) == 0.0 && R(2, 2) == 1.0;
+}
+
+// hull2d and obb2d of a set turned about z by X (IsYawOnly): the mapped
+// polygon and rectangle, where re-deriving them (monotone chain and
+// rotating calipers) gives the same up to rounding at several times the
+// cost per move.
+void MapFootprint(const GeometrySet& set, const Transform& X,
+                  GeometrySet* out) {
+  const Eigen::Matrix2d R = X.linear().topLeftCorner<2, 2>();
+  const Vec2 t = X.translation().head<2>();
+  out->hull2.points.reserve(set.hull2.points.size());
+  for (const Vec2& p : set.hull2.points) out->hull2.points.push_back(R * p + t);
+  out->obb2.center = R * set.obb2.center + t;
+  out->obb2.axes = R * set.obb2.axes;
+  out->obb2.half_extents = set.obb2.half_extents;
+}
+
 GeometrySet TransformGeometrySet(const GeometrySet& set,
                                  const Transform& X_WB) {
   GeometrySet out;
@@ -689,7 +712,14 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
   out.hull3 = set.hull3.Transformed(X_WB);
   out.obb3 = set.obb3.Transformed(X_WB);
   out.frame_box = set.frame_box.Transformed(X_WB);
-  FillBoxes(out.hull3.support(), &out);
+  if (IsYawOnly(X_WB)) {
+    out.aabb3 = ComputeAabb(out.hull3.support());
+    out.aabb2.min = out.aabb3.min.head<2>();
+    out.aabb2.max = out.aabb3.max.head<2>();
+    MapFootprint(set, X_WB, &out);
+  } else {
+    FillBoxes(out.hull3.support(), &out);
+  }
   out.body = set.body;
   out.X_body = X_WB * set.X_body;
   return out;

@@ -254,10 +254,11 @@ ConvexHull2 ComputeConvexHull2(const std::vector<Vec2>& points);
 
 /**
  * Computes every kind from a body mesh given in the body frame.
- * hull3d: CGAL's quickhull (convex_hull_3). hull2d: Andrew's monotone chain on
- * the xy projection of the hull vertices. obb3d: CGAL's optimal oriented
- * bounding box, searched on first read (LazyObb3; its search runs on at
- * most 256 evenly picked hull vertices
+ * hull3d: CGAL's quickhull (convex_hull_3), on first read for a mesh of at
+ * most 1024 vertices (LazyHull3, whose support is then the mesh's vertices).
+ * hull2d: Andrew's monotone chain on the xy projection of the hull's support.
+ * obb3d: CGAL's optimal oriented bounding box, searched on first read
+ * (LazyObb3; its search runs on at most 256 evenly picked hull vertices
  * with a fixed seed; the box is then fitted to all of them, and the AABB is
  * taken instead when it is not larger, so volume(obb3) <= volume(aabb3)).
  * obb2d: the minimum-area rectangle of hull2d (rotating calipers). Degenerate

@@ -35,7 +35,10 @@
 
 // Boost.Geometry's overlay code gives false -Wmaybe-uninitialized positives
 // (rescale factors, envelopes of Eigen points) at -O2; it is not our code.
+// (GCC's warning only: clang has no such group.)
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #define BOOST_ALLOW_DEPRECATED_HEADERS
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/register/point.hpp>

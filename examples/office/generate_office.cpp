@@ -139,11 +139,15 @@ struct Node {
   Kind kind = Kind::kNull;
   std::string text;
   std::vector<Node> items;
-  std::vector<std::pair<std::string, Node>> fields;
+  // A map's keys and values, in order (two vectors: a pair of an
+  // incomplete Node does not compile with clang and libstdc++).
+  std::vector<std::string> keys;
+  std::vector<Node> values;
   bool flow = false;
 
   Node& Add(std::string key, Node value) {
-    fields.emplace_back(std::move(key), std::move(value));
+    keys.push_back(std::move(key));
+    values.push_back(std::move(value));
     return *this;
   }
   Node& Push(Node value) {
@@ -258,10 +262,10 @@ class TreeWriter {
         break;
       case Node::Kind::kMap:
         out_ += '{';
-        for (size_t i = 0; i < n.fields.size(); ++i) {
+        for (size_t i = 0; i < n.keys.size(); ++i) {
           if (i) out_ += ", ";
-          AppendKey(out_, n.fields[i].first, f_);
-          Flow(n.fields[i].second);
+          AppendKey(out_, n.keys[i], f_);
+          Flow(n.values[i]);
         }
         out_ += '}';
         break;
@@ -283,7 +287,7 @@ class TreeWriter {
     return n.flow || n.kind == Node::Kind::kNull ||
            n.kind == Node::Kind::kNumber || n.kind == Node::Kind::kString ||
            (n.kind == Node::Kind::kList && n.items.empty()) ||
-           (n.kind == Node::Kind::kMap && n.fields.empty());
+           (n.kind == Node::Kind::kMap && n.keys.empty());
   }
   void Pad(int indent) { out_.append(static_cast<size_t>(indent), ' '); }
 
@@ -291,11 +295,11 @@ class TreeWriter {
   // `first_inline`, the first line is already indented (after "- ").
   void YamlBlock(const Node& n, int indent, bool first_inline) {
     if (n.kind == Node::Kind::kMap) {
-      for (size_t i = 0; i < n.fields.size(); ++i) {
+      for (size_t i = 0; i < n.keys.size(); ++i) {
         if (i || !first_inline) Pad(indent);
-        AppendString(out_, n.fields[i].first, f_);
+        AppendString(out_, n.keys[i], f_);
         out_ += ':';
-        const Node& v = n.fields[i].second;
+        const Node& v = n.values[i];
         if (Inline(v)) {
           out_ += ' ';
           Flow(v);
@@ -327,11 +331,11 @@ class TreeWriter {
     }
     const bool map = n.kind == Node::Kind::kMap;
     out_ += map ? "{\n" : "[\n";
-    const size_t count = map ? n.fields.size() : n.items.size();
+    const size_t count = map ? n.keys.size() : n.items.size();
     for (size_t i = 0; i < count; ++i) {
       Pad(indent + 2);
-      if (map) AppendKey(out_, n.fields[i].first, f_);
-      JsonBlock(map ? n.fields[i].second : n.items[i], indent + 2);
+      if (map) AppendKey(out_, n.keys[i], f_);
+      JsonBlock(map ? n.values[i] : n.items[i], indent + 2);
       out_ += i + 1 < count ? ",\n" : "\n";
     }
     Pad(indent);
@@ -578,7 +582,7 @@ class ModelBuilder {
     if (x != 0 || y != 0 || z != 0 || r != 0 || p != 0 || w != 0) {
       g.Add("origin", Origin(x, y, z, r, p, w));
     }
-    links_.back().fields.back().second.Push(std::move(g));
+    links_.back().values.back().Push(std::move(g));
     return *this;
   }
 
