@@ -4,11 +4,14 @@
 
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 #include <utility>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
 #include "core/query/spec_params.h"
+#include "core/scene/scene.h"
 
 namespace semap::incremental {
 namespace {
@@ -467,6 +470,72 @@ Expected<ParsedLine> ParseLine(std::string_view text, int line_number) {
 }
 
 }  // namespace
+
+namespace {
+
+json PoseJson(const PoseValue& pose) {
+  json out = json::object();
+  out["xyz"] = pose.xyz;
+  if (pose.quat) out["quat"] = *pose.quat;
+  if (pose.rpy) out["rpy"] = *pose.rpy;
+  return out;
+}
+
+json PositionsJson(const JointValues& q) {
+  json out = json::object();
+  for (const auto& [name, value] : q) out[name] = value;
+  return out;
+}
+
+// The line of one update, without `t` and `commit`.
+json UpdateJson(const UpdateOp& op) {
+  json line = json::object();
+  std::visit(
+      [&line](const auto& u) {
+        using T = std::decay_t<decltype(u)>;
+        if constexpr (std::is_same_v<T, PoseUpdate>) {
+          json v = PoseJson(u.pose);
+          v["frame"] = u.frame;
+          line["pose"] = std::move(v);
+        } else if constexpr (std::is_same_v<T, JointsUpdate>) {
+          line["joints"] = {{"instance", u.instance},
+                            {"positions", PositionsJson(u.positions)}};
+        } else if constexpr (std::is_same_v<T, AddUpdate>) {
+          json v = {{"name", u.name}, {"model", u.model}, {"parent", u.parent},
+                    {"pose", PoseJson(u.pose)}};
+          if (!u.joints.empty()) v["joints"] = PositionsJson(u.joints);
+          line["add"] = std::move(v);
+        } else if constexpr (std::is_same_v<T, RemoveUpdate>) {
+          line["remove"] = u.name;
+        } else if constexpr (std::is_same_v<T, ReparentUpdate>) {
+          line["reparent"] = {
+              {"frame", u.frame}, {"parent", u.parent},
+              {"keep", u.keep == KeepPose::kWorld ? "world" : "relative"}};
+        } else if constexpr (std::is_same_v<T, AddRelationUpdate>) {
+          line["add_relation"] = json::parse(RelationToJson(u.spec));
+        } else if constexpr (std::is_same_v<T, RemoveRelationUpdate>) {
+          line["remove_relation"] = u.name;
+        }
+      },
+      op);
+  return line;
+}
+
+}  // namespace
+
+std::string WriteUpdateLines(const UpdateBatch& batch) {
+  if (batch.empty()) return "{\"commit\": true}\n";
+  std::string out;
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const Update& u = batch.updates[i];
+    json line = UpdateJson(u.op);
+    if (u.t) line["t"] = *u.t;
+    if (i + 1 == batch.size()) line["commit"] = true;
+    out += line.dump();
+    out += '\n';
+  }
+  return out;
+}
 
 PoseValue PoseValue::FromTransform(const Transform& X) {
   PoseValue p;

@@ -32,18 +32,24 @@ struct PoseValue {
 
   /** xyz plus the rotation of X (as a quaternion). */
   static PoseValue FromTransform(const Transform& X);
+
+  friend bool operator==(const PoseValue&, const PoseValue&) = default;
 };
 
 /** `{"pose": {"frame", "xyz", "quat" | "rpy"}}`: X_PF of a frame. */
 struct PoseUpdate {
   std::string frame;
   PoseValue pose;
+
+  friend bool operator==(const PoseUpdate&, const PoseUpdate&) = default;
 };
 
 /** `{"joints": {"instance", "positions": {name: value}}}`. */
 struct JointsUpdate {
   std::string instance;
   JointValues positions;
+
+  friend bool operator==(const JointsUpdate&, const JointsUpdate&) = default;
 };
 
 /** `{"add": {"name", "model", "parent", "pose", "joints"}}`. */
@@ -53,11 +59,15 @@ struct AddUpdate {
   std::string parent = FrameTree::kRootName;
   PoseValue pose;
   JointValues joints;
+
+  friend bool operator==(const AddUpdate&, const AddUpdate&) = default;
 };
 
 /** `{"remove": "name"}`: removes an instance (attached frames stay put). */
 struct RemoveUpdate {
   std::string name;
+
+  friend bool operator==(const RemoveUpdate&, const RemoveUpdate&) = default;
 };
 
 /** `{"reparent": {"frame", "parent", "keep": "world" | "relative"}}`. */
@@ -65,16 +75,24 @@ struct ReparentUpdate {
   std::string frame;
   std::string parent;
   KeepPose keep = KeepPose::kWorld;
+
+  friend bool operator==(const ReparentUpdate&, const ReparentUpdate&) = default;
 };
 
 /** `{"add_relation": {scene-file relation object}}`. */
 struct AddRelationUpdate {
   RelationSpecDesc spec;
+
+  friend bool operator==(const AddRelationUpdate&,
+                         const AddRelationUpdate&) = default;
 };
 
 /** `{"remove_relation": "name"}`. */
 struct RemoveRelationUpdate {
   std::string name;
+
+  friend bool operator==(const RemoveRelationUpdate&,
+                         const RemoveRelationUpdate&) = default;
 };
 
 using UpdateOp =
@@ -166,6 +184,18 @@ class UpdateStreamReader {
  * returned (nothing when any line is bad).
  */
 Expected<std::vector<UpdateBatch>> ParseUpdateStream(const std::string& text);
+
+/**
+ * The batch as update-stream lines (JSON Lines, each ending in a newline),
+ * one per update in order, with its `t` where it has one, and
+ * `"commit": true` on the last line, so that ParseUpdateStream and an
+ * UpdateStreamReader in kCommit grouping read back exactly this batch (a
+ * store keeps accepted batches so). Numbers are written shortest
+ * round-trip; poses as given (xyz with quat or rpy). An empty batch is the
+ * line `{"commit": true}`.
+ * @pre every number is finite (as in a batch Engine::Apply accepted).
+ */
+std::string WriteUpdateLines(const UpdateBatch& batch);
 
 /**
  * Parses one relation object (the scene file's `relations` entry, in JSON),

@@ -149,6 +149,10 @@ std::string SceneToYaml(const SceneDescription& scene);
 /** The description as a JSON scene file (same content as SceneToYaml). */
 std::string SceneToJson(const SceneDescription& scene);
 
+/** One relation spec as the JSON object of a scene file's `relations`
+ * entry, on one line (the `add_relation` value of an update stream). */
+std::string RelationToJson(const RelationSpecDesc& relation);
+
 /**
  * Writes YAML, or JSON when `path` ends in `.json`. When `path` is in another
  * directory than scene.base_dir, relative mesh and URDF paths are rewritten

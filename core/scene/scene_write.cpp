@@ -79,6 +79,50 @@ Node Numbers(const V& v, int n) {
 }
 
 
+Node Selector(const SelectorDesc& sel) {
+  Node n = Map(true);
+  if (sel.by_class()) {
+    Put(n, "class", Str(sel.class_name));
+  } else {
+    Node names = Seq(true);
+    for (const auto& s : sel.names) names.items.push_back(Str(s));
+    Put(n, "names", std::move(names));
+  }
+  if (sel.geometry) Put(n, "geometry", Str(semap::ToString(*sel.geometry)));
+  return n;
+}
+
+// A relation spec as the scene file's `relations` entry.
+Node RelationNode(const RelationSpecDesc& r) {
+  Node n = Map();
+  Put(n, "name", Str(r.name));
+  Put(n, "test", Str(r.test));
+  Put(n, "subject", Selector(r.subject));
+  Put(n, "object", Selector(r.object));
+  if (r.range) Put(n, "range", Num(*r.range));
+  if (r.gap) Put(n, "gap", Num(*r.gap));
+  if (r.mode) Put(n, "mode", Str(ToString(*r.mode)));
+  if (r.model) Put(n, "model", Str(ToString(*r.model)));
+  if (r.scale) Put(n, "scale", Num(*r.scale));
+  if (r.hysteresis_enter || r.hysteresis_exit) {
+    const double enter = r.hysteresis_enter.value_or(0.0);
+    const double exit = r.hysteresis_exit.value_or(0.0);
+    if (enter == exit) {
+      Put(n, "hysteresis", Num(enter));
+    } else {
+      Node h = Map(true);
+      Put(h, "enter", Num(enter));
+      Put(h, "exit", Num(exit));
+      Put(n, "hysteresis", std::move(h));
+    }
+  }
+  if (r.threshold) Put(n, "threshold", Num(*r.threshold));
+  if (r.per_link) Put(n, "per_link", Bool(*r.per_link));
+  if (r.bind) Put(n, "bind", Bool(*r.bind));
+  if (r.frame) Put(n, "frame", Str(ToString(*r.frame)));
+  return n;
+}
+
 class SceneWriter {
  public:
   // `rebase`: write relative paths as absolute resolved ones.
@@ -225,49 +269,6 @@ class SceneWriter {
     return n;
   }
 
-  Node Selector(const SelectorDesc& sel) const {
-    Node n = Map(true);
-    if (sel.by_class()) {
-      Put(n, "class", Str(sel.class_name));
-    } else {
-      Node names = Seq(true);
-      for (const auto& s : sel.names) names.items.push_back(Str(s));
-      Put(n, "names", std::move(names));
-    }
-    if (sel.geometry) Put(n, "geometry", Str(semap::ToString(*sel.geometry)));
-    return n;
-  }
-
-  Node RelationNode(const RelationSpecDesc& r) const {
-    Node n = Map();
-    Put(n, "name", Str(r.name));
-    Put(n, "test", Str(r.test));
-    Put(n, "subject", Selector(r.subject));
-    Put(n, "object", Selector(r.object));
-    if (r.range) Put(n, "range", Num(*r.range));
-    if (r.gap) Put(n, "gap", Num(*r.gap));
-    if (r.mode) Put(n, "mode", Str(ToString(*r.mode)));
-    if (r.model) Put(n, "model", Str(ToString(*r.model)));
-    if (r.scale) Put(n, "scale", Num(*r.scale));
-    if (r.hysteresis_enter || r.hysteresis_exit) {
-      const double enter = r.hysteresis_enter.value_or(0.0);
-      const double exit = r.hysteresis_exit.value_or(0.0);
-      if (enter == exit) {
-        Put(n, "hysteresis", Num(enter));
-      } else {
-        Node h = Map(true);
-        Put(h, "enter", Num(enter));
-        Put(h, "exit", Num(exit));
-        Put(n, "hysteresis", std::move(h));
-      }
-    }
-    if (r.threshold) Put(n, "threshold", Num(*r.threshold));
-    if (r.per_link) Put(n, "per_link", Bool(*r.per_link));
-    if (r.bind) Put(n, "bind", Bool(*r.bind));
-    if (r.frame) Put(n, "frame", Str(ToString(*r.frame)));
-    return n;
-  }
-
   // Calls out.Section(key, node) for the parts before and after instances and
   // out.Instance(node) for each instance.
   template <class Out>
@@ -401,6 +402,11 @@ class JsonOut {
   }
   void EndInstances() { out_ += count_ == 0 ? "]" : "\n  ]"; }
   std::string Take() { return std::move(out_); }
+  // One node on one line (its containers in flow style).
+  std::string Line(const Node& n) {
+    Emit(n, 0);
+    return Take();
+  }
 
  private:
   void Sep() {
@@ -470,6 +476,12 @@ std::string SceneToYaml(const SceneDescription& scene) {
   YamlOut out;
   SceneWriter(scene, false).Write(out);
   return out.Take();
+}
+
+std::string RelationToJson(const RelationSpecDesc& relation) {
+  Node n = RelationNode(relation);
+  n.flow = true;
+  return JsonOut().Line(n);
 }
 
 std::string SceneToJson(const SceneDescription& scene) {
