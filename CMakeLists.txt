@@ -14,6 +14,7 @@ endif()
 option(SEMAP_WERROR "Treat warnings as errors" OFF)
 option(SEMAP_BUILD_BENCH "Build the benchmarks" ON)
 option(SEMAP_BUILD_DDS "Build the DDS module and semapd" ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SEMAP_SANITIZE
   "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SEMAP_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)

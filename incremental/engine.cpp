@@ -549,25 +549,53 @@ class Engine::Impl {
   // and the facts and rebuilds the derived state, and the batch is an
   // error: the world, the facts, seq and the pending state are as before.
   Expected<ChangeSet> Apply(const UpdateBatch& batch, const RoundHook& hook) {
+    Expected<ChangeSet> cs = Prepare(batch, hook);
+    if (cs) Commit();
+    return cs;
+  }
+
+  // Apply up to the commit: the batch's changes are computed and the world
+  // and facts changed, with the undo journal kept until Commit() or Abort().
+  Expected<ChangeSet> Prepare(const UpdateBatch& batch, const RoundHook& hook) {
+    SEMAP_DEMAND(!prepared_open_);
     std::vector<ErrorInfo> errors;
     Validate(batch, &errors);
     if (!errors.empty()) return errors;
-    const BatchCounters counters_before = counters_;
+    counters_before_ = counters_;
     std::string failure;
     try {
-      return ApplyValidated(batch, hook);
+      ChangeSet cs = ApplyValidated(batch, hook);
+      prepared_open_ = true;
+      prepared_seq_ = cs.seq;
+      return cs;
     } catch (const std::exception& e) {
       failure = e.what();
     } catch (...) {
       failure = "an exception that is not a std::exception";
     }
     RollBack();
-    counters_ = counters_before;
+    counters_ = counters_before_;
     return ErrorInfo{ErrorCode::kUnsupported, BatchLocation(batch),
                      "re-grounding failed, the batch was not applied (world, "
                      "facts and seq unchanged): " +
                          failure};
   }
+
+  void Commit() {
+    SEMAP_DEMAND(prepared_open_);
+    prepared_open_ = false;
+    CommitBatch();
+    seq_ = prepared_seq_;
+  }
+
+  void Abort() {
+    SEMAP_DEMAND(prepared_open_);
+    prepared_open_ = false;
+    RollBack();
+    counters_ = counters_before_;
+  }
+
+  bool prepared() const { return prepared_open_; }
 
   void SetEvaluationHook(EvaluationHook hook) { hook_ = std::move(hook); }
 
@@ -601,10 +629,7 @@ class Engine::Impl {
     std::sort(cs.values.begin(), cs.values.end(), ChangeLineLess);
     for (ChangeLine& l : cs.values) l.seq = cs.seq;
     cs.counters = counters_;
-    // Commit: nothing below throws.
     pending_.clear();
-    CommitBatch();
-    seq_ = cs.seq;
     return cs;
   }
 
@@ -1909,6 +1934,10 @@ class Engine::Impl {
   }
 
   World world_;
+  // A batch prepared and not yet committed or aborted (Engine::Prepare).
+  bool prepared_open_ = false;
+  uint64_t prepared_seq_ = 0;
+  BatchCounters counters_before_;
   std::vector<std::unique_ptr<SpecState>> specs_;
   std::vector<InstRec> insts_;
   static constexpr size_t kMaxRounds = 64;
@@ -1964,6 +1993,15 @@ Expected<ChangeSet> Engine::Apply(const UpdateBatch& batch,
                                   const RoundHook& hook) {
   return impl_->Apply(batch, hook);
 }
+
+Expected<ChangeSet> Engine::Prepare(const UpdateBatch& batch,
+                                    const RoundHook& hook) {
+  return impl_->Prepare(batch, hook);
+}
+
+void Engine::Commit() { impl_->Commit(); }
+void Engine::Abort() { impl_->Abort(); }
+bool Engine::prepared() const { return impl_->prepared(); }
 
 void Engine::SetEvaluationHookForTesting(EvaluationHook hook) {
   impl_->SetEvaluationHook(std::move(hook));

@@ -150,6 +150,23 @@ class Engine {
    */
   Expected<ChangeSet> Apply(const UpdateBatch& batch,
                             const RoundHook& hook = RoundHook());
+  /**
+   * Apply in two steps, for a caller that must make the batch durable
+   * before it counts (the store): Prepare validates, applies and re-grounds
+   * as Apply does and returns the same changes (or the same errors, with
+   * nothing changed), but keeps the batch open: then exactly one of
+   * Commit() (the batch counts: seq moves to the returned one) or Abort()
+   * (the world, facts, seq and counters are as before Prepare, as after a
+   * rolled-back batch) must follow before the next Prepare or Apply. While
+   * a batch is open, world() and Facts() show it applied.
+   * @pre no batch is open (Prepare, Apply); Commit and Abort: one is.
+   */
+  Expected<ChangeSet> Prepare(const UpdateBatch& batch,
+                              const RoundHook& hook = RoundHook());
+  void Commit();
+  void Abort();
+  /** Whether a prepared batch is open. */
+  bool prepared() const;
 
   /**
    * Installs (or, with an empty function, removes) the hook called before

@@ -297,14 +297,29 @@ class SemanticMap::Impl {
   }
 
   Expected<ChangeSet> Apply(const UpdateBatch& batch) {
-    if (!evaluator_) return engine_->Apply(batch);
+    Expected<ChangeSet> r = Prepare(batch);
+    if (r) Commit();
+    return r;
+  }
+
+  void Commit() { engine_->Commit(); }
+
+  void Abort() {
+    engine_->Abort();
+    // The rules saw the aborted batch: they start again from the restored
+    // facts.
+    if (evaluator_ && rounds_ran_) RebuildEvaluator();
+  }
+
+  Expected<ChangeSet> Prepare(const UpdateBatch& batch) {
+    rounds_ran_ = false;
+    if (!evaluator_) return engine_->Prepare(batch);
     if (auto refused = CheckNewSpecs(batch); !refused) return refused.errors();
     batch_ = &batch;
-    rounds_ran_ = false;
     derived_.clear();
     Expected<ChangeSet> r =
-        engine_->Apply(batch, [this](const std::vector<ChangeLine>& lines,
-                                     const std::vector<ChangeLine>& values) {
+        engine_->Prepare(batch, [this](const std::vector<ChangeLine>& lines,
+                                       const std::vector<ChangeLine>& values) {
           return Round(lines, values);
         });
     batch_ = nullptr;
@@ -537,6 +552,11 @@ ChangeSet SemanticMap::InitialGrounding() const { return impl_->InitialGrounding
 Expected<ChangeSet> SemanticMap::Apply(const UpdateBatch& batch) {
   return impl_->Apply(batch);
 }
+Expected<ChangeSet> SemanticMap::Prepare(const UpdateBatch& batch) {
+  return impl_->Prepare(batch);
+}
+void SemanticMap::Commit() { impl_->Commit(); }
+void SemanticMap::Abort() { impl_->Abort(); }
 
 const Engine& SemanticMap::engine() const { return impl_->engine(); }
 bool SemanticMap::has_rules() const { return impl_->evaluator().has_value(); }

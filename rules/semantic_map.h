@@ -109,6 +109,13 @@ class SemanticMap {
    * they settle; the change set nets every round. On error (including a
    * new spec refused by CheckSpecCycles) nothing changed. */
   Expected<incremental::ChangeSet> Apply(const incremental::UpdateBatch& batch);
+  /** Apply in two steps (Engine::Prepare): the same change set, the batch
+   * kept open until Commit() or Abort() (the spatial and derived facts as
+   * before Prepare). */
+  Expected<incremental::ChangeSet> Prepare(
+      const incremental::UpdateBatch& batch);
+  void Commit();
+  void Abort();
 
   const incremental::Engine& engine() const;
   /** Whether the scene has rules. */

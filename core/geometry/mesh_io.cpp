@@ -466,6 +466,10 @@ TriangleMesh ReadAsciiOff(const std::string& path, uint64_t nv, uint64_t nf,
   return SoupToMesh(points, polygons, path, limits);
 }
 
+// Largest edge count of a binary OFF header (CGAL reads 2 x edges as an
+// int).
+constexpr uint64_t kMaxOffEdges = uint64_t{1} << 30;
+
 // Reads the OFF counts and refuses those the file cannot hold, since the
 // readers allocate them up front.
 struct OffCounts {
@@ -512,13 +516,23 @@ OffCounts CheckOffHeader(const std::string& path, uint64_t size,
       Fail(ErrorCode::kBadMesh, path,
            "binary OFF must start with the line \"OFF BINARY\"");
     }
-    unsigned char b[8];
-    in.read(reinterpret_cast<char*>(b), 8);
-    if (in.gcount() != 8) Fail(ErrorCode::kBadMesh, path, "truncated OFF");
-    nv = uint64_t{b[0]} << 24 | uint64_t{b[1]} << 16 | uint64_t{b[2]} << 8 |
-         b[3];
-    nf = uint64_t{b[4]} << 24 | uint64_t{b[5]} << 16 | uint64_t{b[6]} << 8 |
-         b[7];
+    // Three big-endian int32 counts: vertices, faces, edges.
+    unsigned char b[12];
+    in.read(reinterpret_cast<char*>(b), 12);
+    if (in.gcount() != 12) Fail(ErrorCode::kBadMesh, path, "truncated OFF");
+    const auto count = [&b](int i) {
+      return uint64_t{b[i]} << 24 | uint64_t{b[i + 1]} << 16 |
+             uint64_t{b[i + 2]} << 8 | b[i + 3];
+    };
+    nv = count(0);
+    nf = count(4);
+    // The edge count is not used, but CGAL's reader doubles it in an int
+    // (found by fuzz_mesh_off): it must be a count a file could mean.
+    if (count(8) > kMaxOffEdges) {
+      Fail(ErrorCode::kBadMesh, path,
+           "OFF header claims " + std::to_string(count(8)) +
+               " edges, more than " + std::to_string(kMaxOffEdges));
+    }
   } else {
     std::istringstream a(token);
     int64_t v = -1, f = -1;
@@ -618,47 +632,76 @@ void CheckColladaLists(const std::string& path, const std::string& xml) {
   }
 }
 
-// The values of every attribute `name`="..." in the text (an attribute
+// The values of every attribute `name`="..." (or '...') in the text (an attribute
 // name is preceded by whitespace, so `id` does not match `url_id`).
 std::vector<std::string> AttributeValues(const std::string& text,
                                          const std::string& name) {
   std::vector<std::string> values;
-  const std::string key = name + "=\"";
+  const std::string key = name + "=";
   for (size_t pos = text.find(key); pos != std::string::npos;
        pos = text.find(key, pos + 1)) {
-    if (pos == 0 || !std::isspace(static_cast<unsigned char>(text[pos - 1]))) {
+    const size_t q = pos + key.size();
+    if (pos == 0 || !std::isspace(static_cast<unsigned char>(text[pos - 1])) ||
+        q >= text.size() || (text[q] != '"' && text[q] != '\'')) {
       continue;
     }
-    const size_t v = pos + key.size();
-    const size_t end = text.find('"', v);
+    const size_t end = text.find(text[q], q + 1);  // the same quote closes
     if (end == std::string::npos) break;
-    values.push_back(text.substr(v, end - v));
+    values.push_back(text.substr(q + 1, end - q - 1));
   }
   return values;
 }
 
+// The opening tags `<name ...` of the document, with their byte offsets
+// (`name` followed by a space, '>' or '/', so <p> is not <polylist>).
+std::vector<std::pair<size_t, std::string>> OpeningTags(const std::string& xml,
+                                                        const std::string& name) {
+  std::vector<std::pair<size_t, std::string>> out;
+  const std::string open = "<" + name;
+  for (size_t pos = xml.find(open); pos != std::string::npos;
+       pos = xml.find(open, pos + 1)) {
+    const size_t after = pos + open.size();
+    if (after < xml.size() && xml[after] != '>' && xml[after] != '/' &&
+        !std::isspace(static_cast<unsigned char>(xml[after]))) {
+      continue;
+    }
+    const size_t end = xml.find('>', pos);
+    out.emplace_back(pos, xml.substr(pos, end == std::string::npos
+                                              ? std::string::npos
+                                              : end - pos));
+  }
+  return out;
+}
+
 // assimp 5.2.5 follows an <instance_geometry>, <instance_node>,
 // <instance_controller> or <instance_visual_scene> without a url="#id"
-// through a null pointer (found by fuzz_mesh_dae): each must name an id of
-// the document.
+// through a null pointer, and reads an array or accessor without its
+// (schema-required) count through one too (both found by fuzz_mesh_dae):
+// each reference must name an id of the document, each array and accessor
+// must say its count.
 void CheckColladaReferences(const std::string& path, const std::string& xml) {
   const std::vector<std::string> id_list = AttributeValues(xml, "id");
   const std::set<std::string> ids(id_list.begin(), id_list.end());
-  for (const char* name : {"<instance_geometry", "<instance_node",
-                           "<instance_controller", "<instance_visual_scene"}) {
-    for (size_t pos = xml.find(name); pos != std::string::npos;
-         pos = xml.find(name, pos + 1)) {
-      const size_t end = xml.find('>', pos);
-      const std::string tag = xml.substr(pos, end == std::string::npos
-                                                  ? std::string::npos
-                                                  : end - pos);
+  for (const char* name : {"instance_geometry", "instance_node",
+                           "instance_controller", "instance_visual_scene"}) {
+    for (const auto& [pos, tag] : OpeningTags(xml, name)) {
       const std::vector<std::string> url = AttributeValues(tag, "url");
       if (url.empty() || url[0].size() < 2 || url[0][0] != '#' ||
           ids.count(url[0].substr(1)) == 0) {
         Fail(ErrorCode::kBadMesh, path,
-             std::string("malformed COLLADA: ") + (name + 1) + " at byte " +
+             std::string("malformed COLLADA: ") + name + " at byte " +
                  std::to_string(pos) +
                  " must have url=\"#id\" naming an element of the file");
+      }
+    }
+  }
+  for (const char* name : {"float_array", "int_array", "bool_array",
+                           "Name_array", "IDREF_array", "accessor"}) {
+    for (const auto& [pos, tag] : OpeningTags(xml, name)) {
+      if (AttributeValues(tag, "count").empty()) {
+        Fail(ErrorCode::kBadMesh, path,
+             std::string("malformed COLLADA: ") + name + " at byte " +
+                 std::to_string(pos) + " must have a count attribute");
       }
     }
   }

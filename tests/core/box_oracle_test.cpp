@@ -259,7 +259,10 @@ void CompareDirectional(const std::vector<Subject>& subjects,
                         const std::vector<Dir>& dirs, GeometryKind sk,
                         GeometryKind ok, size_t stride, int dims,
                         Tally& tally) {
-  for (const auto& [object, p] : DirectionalConfigs()) {
+  for (const auto& config : DirectionalConfigs()) {
+    // Named copies: clang 14 cannot capture structured bindings.
+    const auto& object = config.first;
+    const auto& p = config.second;
     const GeometrySet oset = SetOf(object);
     const Operand oo{&oset, ok, "object"};
     const TestParams tp = ParamsOf(p);
@@ -385,7 +388,9 @@ TEST(BoxOracle, OnOnTheGrid) {
       const size_t stride = sk == GeometryKind::kBody ? 5 : 1;
       const Operand oo{&oset, k3d[(k + 2) % 5], "object"};
       const std::vector<Subject>& subjects = IsPosition(sk) ? points : Grid3d();
-      for (const auto& [gap, scale] : kGapScales) {
+      for (const auto& gap_scale : kGapScales) {
+        const double gap = gap_scale.first;
+        const double scale = gap_scale.second;
         TestParams tp;
         tp.gap = gap;
         tp.scale = scale;

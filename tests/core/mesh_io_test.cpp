@@ -186,7 +186,9 @@ TEST(ReadMeshFile, EveryInventoryMeshHasItsTriangleCount) {
 }
 
 TEST(ReadMeshFile, PointCloudsFailCleanly) {
-  for (const auto& [file, code] : ExpectedFailures()) {
+  for (const auto& expected : ExpectedFailures()) {
+    const std::string& file = expected.first;
+    const ErrorCode code = expected.second;
     SCOPED_TRACE(file);
     const Error e = CatchError([&] { ReadMeshFile(kUrdf + file); });
     EXPECT_EQ(e.code(), code) << e.what();
@@ -635,8 +637,16 @@ TEST(ReadMeshFile, FuzzFoundInputsFailCleanly) {
       // of its own (UBSan: 2 * 1229865298).
       {"off_binary_header_on_its_own_line.off",
        "binary OFF must start with the line \"OFF BINARY\""},
+      // assimp read a <float_array> without count through null.
+      {"dae_array_without_count.dae",
+       "float_array at byte 279 must have a count attribute"},
+      // CGAL's OFF header reader doubled the edge count in an int.
+      {"off_binary_huge_edge_count.off",
+       "OFF header claims 1176519241 edges"},
   };
-  for (const auto& [file, needle] : cases) {
+  for (const auto& c : cases) {
+    const std::string& file = c.first;
+    const std::string& needle = c.second;
     SCOPED_TRACE(file);
     const Error e = CatchError([&] { ReadMeshFile(dir + file); });
     EXPECT_EQ(e.code(), ErrorCode::kBadMesh) << e.what();

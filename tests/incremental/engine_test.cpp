@@ -493,6 +493,62 @@ TEST(EngineRollback, ThrowingKernelChangesNothingAndLaterBatchesAreAsWithoutIt) 
               failed, structural_failed, applied, rejected);
 }
 
+TEST(EnginePrepare, AbortChangesNothingAndCommitEqualsApply) {
+  // `engine` prepares every batch and aborts about a third of them (a store
+  // that could not write); `reference` applies only the committed ones.
+  const SceneDescription scene = Scene(kBoundMugs);
+  int aborted = 0, committed = 0, structural_aborted = 0;
+  for (uint32_t seed : {5u, 6u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Engine engine = FromScene(scene);
+    Engine reference = FromScene(scene);
+    RandomBatches gen(seed);
+    for (int i = 0; i < 150; ++i) {
+      SCOPED_TRACE("batch " + std::to_string(i + 1));
+      const UpdateBatch batch = gen.Next(engine);
+      const std::string before = State(engine);
+      const uint64_t seq_before = engine.seq();
+      Expected<ChangeSet> got = engine.Prepare(batch);
+      if (!got) {
+        EXPECT_FALSE(engine.prepared());
+        ASSERT_EQ(State(engine), before);
+        ASSERT_FALSE(reference.Apply(batch).has_value());
+        continue;
+      }
+      ASSERT_TRUE(engine.prepared());
+      EXPECT_EQ(got->seq, seq_before + 1);
+      EXPECT_EQ(engine.seq(), seq_before);  // not yet counted
+      if (gen.U(0, 1) < 0.35) {
+        engine.Abort();
+        EXPECT_FALSE(engine.prepared());
+        ASSERT_EQ(State(engine), before);
+        EXPECT_EQ(engine.seq(), seq_before);
+        ++aborted;
+        for (const Update& u : batch.updates) {
+          if (!std::holds_alternative<PoseUpdate>(u.op) &&
+              !std::holds_alternative<JointsUpdate>(u.op)) {
+            ++structural_aborted;
+            break;
+          }
+        }
+        continue;
+      }
+      engine.Commit();
+      ++committed;
+      EXPECT_EQ(engine.seq(), got->seq);
+      Expected<ChangeSet> want = reference.Apply(batch);
+      ASSERT_TRUE(want.has_value());
+      EXPECT_EQ(got->seq, want->seq);
+      EXPECT_EQ(AllLines(*got), AllLines(*want));
+      ASSERT_EQ(State(engine), State(reference));
+    }
+  }
+  // Not vacuous: batches of every sort were aborted and committed.
+  EXPECT_GT(aborted, 30);
+  EXPECT_GT(structural_aborted, 5);
+  EXPECT_GT(committed, 60);
+}
+
 TEST(EngineRollback, FailedBatchKeepsNoPendingChangesAndTheNextOneReportsAll) {
   Engine engine = FromScene(Scene(kBoundMugs));
   bool fail = false;

@@ -193,5 +193,76 @@ TEST(SemanticMap, DerivedFactsEqualAFromScratchEvaluationAfterEveryBatch) {
   EXPECT_GT(removed, 20);
 }
 
+// Every spec's facts and every derived fact, as text.
+std::string Everything(const SemanticMap& map) {
+  std::string out;
+  const World& world = map.engine().world();
+  for (const std::string& spec : map.engine().spec_names()) {
+    const auto facts = map.engine().Facts(spec);
+    for (const PairFact& f : facts.value()) {
+      out += spec + " " + world.instance(f.subject.instance).name() + " " +
+             world.instance(f.object.instance).name() + "\n";
+    }
+  }
+  for (const ChangeLine& l : map.DerivedFacts()) {
+    out += l.rel + " " + l.subject + " " + l.object + "\n";
+  }
+  return out;
+}
+
+TEST(SemanticMap, AbortedBatchesChangeNothingAndCommittedOnesEqualApply) {
+  // `map` prepares each batch and aborts every other one; `reference`
+  // applies the committed ones. PCs added in rooms change the rooms' derived
+  // classes, so the rules see batches that are then aborted.
+  SemanticMap map(Office());
+  SemanticMap reference(Office());
+  std::vector<Vec3> rooms;
+  const World& w = map.engine().world();
+  for (InstanceId id : w.instances()) {
+    if (w.taxonomy().IsA(w.model(w.instance(id).model()).class_name, "Room")) {
+      const Aabb3& b = w.geometry(id)->aabb3;
+      rooms.push_back(Vec3(0.5 * (b.min.x() + b.max.x()),
+                           0.5 * (b.min.y() + b.max.y()), 0.0));
+    }
+  }
+  ASSERT_GT(rooms.size(), 5u);
+  int derived_aborted = 0;
+  for (int i = 0; i < 24; ++i) {
+    SCOPED_TRACE("batch " + std::to_string(i + 1));
+    UpdateBatch batch;
+    for (int k = 0; k < 3; ++k) {
+      batch.Add("pc_new_" + std::to_string(i) + "_" + std::to_string(k), "pc",
+                "map",
+                MakeTransform(rooms[(3 * i + k) % rooms.size()] +
+                                  Vec3(0.1 * k, 0.2, 0.0),
+                              Mat3::Identity()));
+    }
+    const std::string before = Everything(map);
+    auto r = map.Prepare(batch);
+    ASSERT_TRUE(r) << r.errors().front().ToString();
+    if (i % 2 == 0) {
+      for (const ChangeLine& l : r->changes) {
+        if (!map.engine().FindSpec(l.rel)) {
+          ++derived_aborted;
+          break;
+        }
+      }
+      map.Abort();
+      ASSERT_EQ(Everything(map), before);
+      EXPECT_EQ(map.engine().seq(), reference.engine().seq());
+      continue;
+    }
+    map.Commit();
+    auto want = reference.Apply(batch);
+    ASSERT_TRUE(want);
+    ASSERT_EQ(r->changes.size(), want->changes.size());
+    for (size_t k = 0; k < r->changes.size(); ++k) {
+      EXPECT_EQ(FormatChangeLine(r->changes[k]), FormatChangeLine(want->changes[k]));
+    }
+    ASSERT_EQ(Everything(map), Everything(reference));
+  }
+  EXPECT_GT(derived_aborted, 2);  // the rules saw aborted batches
+}
+
 }  // namespace
 }  // namespace semap::rules
