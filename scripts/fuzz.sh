@@ -14,7 +14,10 @@
 # (or leak-*, timeout-*, oom-*), the others still run, and the exit status
 # is 1. Reproduce with: build-asan/fuzz/<harness> <that file>.
 # Environment: SEMAP_FUZZ_BUILD_DIR (default build-asan), SEMAP_JOBS
-# (default: the number of cores).
+# (default: the number of cores), SEMAP_FUZZ_RUNS=N with SEMAP_FUZZ_SEED=S:
+# a repeatable run instead (N inputs per harness from libFuzzer seed S, still
+# stopped after SECONDS), as CI runs them: the same code, seeds and corpus
+# give the same inputs on every machine.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
@@ -88,7 +91,11 @@ for h in "${harnesses[@]}"; do
   seeds=$(seed_dir "$h")
   echo "== $h for ${seconds}s (seeds: $(ls "$seeds" | wc -l), corpus: $(ls "$corpus" | wc -l))"
   log="$build_dir/$h.log"
-  "$bin" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
+  repeatable=()
+  if [[ -n "${SEMAP_FUZZ_RUNS:-}" ]]; then
+    repeatable=(-runs="$SEMAP_FUZZ_RUNS" -seed="${SEMAP_FUZZ_SEED:-1}")
+  fi
+  "$bin" "${repeatable[@]}" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts" \
     "$corpus" "$seeds" >"$log" 2>&1
   rc=$?

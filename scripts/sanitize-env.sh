@@ -16,6 +16,12 @@ sanitize_cmake_args=(
   "-DCMAKE_C_FLAGS=-O1 -gline-tables-only"
   "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only"
 )
+# The heaviest randomized tests run fewer seeds and batches here (their
+# brute-force references are ten times slower under the sanitizers; the
+# Release stage runs them in full): one seed of the query tests, 60 batches
+# per seed of the engine differential.
+export SEMAP_QUERY_SEEDS="${SEMAP_QUERY_SEEDS:-1}"
+export SEMAP_DIFF_BATCHES="${SEMAP_DIFF_BATCHES:-60}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$sanitize_root/.ci/ubsan.supp}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$sanitize_root/.ci/lsan.supp:print_suppressions=0}"

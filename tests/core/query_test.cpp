@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <sstream>
@@ -35,8 +36,17 @@ using test::DumpFacts;
 using test::MakeLink;
 using test::MakeModel;
 
-// Seeds of the randomized tests (CI's fixed list).
-constexpr uint32_t kSeeds[] = {1, 2, 3};
+// Seeds of the randomized tests: CI's fixed list, or its first N with
+// SEMAP_QUERY_SEEDS=N (the sanitizer build runs one: its brute force is ten
+// times slower there).
+std::vector<uint32_t> Seeds() {
+  std::vector<uint32_t> seeds = {1, 2, 3};
+  if (const char* n = std::getenv("SEMAP_QUERY_SEEDS")) {
+    const size_t k = static_cast<size_t>(std::max(1, std::atoi(n)));
+    if (k < seeds.size()) seeds.resize(k);
+  }
+  return seeds;
+}
 
 Transform Pose(const Vec3& xyz, double yaw) {
   return MakeTransformRpy(xyz, {0.0, 0.0, yaw});
@@ -384,7 +394,7 @@ std::vector<std::pair<GeometryKind, GeometryKind>> KindPairs(
 }
 
 TEST(RunQuery, EqualsBruteForceForEveryTestAndKind) {
-  for (uint32_t seed : kSeeds) {
+  for (uint32_t seed : Seeds()) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     RandomWorld rw = MakeRandomWorld(seed, 20);
     const World& w = rw.world;
@@ -416,7 +426,7 @@ TEST(RunQuery, EqualsBruteForceForEveryTestAndKind) {
 }
 
 TEST(RunQuery, EqualsBruteForcePerLink) {
-  for (uint32_t seed : kSeeds) {
+  for (uint32_t seed : Seeds()) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     RandomWorld rw = MakeRandomWorld(seed + 100, 16);
     const World& w = rw.world;
@@ -443,7 +453,7 @@ TEST(RunQuery, EqualsBruteForcePerLink) {
 }
 
 TEST(RunQuery, ValueRangeSortAndLimitEqualBruteForce) {
-  for (uint32_t seed : kSeeds) {
+  for (uint32_t seed : Seeds()) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     RandomWorld rw = MakeRandomWorld(seed + 200, 24);
     const World& w = rw.world;
@@ -578,7 +588,7 @@ std::vector<Neighbor> ScanNeighbors(const World& world, const Selector& sel,
 }
 
 TEST(Nearest, EqualsBruteForceScan) {
-  for (uint32_t seed : kSeeds) {
+  for (uint32_t seed : Seeds()) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     RandomWorld rw = MakeRandomWorld(seed + 300, 40);
     const World& w = rw.world;
