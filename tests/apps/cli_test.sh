@@ -60,7 +60,13 @@ expect_huge_refused() {
   local file="$WORK/$1"
   truncate -s 5G "$file" || fail "truncate failed"
   trap "rm -f '$file'" EXIT
-  ulimit -v 1048576
+  # At most 1 GB: address space, or under AddressSanitizer (whose shadow
+  # memory needs terabytes of address space) resident memory.
+  if [[ -n "${ASAN_OPTIONS:-}" ]]; then
+    export ASAN_OPTIONS="$ASAN_OPTIONS:hard_rss_limit_mb=1024"
+  else
+    ulimit -v 1048576
+  fi
   SECONDS=0
   run check "$file"
   expect_bad_input "$file" "too_large"
