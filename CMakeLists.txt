@@ -43,6 +43,12 @@ if(SEMAP_SANITIZE)
 endif()
 
 include(CTest)
+# Test timeouts are set for the Release build; the sanitizer build runs
+# several times slower.
+set(SEMAP_TIMEOUT_FACTOR 1)
+if(SEMAP_SANITIZE)
+  set(SEMAP_TIMEOUT_FACTOR 5)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)

@@ -3,6 +3,8 @@
 # cli_test.sh with one case, the program, the test data and a scratch
 # directory of its own (emptied by the script).
 find_package(Python3 COMPONENTS Interpreter)
+math(EXPR cli_timeout "120 * ${SEMAP_TIMEOUT_FACTOR}")
+math(EXPR long_timeout "600 * ${SEMAP_TIMEOUT_FACTOR}")
 
 set(cli_script ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 set(cli_work ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -18,7 +20,7 @@ function(cli_test)
       SRC=${PROJECT_SOURCE_DIR} WORK=${work} PYTHON=${Python3_EXECUTABLE}
       bash ${cli_script} ${T_CASE} ${T_ARGS})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "cli;${T_LABELS}"
-    TIMEOUT 120)
+    TIMEOUT ${cli_timeout})
 endfunction()
 
 # Valid URDFs outside invalid/ with their true link counts (SOURCES.md).
@@ -111,7 +113,7 @@ if(Python3_Interpreter_FOUND)
     cli_test(NAME cli_${case} CASE ${case} LABELS office)
   endforeach()
   # About 20 loads of the office scene (1.5 to 2 s of CPU each).
-  set_tests_properties(cli_query_readme_tour PROPERTIES TIMEOUT 600)
+  set_tests_properties(cli_query_readme_tour PROPERTIES TIMEOUT ${long_timeout})
 endif()
 
 # `semap export` against rdflib (an independent RDF parser) and `semap query`
@@ -131,4 +133,4 @@ else()
     COMMAND sh -c "echo 'cli_rdf_export: SKIPPED: ${SEMAP_RDF_PYTHON} not found; scripts/setup.sh installs python3-rdflib'; exit 77")
 endif()
 set_tests_properties(cli_rdf_export PROPERTIES LABELS "cli;office;rdf"
-  SKIP_RETURN_CODE 77 TIMEOUT 600)
+  SKIP_RETURN_CODE 77 TIMEOUT ${long_timeout})

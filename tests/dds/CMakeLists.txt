@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # DDS tests with real processes (label `dds`), each run in a private network
 # namespace through scripts/netns.sh (needs root for unshare -n).
+math(EXPR dds_timeout "120 * ${SEMAP_TIMEOUT_FACTOR}")
 add_executable(semap-dds-reference reference_replay.cpp)
 target_include_directories(semap-dds-reference PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(semap-dds-reference PRIVATE semap_semantic_map semap_incremental semap_core)
@@ -33,5 +34,5 @@ foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT 120)
+  set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT ${dds_timeout})
 endforeach()
