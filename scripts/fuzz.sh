@@ -15,9 +15,9 @@
 # is 1. Reproduce with: build-asan/fuzz/<harness> <that file>.
 # Environment: SEMAP_FUZZ_BUILD_DIR (default build-asan), SEMAP_JOBS
 # (default: the number of cores), SEMAP_FUZZ_RUNS=N with SEMAP_FUZZ_SEED=S:
-# a repeatable run instead (N inputs per harness from libFuzzer seed S, still
-# stopped after SECONDS), as CI runs them: the same code, seeds and corpus
-# give the same inputs on every machine.
+# a bounded run instead (N inputs per harness from libFuzzer seed S, still
+# stopped after SECONDS), as CI runs them; it starts the same way on every
+# machine, though not bit for bit (coverage of address-ordered code varies).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
