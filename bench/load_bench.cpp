@@ -143,33 +143,31 @@ std::map<bool, double>& EagerNsPerLoad() {
   return ns;
 }
 
-void BM_LoadEager(benchmark::State& state) {
-  const bool distinct = state.range(0) != 0;
-  const Input& in = SceneInput(distinct);
+// Times loads of the scene of state.range(0) (distinct meshes or not);
+// returns the CPU time per load and sets the count counters.
+double TimeLoads(benchmark::State& state, bool eager) {
+  const Input& in = SceneInput(state.range(0) != 0);
   size_t models = 0, instances = 0;
   const double t0 = ThreadCpuNs();
-  for (auto _ : state) LoadOnce(in, true, &models, &instances);
-  EagerNsPerLoad()[distinct] =
-      (ThreadCpuNs() - t0) / static_cast<double>(state.iterations());
+  for (auto _ : state) LoadOnce(in, eager, &models, &instances);
   state.counters["models"] = static_cast<double>(models);
   state.counters["instances"] = static_cast<double>(instances);
+  return (ThreadCpuNs() - t0) / static_cast<double>(state.iterations());
+}
+
+void BM_LoadEager(benchmark::State& state) {
+  EagerNsPerLoad()[state.range(0) != 0] = TimeLoads(state, true);
 }
 
 void BM_Load(benchmark::State& state) {
   const bool distinct = state.range(0) != 0;
-  const Input& in = SceneInput(distinct);
-  size_t models = 0, instances = 0;
-  const double t0 = ThreadCpuNs();
-  for (auto _ : state) LoadOnce(in, false, &models, &instances);
-  const double ours =
-      (ThreadCpuNs() - t0) / static_cast<double>(state.iterations());
+  const double ours = TimeLoads(state, false);
   if (EagerNsPerLoad().count(distinct) == 0) {
+    size_t models = 0, instances = 0;
     const double e0 = ThreadCpuNs();
-    LoadOnce(in, true, &models, &instances);
+    LoadOnce(SceneInput(distinct), true, &models, &instances);
     EagerNsPerLoad()[distinct] = ThreadCpuNs() - e0;
   }
-  state.counters["models"] = static_cast<double>(models);
-  state.counters["instances"] = static_cast<double>(instances);
   state.counters["x_vs_eager"] = EagerNsPerLoad()[distinct] / ours;
 }
 

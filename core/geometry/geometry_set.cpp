@@ -349,12 +349,17 @@ Obb3 BestPartAlignedBox(const std::vector<LazyObb3>& part_boxes,
   return best;
 }
 
-// aabb3d, aabb2d, hull2d and obb2d of the points (hull vertices, or a
-// superset of them: the same kinds).
-void FillBoxes(const std::vector<Vec3>& pts, GeometrySet* set) {
+// aabb3d and aabb2d of the points.
+void FillAabbs(const std::vector<Vec3>& pts, GeometrySet* set) {
   set->aabb3 = ComputeAabb(pts);
   set->aabb2.min = set->aabb3.min.head<2>();
   set->aabb2.max = set->aabb3.max.head<2>();
+}
+
+// aabb3d, aabb2d, hull2d and obb2d of the points (hull vertices, or a
+// superset of them: the same kinds).
+void FillBoxes(const std::vector<Vec3>& pts, GeometrySet* set) {
+  FillAabbs(pts, set);
   std::vector<Vec2> xy;
   xy.reserve(pts.size());
   for (const Vec3& v : pts) xy.push_back(v.head<2>());
@@ -713,9 +718,7 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
   out.obb3 = set.obb3.Transformed(X_WB);
   out.frame_box = set.frame_box.Transformed(X_WB);
   if (IsYawOnly(X_WB)) {
-    out.aabb3 = ComputeAabb(out.hull3.support());
-    out.aabb2.min = out.aabb3.min.head<2>();
-    out.aabb2.max = out.aabb3.max.head<2>();
+    FillAabbs(out.hull3.support(), &out);
     MapFootprint(set, X_WB, &out);
   } else {
     FillBoxes(out.hull3.support(), &out);

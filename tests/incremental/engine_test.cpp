@@ -419,6 +419,17 @@ const char* kBoundMugs = R"(
     bind: true
 )";
 
+// Whether the batch adds, removes or reparents (more than poses and joints).
+bool IsStructural(const UpdateBatch& batch) {
+  for (const Update& u : batch.updates) {
+    if (!std::holds_alternative<PoseUpdate>(u.op) &&
+        !std::holds_alternative<JointsUpdate>(u.op)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 TEST(EngineRollback, ThrowingKernelChangesNothingAndLaterBatchesAreAsWithoutIt) {
   const SceneDescription scene = Scene(kBoundMugs);
   int failed = 0, applied = 0, rejected = 0, structural_failed = 0;
@@ -458,13 +469,7 @@ TEST(EngineRollback, ThrowingKernelChangesNothingAndLaterBatchesAreAsWithoutIt) 
             ".*subject \".+\" .*object \".+\".*injected kernel failure"));
         ASSERT_EQ(State(engine), before);
         ++failed;
-        for (const Update& u : batch.updates) {
-          if (!std::holds_alternative<PoseUpdate>(u.op) &&
-              !std::holds_alternative<JointsUpdate>(u.op)) {
-            ++structural_failed;
-            break;
-          }
-        }
+        if (IsStructural(batch)) ++structural_failed;
         continue;
       }
       Expected<ChangeSet> want = reference.Apply(batch);
@@ -524,13 +529,7 @@ TEST(EnginePrepare, AbortChangesNothingAndCommitEqualsApply) {
         ASSERT_EQ(State(engine), before);
         EXPECT_EQ(engine.seq(), seq_before);
         ++aborted;
-        for (const Update& u : batch.updates) {
-          if (!std::holds_alternative<PoseUpdate>(u.op) &&
-              !std::holds_alternative<JointsUpdate>(u.op)) {
-            ++structural_aborted;
-            break;
-          }
-        }
+        if (IsStructural(batch)) ++structural_aborted;
         continue;
       }
       engine.Commit();
