@@ -16,7 +16,8 @@ semap_warnings(semap_incremental_bvh)
 add_library(semap_incremental STATIC
   update_batch.cpp
   fact_store.cpp
-  engine.cpp)
+  engine.cpp
+  checkpoint.cpp)
 add_library(semap::incremental ALIAS semap_incremental)
 target_include_directories(semap_incremental PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

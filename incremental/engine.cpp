@@ -150,6 +150,9 @@ struct SpecState {
   // Values watched (WatchValues): pairs re-tested and holding this batch.
   bool watch_values = false;
   std::vector<std::pair<uint32_t, uint32_t>> retested;
+  // While a resumed engine grounds (Init): the facts that held at the
+  // resume point, by "subject\0object", with the value last reported.
+  std::unordered_map<std::string, std::optional<double>> resume;
 };
 
 struct InstRec {
@@ -464,7 +467,8 @@ class Engine::Impl {
  public:
   explicit Impl(World world) : world_(std::move(world)) {}
 
-  void Init(const std::vector<RelationSpecDesc>& descs, const RoundHook& hook) {
+  void Init(const std::vector<RelationSpecDesc>& descs, const RoundHook& hook,
+            const ResumePoint& resume = ResumePoint()) {
     std::unordered_set<std::string> names;
     for (const RelationSpecDesc& d : descs) {
       const std::string where = "relation " + Quote(d.name);
@@ -480,12 +484,76 @@ class Engine::Impl {
     for (const RelationSpecDesc& d : descs) {
       AddSpec(d, CompileSpec(d, world_));
     }
+    SeedResume(resume);
+    resuming_ = !resume.facts.empty() || resume.seq > 0;
     Reground();
     if (hook) RunRounds(hook);
+    for (auto& st : specs_) st->resume.clear();
+    resuming_ = false;
+    seq_ = resume.seq;
     // The initial grounding emits nothing; InitialGrounding() lists it.
     pending_.clear();
     round_values_.clear();
     counters_.instances_touched = static_cast<int>(world_.num_instances());
+  }
+
+  // The resume point's facts, per spec: the pairs the grounding tests as
+  // held (hysteresis) and the values they were last reported with.
+  void SeedResume(const ResumePoint& resume) {
+    for (const ChangeLine& f : resume.facts) {
+      SpecState* st = nullptr;
+      for (auto& s : specs_) {
+        if (s->spec.name == f.rel) st = s.get();
+      }
+      if (st == nullptr) {
+        throw Error(ErrorCode::kUnknownRelation, "resume point",
+                    "a fact of relation " + Quote(f.rel) +
+                        ", which is not among the specs");
+      }
+      st->resume.emplace(ResumeKey(f.subject, f.object), f.value);
+    }
+  }
+
+  static std::string ResumeKey(const std::string& s, const std::string& o) {
+    std::string key = s;
+    key += '\0';
+    key += o;
+    return key;
+  }
+
+  // The resume point's entry for (s, o), or nullptr.
+  const std::optional<double>* FindResume(const SpecState& st, uint32_t s,
+                                          uint32_t o) const {
+    if (st.resume.empty()) return nullptr;
+    auto it = st.resume.find(
+        ResumeKey(st.subject.parties[s].name, st.object.parties[o].name));
+    return it == st.resume.end() ? nullptr : &it->second;
+  }
+
+  ResumePoint Checkpoint() const {
+    ResumePoint r;
+    r.seq = seq_;
+    for (const auto& st : specs_) {
+      st->facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
+        ChangeLine l;
+        l.seq = seq_;
+        l.op = '+';
+        l.rel = st->spec.name;
+        l.subject = st->subject.parties[s].name;
+        l.object = st->object.parties[o].name;
+        l.value = d.reported;
+        l.label = d.label;
+        r.facts.push_back(std::move(l));
+      });
+    }
+    std::sort(r.facts.begin(), r.facts.end(), ChangeLineLess);
+    return r;
+  }
+
+  std::vector<RelationSpecDesc> spec_descs() const {
+    std::vector<RelationSpecDesc> out;
+    for (const auto& st : specs_) out.push_back(st->desc);
+    return out;
   }
 
   // ---- Queries ----------------------------------------------------------
@@ -1590,7 +1658,9 @@ class Engine::Impl {
     const PartyRec& O = st.object.parties[o];
     ++counters_.narrow_phase_tests;
     FactData* f = st.facts.Find(s, o);
-    TestOutcome out = Evaluate(st, S, O, f != nullptr);
+    const std::optional<double>* resumed =
+        f == nullptr ? FindResume(st, s, o) : nullptr;
+    TestOutcome out = Evaluate(st, S, O, f != nullptr || resumed != nullptr);
     if (!out.holds) {
       if (f != nullptr) EraseFact(st, s, o);
       return;
@@ -1599,7 +1669,8 @@ class Engine::Impl {
       // A fact removed and re-added in one batch nets to `~` or nothing:
       // watchers get its value either way.
       if (st.watch_values) st.retested.emplace_back(s, o);
-      FactData d{out.value, out.value, std::move(out.label)};
+      FactData d{out.value, resumed != nullptr ? *resumed : out.value,
+                 std::move(out.label)};
       JournalFact(st, s, o, nullptr);
       Emit(st, '+', s, o, d);
       st.facts.Insert(s, o, std::move(d));
@@ -1897,6 +1968,10 @@ class Engine::Impl {
   }
 
   void Rebind() {
+    if (resuming_) {  // the resumed world is bound as it was
+      bind_subjects_.clear();
+      return;
+    }
     std::sort(bind_subjects_.begin(), bind_subjects_.end());
     bind_subjects_.erase(
         std::unique(bind_subjects_.begin(), bind_subjects_.end()),
@@ -1936,6 +2011,8 @@ class Engine::Impl {
   World world_;
   // A batch prepared and not yet committed or aborted (Engine::Prepare).
   bool prepared_open_ = false;
+  // Init of a resumed engine: no `bind` reparents (the world has them).
+  bool resuming_ = false;
   uint64_t prepared_seq_ = 0;
   BatchCounters counters_before_;
   std::vector<std::unique_ptr<SpecState>> specs_;
@@ -1981,6 +2058,21 @@ Engine::Engine(World world, const std::vector<RelationSpecDesc>& specs,
                const RoundHook& hook)
     : impl_(std::make_unique<Impl>(std::move(world))) {
   impl_->Init(specs, hook);
+}
+
+Engine::Engine(World world, const std::vector<RelationSpecDesc>& specs,
+               const RoundHook& hook, const ResumePoint& resume)
+    : impl_(std::make_unique<Impl>(std::move(world))) {
+  impl_->Init(specs, hook, resume);
+}
+
+ResumePoint Engine::Checkpoint() const {
+  SEMAP_DEMAND(!impl_->prepared());
+  return impl_->Checkpoint();
+}
+
+std::vector<RelationSpecDesc> Engine::spec_descs() const {
+  return impl_->spec_descs();
 }
 
 Engine::Engine(Engine&&) noexcept = default;

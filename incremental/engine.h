@@ -86,6 +86,17 @@ using EvaluationHook =
     std::function<void(const RelationSpec&, const Party&, const Party&)>;
 
 /**
+ * Where a resumed engine starts (a store's snapshot): the seq of the last
+ * batch applied, and every fact that held then (rel, subject, object, the
+ * label, and as `value` the value last reported in the change stream).
+ * Copyable value type.
+ */
+struct ResumePoint {
+  uint64_t seq = 0;
+  std::vector<ChangeLine> facts;
+};
+
+/**
  * The incremental engine. Move-only (it owns the World).
  *
  * Invariant: after construction and after every Apply, Facts(spec) equals
@@ -114,6 +125,23 @@ class Engine {
    */
   Engine(World world, const std::vector<RelationSpecDesc>& specs,
          const RoundHook& hook);
+
+  /**
+   * Resumes an engine that stopped at `resume` on the same world (the
+   * world as it was then, poses bit for bit): the grounding tests the
+   * resume point's facts as held (hysteresis) and keeps their reported
+   * values, and seq() starts at resume.seq. The facts then equal those the
+   * stopped engine had, and later batches give the changes they would
+   * have given there. The caller checks the facts against its record.
+   * @throws as above, and kUnknownRelation for a fact of no spec.
+   */
+  Engine(World world, const std::vector<RelationSpecDesc>& specs,
+         const RoundHook& hook, const ResumePoint& resume);
+  /** The current seq and facts with their reported values, to resume
+   * from. @pre no batch is open. */
+  ResumePoint Checkpoint() const;
+  /** The live specs as described, in the order they were added. */
+  std::vector<RelationSpecDesc> spec_descs() const;
 
   /**
    * The current facts as a change set: seq 0, every fact `+` (the first

@@ -263,10 +263,12 @@ FactName ParseFactName(const std::string& text) {
 
 class SemanticMap::Impl {
  public:
-  Impl(World world, const SceneDescription& scene) {
+  Impl(World world, const SceneDescription& scene,
+       const incremental::ResumePoint& resume = incremental::ResumePoint()) {
     std::optional<Program> program = CompileSceneRules(scene);
     if (!program) {
-      engine_.emplace(std::move(world), scene.relations);
+      engine_.emplace(std::move(world), scene.relations,
+                      incremental::RoundHook(), resume);
       return;
     }
     read_ = RelationsRead(*program);
@@ -281,7 +283,8 @@ class SemanticMap::Impl {
                     [this](const std::vector<ChangeLine>& lines,
                            const std::vector<ChangeLine>& values) {
                       return Round(lines, values);
-                    });
+                    },
+                    resume);
     // Only what the rules read reaches them: the other specs' changes and
     // values stay out of the evaluator (Why answers those from the engine).
     for (const std::string& name : read_) engine_->WatchValues(name);
@@ -543,6 +546,9 @@ SemanticMap::SemanticMap(const SceneDescription& scene)
     : impl_(std::make_unique<Impl>(BuildWorld(scene), scene)) {}
 SemanticMap::SemanticMap(World world, const SceneDescription& scene)
     : impl_(std::make_unique<Impl>(std::move(world), scene)) {}
+SemanticMap::SemanticMap(const incremental::Checkpoint& checkpoint)
+    : impl_(std::make_unique<Impl>(incremental::RestoreWorld(checkpoint),
+                                   checkpoint.scene, checkpoint.resume)) {}
 SemanticMap::SemanticMap(SemanticMap&&) noexcept = default;
 SemanticMap& SemanticMap::operator=(SemanticMap&&) noexcept = default;
 SemanticMap::~SemanticMap() = default;

@@ -19,6 +19,7 @@
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
 #include "core/world/world.h"
+#include "incremental/checkpoint.h"
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
 #include "rules/rules.h"
@@ -92,6 +93,10 @@ class SemanticMap {
   /** The same on a world already built from `scene` (whose instances may
    * have been released); the specs, rules and taxonomy are the scene's. */
   SemanticMap(World world, const SceneDescription& scene);
+  /** Resumes a map from a checkpoint of a map over the same scene
+   * (incremental::TakeCheckpoint of its engine): the same world, spatial
+   * and derived facts, and seq, as Engine's resuming constructor. */
+  explicit SemanticMap(const incremental::Checkpoint& checkpoint);
 
   SemanticMap(const SemanticMap&) = delete;
   SemanticMap& operator=(const SemanticMap&) = delete;

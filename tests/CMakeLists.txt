@@ -109,6 +109,7 @@ semap_test(NAME semap_rules_tests PARTS common PREFIX rules.
 # Specs and queries over derived classes, with their differential test.
 semap_test(NAME semap_semantic_map_tests PARTS common PREFIX rules.
   SOURCES rules/semantic_map_test.cpp rules/derived_selector_test.cpp
+    rules/checkpoint_test.cpp
   LIBS semap_semantic_map)
 
 # The RDF writer of rules/ (rules/rdf_export.h).
