@@ -112,6 +112,12 @@ semap_test(NAME semap_semantic_map_tests PARTS common PREFIX rules.
     rules/checkpoint_test.cpp
   LIBS semap_semantic_map)
 
+# The embedded store (store/store.h): reopen equals a map that never
+# stopped, the fact history, refused files, a full disk, retention.
+semap_test(NAME semap_store_tests PREFIX store.
+  SOURCES store/store_test.cpp
+  LIBS semap_store SQLite::SQLite3)
+
 # The RDF writer of rules/ (rules/rdf_export.h).
 semap_test(NAME semap_rdf_tests
   SOURCES rules/rdf_export_test.cpp
