@@ -3,7 +3,11 @@
 
 #include <sqlite3.h>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
@@ -220,6 +224,33 @@ void CheckFormat(sqlite3* db, const std::string& path) {
   }
 }
 
+// Fault injection for the crash tests (tests/apps/store_test.sh): with
+// SEMAP_STORE_CRASH_AT=POINT:N in the environment, the process kills itself
+// with SIGKILL the N-th time it passes POINT: "begin" (a batch's
+// transaction open), "history" (its rows written, not committed),
+// "committed" (committed, its changes not yet published) or "snapshot" (a
+// snapshot written, not committed).
+class CrashPoint {
+ public:
+  CrashPoint() {
+    const char* env = std::getenv("SEMAP_STORE_CRASH_AT");
+    if (env == nullptr) return;
+    const std::string spec = env;
+    const size_t colon = spec.find(':');
+    if (colon == std::string::npos) return;
+    point_ = spec.substr(0, colon);
+    left_ = std::strtoull(spec.c_str() + colon + 1, nullptr, 10);
+  }
+  void Pass(const char* point) {
+    if (left_ == 0 || point_ != point) return;
+    if (--left_ == 0) ::kill(::getpid(), SIGKILL);
+  }
+
+ private:
+  std::string point_;
+  uint64_t left_ = 0;
+};
+
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -309,6 +340,7 @@ class Store::Impl {
                      nullptr) != SQLITE_OK) {
       return refuse(Message());
     }
+    crash_.Pass("begin");
     std::string error;
     insert_batch_->Bind(1, static_cast<int64_t>(cs.seq))
         .Bind(2, t)
@@ -318,6 +350,7 @@ class Store::Impl {
     if (insert_batch_->Step() != SQLITE_DONE) error = Message();
     insert_batch_->Reset();
     if (error.empty()) error = WriteHistory(cs.changes, cs.seq, t);
+    if (error.empty()) crash_.Pass("history");
     if (error.empty() &&
         sqlite3_exec(db_.get(), "COMMIT", nullptr, nullptr, nullptr) !=
             SQLITE_OK) {
@@ -327,6 +360,7 @@ class Store::Impl {
       sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
       return refuse(error);
     }
+    crash_.Pass("committed");
     seq_ = cs.seq;
     last_t_ = t;
     ++counters_.batches;
@@ -373,6 +407,7 @@ class Store::Impl {
                "ORDER BY seq DESC LIMIT 1 OFFSET 1)");
       if (del.Step() != SQLITE_DONE) error = Message();
     }
+    if (error.empty()) crash_.Pass("snapshot");
     if (error.empty() && sqlite3_exec(db_.get(), "COMMIT", nullptr, nullptr,
                                       nullptr) != SQLITE_OK) {
       error = Message();
@@ -546,6 +581,7 @@ class Store::Impl {
   std::chrono::steady_clock::time_point snapshot_clock_ =
       std::chrono::steady_clock::now();
   StoreCounters counters_;
+  CrashPoint crash_;
   std::unique_ptr<Stmt> insert_batch_, open_, close_, relabel_;
 
   mutable std::mutex mu_;
@@ -574,6 +610,10 @@ Store::~Store() = default;
 const SceneDescription& Store::base() const { return impl_->base_; }
 const std::string& Store::path() const { return impl_->path_; }
 uint64_t Store::seq() const { return impl_->seq_; }
+std::optional<double> Store::last_time() const {
+  if (impl_->seq_ == 0) return std::nullopt;
+  return impl_->last_t_;
+}
 Expected<void> Store::Record(const incremental::UpdateBatch& batch,
                              const incremental::ChangeSet& changes) {
   return impl_->Record(batch, changes);
@@ -775,9 +815,13 @@ Opened OpenStore(const std::string& path, const StoreOptions& options) {
 
 Store OpenForReading(const std::string& path) {
   std::unique_ptr<Store::Impl> impl = OpenImpl(path, StoreOptions(), false);
-  Stmt s(impl->db_.get(), "SELECT MAX(seq) FROM batches");
-  if (s.Step() == SQLITE_ROW && !s.IsNull(0)) {
+  Stmt s(impl->db_.get(), "SELECT seq, t FROM batches ORDER BY seq DESC LIMIT 1");
+  const int rc = s.Step();
+  if (rc == SQLITE_ROW) {
     impl->seq_ = static_cast<uint64_t>(s.Int(0));
+    impl->last_t_ = s.Real(1);
+  } else if (rc != SQLITE_DONE) {
+    throw SqlError(path, impl->db_.get(), "reading the batches");
   }
   return StoreAccess::Make(std::move(impl));
 }

@@ -96,6 +96,8 @@ class Store final : public incremental::Journal {
   const std::string& path() const;
   /** seq of the last recorded batch. */
   uint64_t seq() const;
+  /** Time of the last recorded batch (none before any). */
+  std::optional<double> last_time() const;
 
   Expected<void> Record(const incremental::UpdateBatch& batch,
                         const incremental::ChangeSet& changes) override;

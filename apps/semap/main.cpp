@@ -12,6 +12,7 @@
 #include "apps/semap/ground_command.h"
 #include "apps/semap/query_command.h"
 #include "apps/semap/replay_command.h"
+#include "apps/semap/store_command.h"
 #include "apps/semap/why_command.h"
 
 namespace {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     semap::apps::AddReplayCommand(app);
     semap::apps::AddWhyCommand(app);
     semap::apps::AddExportCommand(app);
+    semap::apps::AddStoreCommands(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

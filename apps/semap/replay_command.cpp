@@ -21,6 +21,9 @@
 #include "incremental/engine.h"
 #include "rules/semantic_map.h"
 #include "incremental/update_batch.h"
+#include "apps/semap/store_flags.h"
+#include "store/store.h"
+#include <optional>
 
 namespace semap::apps {
 namespace {
@@ -29,6 +32,8 @@ struct ReplayOptions {
   std::string scene;
   std::string updates;
   bool quiet = false;
+  std::string store;
+  StoreFlags store_flags;
 };
 
 std::string ReadFile(const std::string& path) {
@@ -56,8 +61,19 @@ double Percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
+// "update line N: " (or lines N-M) for an error not located in the stream
+// (the store's), so that every rejection names what was rejected.
+std::string LinesOf(const incremental::UpdateBatch& batch,
+                    const ErrorInfo& e) {
+  if (batch.empty() || e.location.rfind("update line", 0) == 0) return {};
+  const int first = batch.updates.front().line;
+  const int last = batch.updates.back().line;
+  return first == last ? "update line " + std::to_string(first) + ": "
+                       : "update lines " + std::to_string(first) + "-" +
+                             std::to_string(last) + ": ";
+}
+
 int RunReplay(const ReplayOptions& options) {
-  const SceneDescription scene = LoadScene(options.scene);
   auto batches = ReadUpdateStream(options.updates);
   if (!batches) {
     for (const ErrorInfo& e : batches.errors()) {
@@ -66,7 +82,14 @@ int RunReplay(const ReplayOptions& options) {
     }
     return kExitBadInput;
   }
-  rules::SemanticMap map(scene);
+  std::optional<store::Opened> stored;
+  if (!options.store.empty()) {
+    stored.emplace(
+        store::CreateStore(options.store, options.scene, options.store_flags.Get()));
+  }
+  std::optional<rules::SemanticMap> plain;
+  if (!stored) plain.emplace(LoadScene(options.scene));
+  rules::SemanticMap& map = stored ? stored->map : *plain;
   std::string out;
   const incremental::ChangeSet initial = map.InitialGrounding();
   PrintChanges(initial, out);
@@ -76,15 +99,23 @@ int RunReplay(const ReplayOptions& options) {
   size_t changes = 0, rejected = 0;
   for (const incremental::UpdateBatch& batch : *batches) {
     const auto start = std::chrono::steady_clock::now();
-    auto result = map.Apply(batch);
+    incremental::RecordedApply extra;
+    auto result = stored ? incremental::ApplyRecorded(map, batch, stored->store,
+                                                      stored->store.base(), &extra)
+                         : map.Apply(batch);
+    if (extra.checkpoint_error) {
+      std::fprintf(stderr, "semap replay: %s\n",
+                   extra.checkpoint_error->ToString().c_str());
+    }
     const auto stop = std::chrono::steady_clock::now();
     latency_us.push_back(
         std::chrono::duration<double, std::micro>(stop - start).count());
     if (!result) {
       ++rejected;
       for (const ErrorInfo& e : result.errors()) {
-        std::fprintf(stderr, "semap replay: %s: rejected: %s\n",
-                     options.updates.c_str(), e.ToString().c_str());
+        std::fprintf(stderr, "semap replay: %s: rejected: %s%s\n",
+                     options.updates.c_str(), LinesOf(batch, e).c_str(),
+                     e.ToString().c_str());
       }
       continue;
     }
@@ -121,6 +152,10 @@ void AddReplayCommand(CLI::App& app) {
   cmd->add_option("updates", options->updates, "Update stream (JSON Lines)")
       ->required();
   cmd->add_flag("--quiet", options->quiet, "No summary on stderr");
+  cmd->add_option("--store", options->store,
+                  "Create this store and record every accepted batch in it "
+                  "before printing its changes");
+  options->store_flags.Add(*cmd);
   cmd->callback([options] {
     int status;
     try {

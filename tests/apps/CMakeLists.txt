@@ -134,3 +134,17 @@ else()
 endif()
 set_tests_properties(cli_rdf_export PROPERTIES LABELS "cli;office;rdf"
   SKIP_RETURN_CODE 77 TIMEOUT ${long_timeout})
+
+# The store through the program, with real processes (store_test.sh): replay
+# --store, `semap history` and `semap facts`, refused files, SIGKILLs along
+# the batch path, a full disk.
+foreach(store_case replay history refused crash disk_full)
+  set(work ${cli_work}/store_${store_case})
+  add_test(NAME store.${store_case}
+    COMMAND ${CMAKE_COMMAND} -E env
+      SEMAP=$<TARGET_FILE:semap> SRC=${PROJECT_SOURCE_DIR} WORK=${work}
+      PYTHON=${Python3_EXECUTABLE}
+      bash ${CMAKE_CURRENT_SOURCE_DIR}/store_test.sh ${store_case})
+  set_tests_properties(store.${store_case} PROPERTIES LABELS "cli;store"
+    TIMEOUT ${long_timeout})
+endforeach()
