@@ -35,7 +35,9 @@
 #include "core/spatial/relation_test.h"
 #include "dds/convert_internal.h"
 #include "dds/dds_internal.h"
+#include "incremental/checkpoint.h"
 #include "incremental/engine.h"
+#include "incremental/journal.h"
 #include "rules/semantic_map.h"
 
 namespace semap::dds {
@@ -131,10 +133,31 @@ struct ReplicaBatch {
 
 class Daemon::Impl {
  public:
+  // What the map starts from: built from a scene, or a store's.
+  struct Source {
+    rules::SemanticMap map;
+    SceneDescription base;
+    std::optional<store::Store> store;
+  };
+  static Source FromStore(store::Opened opened) {
+    SceneDescription base = opened.store.base();
+    return Source{std::move(opened.map), std::move(base),
+                  std::move(opened.store)};
+  }
+
   Impl(const SceneDescription& scene, DaemonOptions options)
+      : Impl(Source{rules::SemanticMap(scene), scene, std::nullopt},
+             std::move(options)) {}
+
+  Impl(store::Opened opened, DaemonOptions options)
+      : Impl(FromStore(std::move(opened)), std::move(options)) {}
+
+  Impl(Source source, DaemonOptions options)
       : opt_(std::move(options)),
-        map_(scene),
-        replica_scene_(scene),
+        map_(std::move(source.map)),
+        base_(std::move(source.base)),
+        store_(std::move(source.store)),
+        replica_start_(incremental::TakeCheckpoint(base_, map_.engine())),
         replica_classes_(DerivedClassChanges(map_.DerivedFacts())) {
     if (!opt_.log) {
       opt_.log = [](const std::string& s) {
@@ -222,10 +245,17 @@ class Daemon::Impl {
     }
     joint_index_.Rebuild(map_.engine().world());
 
-    // The initial fact set (transient-local) and grounding (seq 0).
-    const ChangeSet initial = map_.InitialGrounding();
+    // The initial fact set (transient-local) and grounding (seq 0); a
+    // reopened store's map publishes its fact set only: its change stream
+    // goes on with the next batch's seq.
+    ChangeSet initial = map_.InitialGrounding();
     WaitForSubscribers();
-    Publish(initial);
+    if (map_.engine().seq() == 0) {
+      Publish(initial);
+    } else {
+      initial.seq = map_.engine().seq();
+      PublishFacts(initial);
+    }
     WriteStatus();
     if (opt_.fail_evaluation > 0) InjectKernelFailure(opt_.fail_evaluation);
     query_thread_ = std::thread([this] { QueryLoop(); });
@@ -437,9 +467,20 @@ class Daemon::Impl {
   void QueryLoop() {
     // Built here, not before the readers exist: startup takes no longer.
     // The map was built from the same scene, so this cannot fail.
-    replica_.emplace(BuildWorld(replica_scene_), BindSpecs(replica_scene_),
-                     ClassesOnce(std::move(replica_classes_)));
-    replica_scene_ = SceneDescription();
+    // It starts where the map did (a reopened store's map at its seq), with
+    // the facts of the specs that bind, so it binds as the map does.
+    incremental::Checkpoint& start = replica_start_;
+    const std::vector<RelationSpecDesc> binds = BindSpecs(start.scene);
+    incremental::ResumePoint resume;
+    resume.seq = start.resume.seq;
+    for (ChangeLine& f : start.resume.facts) {
+      for (const RelationSpecDesc& d : binds) {
+        if (d.name == f.rel) resume.facts.push_back(std::move(f));
+      }
+    }
+    replica_.emplace(incremental::RestoreWorld(start), binds,
+                     ClassesOnce(std::move(replica_classes_)), resume);
+    replica_start_ = incremental::Checkpoint();
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
       cv_.wait_for(lock, std::chrono::milliseconds(kCatchUpMs), [&] {
@@ -581,7 +622,7 @@ class Daemon::Impl {
         merged.updates.insert(merged.updates.end(), p.batch.updates.begin(),
                               p.batch.updates.end());
       }
-      Expected<ChangeSet> r = map_.Apply(merged);
+      Expected<ChangeSet> r = ApplyBatch(merged);
       if (r) {
         c_.applied += pending.size();
         Applied(std::move(merged), r.value());
@@ -590,7 +631,7 @@ class Daemon::Impl {
       // Fall back to one batch per sample so only the bad ones are rejected.
     }
     for (Pending& p : pending) {
-      Expected<ChangeSet> r = map_.Apply(p.batch);
+      Expected<ChangeSet> r = ApplyBatch(p.batch);
       if (!r) {
         Reject(p.what, r.errors());
         continue;
@@ -598,6 +639,17 @@ class Daemon::Impl {
       ++c_.applied;
       Applied(std::move(p.batch), r.value());
     }
+  }
+
+  // Applies a batch to the map; with a store, records it first (a batch the
+  // store refuses changes nothing) and snapshots when one is due.
+  Expected<ChangeSet> ApplyBatch(const UpdateBatch& batch) {
+    if (!store_) return map_.Apply(batch);
+    incremental::RecordedApply extra;
+    Expected<ChangeSet> r =
+        incremental::ApplyRecorded(map_, batch, *store_, base_, &extra);
+    if (extra.checkpoint_error) opt_.log(extra.checkpoint_error->ToString());
+    return r;
   }
 
   // Publishes an accepted batch's changes and hands the batch to the
@@ -652,6 +704,16 @@ class Daemon::Impl {
     status_dirty_ = true;
   }
 
+  // The fact set alone (a reopened store's current facts, all `+`).
+  void PublishFacts(const ChangeSet& cs) {
+    for (ChangeLine line : cs.changes) {
+      line.seq = cs.seq;
+      const semap_RelationFact f = internal::ToFactSample(line);
+      Write(w_facts_, &f, "dds_write(RelationFact)");
+    }
+    status_dirty_ = true;
+  }
+
   void WriteStatus() {
     semap_Status s{};
     s.seq = map_.engine().seq();
@@ -672,9 +734,14 @@ class Daemon::Impl {
   std::atomic<uint64_t> write_errors_{0};
   std::mutex log_mu_;
 
-  // The query thread: its replica (built from the scene on the thread), and
-  // what the update loop hands it.
-  SceneDescription replica_scene_;
+  // The scene the map was built from, and the store that records its
+  // batches (none without --store).
+  SceneDescription base_;
+  std::optional<store::Store> store_;
+
+  // The query thread: its replica (built on the thread from the map's state
+  // at startup), and what the update loop hands it.
+  incremental::Checkpoint replica_start_;
   std::optional<incremental::Engine> replica_;
   std::mutex mu_;
   std::condition_variable cv_;
@@ -700,6 +767,9 @@ class Daemon::Impl {
   dds_entity_t w_pong_ = 0, w_changes_ = 0, w_facts_ = 0, w_status_ = 0;
   dds_entity_t r_query_ = 0, w_reply_ = 0;
 };
+
+Daemon::Daemon(store::Opened opened, DaemonOptions options)
+    : impl_(std::make_unique<Impl>(std::move(opened), std::move(options))) {}
 
 Daemon::Daemon(const SceneDescription& scene, DaemonOptions options)
     : impl_(std::make_unique<Impl>(scene, std::move(options))) {}

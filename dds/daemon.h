@@ -2,8 +2,9 @@
 // Daemon: the core of semapd. It owns an Engine over a scene, subscribes to
 // the update topics (semap's PoseUpdate / JointUpdate / ObjectCommand and,
 // natively, ROS 2's rt/tf, rt/tf_static and rt/joint_states), applies each
-// sample (or the samples of one coalescing window) as a batch, and publishes
-// the change stream, the current fact set and its Status. A bad sample (or a
+// sample (or the samples of one coalescing window) as a batch (recorded in
+// the store first, with one), and publishes the change stream, the current
+// fact set and its Status. A bad sample (or a
 // batch whose re-grounding fails) is rejected, counted and reported (Status,
 // log sink); it never stops the daemon. Pair and nearest queries are
 // answered on a thread of their own from a replica of the world that
@@ -17,6 +18,7 @@
 #include <string>
 
 #include "core/scene/scene.h"
+#include "store/store.h"
 #include "dds/topics.h"
 
 namespace semap::dds {
@@ -71,6 +73,15 @@ class Daemon {
    *   call that failed.
    */
   Daemon(const SceneDescription& scene, DaemonOptions options);
+  /**
+   * The same over a store's map (store::CreateStore or OpenStore): every
+   * accepted batch is recorded in the store before its changes are
+   * published, and a batch the store refuses (a full disk) is rejected and
+   * reported like a bad sample. A reopened map (seq > 0) publishes its fact
+   * set at startup and no seq-0 grounding: its change stream goes on with
+   * the next seq.
+   */
+  Daemon(store::Opened opened, DaemonOptions options);
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
   Daemon(Daemon&&) noexcept;

@@ -2,9 +2,13 @@
 // semapd: the DDS daemon. Loads a scene, grounds its relations and keeps
 // them true while pose, joint and object updates arrive over DDS (semap's
 // topics and ROS 2's rt/tf, rt/tf_static, rt/joint_states), publishing the
-// change stream, the current fact set and its Status. Stops cleanly on
-// SIGINT / SIGTERM. Run it inside scripts/netns.sh.
+// change stream, the current fact set and its Status. With --store, every
+// accepted batch is recorded in an embedded store before it is published,
+// and `semapd --store FILE` (no scene) comes back with the same world,
+// facts and seq. Stops cleanly on SIGINT / SIGTERM. Run it inside
+// scripts/netns.sh.
 #include <atomic>
+#include <optional>
 #include <csignal>
 #include <cstdio>
 #include <string>
@@ -13,7 +17,9 @@
 
 #include "core/common/error.h"
 #include "core/scene/scene.h"
+#include "apps/semap/store_flags.h"
 #include "dds/daemon.h"
+#include "store/store.h"
 
 namespace {
 
@@ -28,7 +34,14 @@ int main(int argc, char** argv) {
   std::string scene_path;
   semap::dds::DaemonOptions options;
   bool no_ros = false;
-  app.add_option("SCENE", scene_path, "scene file (YAML or JSON)")->required();
+  std::string store_path;
+  semap::apps::StoreFlags store_flags;
+  app.add_option("SCENE", scene_path,
+                 "scene file (YAML or JSON); with --store, creates the store");
+  app.add_option("--store", store_path,
+                 "embedded store: created from SCENE, or reopened when no "
+                 "SCENE is given");
+  store_flags.Add(app);
   app.add_option("--domain", options.endpoint.domain, "DDS domain id");
   app.add_option("--coalesce-us", options.coalesce_us,
                  "apply samples arriving within U microseconds as one batch")
@@ -49,17 +62,38 @@ int main(int argc, char** argv) {
       ->group("");
   CLI11_PARSE(app, argc, argv);
   options.ros = !no_ros;
+  if (scene_path.empty() && store_path.empty()) {
+    std::fprintf(stderr, "semapd: give a SCENE, a --store, or both\n");
+    return 2;
+  }
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {
-    const semap::SceneDescription scene = semap::LoadScene(scene_path);
-    semap::dds::Daemon daemon(scene, options);
+    std::optional<semap::dds::Daemon> daemon;
+    if (store_path.empty()) {
+      daemon.emplace(semap::LoadScene(scene_path), options);
+    } else {
+      semap::store::Opened opened =
+          scene_path.empty()
+              ? semap::store::OpenStore(store_path, store_flags.Get())
+              : semap::store::CreateStore(store_path, scene_path,
+                                          store_flags.Get());
+      std::fprintf(stderr,
+                   "semapd: store %s at seq %llu (snapshot at seq %llu, %llu "
+                   "batches replayed)\n",
+                   store_path.c_str(),
+                   static_cast<unsigned long long>(opened.map.engine().seq()),
+                   static_cast<unsigned long long>(opened.snapshot_seq),
+                   static_cast<unsigned long long>(opened.replayed));
+      daemon.emplace(std::move(opened), options);
+    }
     std::fprintf(stderr, "semapd: serving %s on domain %u (prefix %s)\n",
-                 scene_path.c_str(), options.endpoint.domain,
+                 scene_path.empty() ? store_path.c_str() : scene_path.c_str(),
+                 options.endpoint.domain,
                  options.endpoint.topic_prefix.c_str());
-    daemon.Run(g_stop);
-    const semap::dds::DaemonCounters c = daemon.counters();
+    daemon->Run(g_stop);
+    const semap::dds::DaemonCounters c = daemon->counters();
     std::fprintf(stderr,
                  "semapd: stopped: seq %llu, %llu samples, %llu applied, "
                  "%llu rejected, %llu ignored, %llu changes, %llu write "

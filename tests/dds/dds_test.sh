@@ -20,6 +20,14 @@
 #               rejected and rolled back; the daemon serves on
 #   query_limit a pair query over --query-max-pairs gets ok=false (too
 #               large) and the daemon serves on
+#   store_crash semapd --store fed by a publisher, SIGKILLed
+#               SEMAP_CRASH_KILLS times (default 50) at random moments and at
+#               the points of its batch path, reopened each time with
+#               `semapd --store`: the store holds every batch the Status or
+#               the change stream acknowledged, the batches it holds are the
+#               samples sent, in order, none twice, none skipped; its facts
+#               equal `semap replay` of those batches; after a reopen the
+#               change stream goes on with the next seq
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -350,6 +358,131 @@ case "$mode" in
     diff "$tmp/cli_small.out" "$tmp/dds_small.out" >"$tmp/diff_small.err" || fail "small query rows differ"
     echo "query_limit: $(grep -o '[0-9]* pairs' "$tmp/big.msg") refused over the limit of 1000; a small query answered as the CLI; daemon serves on"
     stop_daemon
+    ;;
+  store_crash)
+    scene="$src/tests/data/store/two_rooms.yaml"
+    store="$tmp/s.semap"
+    kills=${SEMAP_CRASH_KILLS:-50}
+    chunk=8
+    "${PYTHON:-python3}" - "$((kills * chunk))" "$tmp/all.jsonl" <<'PY'
+import json, random, sys
+n, path = int(sys.argv[1]), sys.argv[2]
+rng = random.Random(4)
+spots = [(2, 2, 0.75), (2.4, 2.2, 0.75), (7, 2, 0.75), (1, 1, 0), (6, 1, 0), (8, 3, 0)]
+with open(path, "w") as out:
+    for k in range(n):
+        x, y, z = rng.choice(spots)
+        x += rng.choice([0, 0.04, 0.1, 0.2]) + k * 1e-7  # every sample unique
+        out.write(json.dumps({"pose": {"frame": "mug_%d" % rng.randint(1, 4),
+                                       "xyz": [x, y, z], "quat": [0, 0, 0, 1]}}) + "\n")
+PY
+    points=(begin history committed snapshot)
+    RANDOM=11
+    prev=0 exact=0
+    for ((i = 0; i < kills; ++i)); do
+      sed -n "$((i * chunk + 1)),$(((i + 1) * chunk))p" "$tmp/all.jsonl" >"$tmp/chunk.jsonl"
+      args=(--store "$store" --topic-prefix "$prefix" --no-ros --snapshot-batches 5)
+      ((i == 0)) && args=("$scene" "${args[@]}")
+      crash=""
+      if ((i % 2 == 1)); then
+        crash="${points[$(((i / 2) % 4))]}:$((1 + RANDOM % chunk))"
+        [[ $crash == snapshot:* ]] && crash="snapshot:1"
+      fi
+      "$sub" "${common[@]}" --idle-ms 60000 --wait-ms 60000 >"$tmp/sub.out" 2>"$tmp/sub.status" &
+      sub_pid=$!
+      SEMAP_STORE_CRASH_AT=$crash "$semapd" "${args[@]}" 2>"$tmp/semapd.err" &
+      daemon_pid=$!
+      "$pub" "${common[@]}" --rate 40 replay "$tmp/chunk.jsonl" 2>"$tmp/pub.err" &
+      pub_pid=$!
+      if [[ -z $crash ]]; then
+        sleep "$(awk -v r=$RANDOM 'BEGIN { printf "%.3f", 0.2 + (r / 32768) * 0.4 }')"
+        kill -KILL "$daemon_pid" 2>/dev/null || true
+      else
+        for ((w = 0; w < 200 && $(kill -0 "$daemon_pid" 2>/dev/null && echo 1 || echo 0); ++w)); do sleep 0.05; done
+        kill -KILL "$daemon_pid" 2>/dev/null || true
+      fi
+      wait "$daemon_pid" 2>/dev/null || true
+      daemon_pid=""
+      kill -KILL "$pub_pid" 2>/dev/null || true
+      wait "$pub_pid" 2>/dev/null || true
+      kill -TERM "$sub_pid" 2>/dev/null || true
+      wait "$sub_pid" 2>/dev/null || true
+      [[ -f $store ]] || fail "kill $i: no store"
+      "$cli" facts "$store" --quiet >"$tmp/facts.jsonl" 2>"$tmp/facts.err" || fail "kill $i: the store does not reopen"
+      "${PYTHON:-python3}" - "$store" "$tmp/all.jsonl" "$chunk" "$i" "$prev" "$tmp/sub.out" \
+        "$tmp/sub.status" "$tmp/facts.jsonl" "$tmp/recorded.jsonl" "$tmp/n" <<'PY' || fail "kill $i ($crash)"
+import json, re, sqlite3, sys
+store, allp, chunk, i, prev, subp, statusp, factsp, recp, np = sys.argv[1:]
+chunk, i, prev = int(chunk), int(i), int(prev)
+sent = [json.loads(l) for l in open(allp)]
+db = sqlite3.connect("file:%s?mode=ro" % store, uri=True)
+rows = db.execute("SELECT seq, updates FROM batches ORDER BY seq").fetchall()
+n = len(rows)
+assert [r[0] for r in rows] == list(range(1, n + 1)), "seqs are not 1..n"
+# The recorded batches are, chunk by chunk, a prefix of the samples sent.
+pos = 0
+offsets = {}
+with open(recp, "w") as rec:
+    for seq, text in rows:
+        lines = [json.loads(l) for l in text.splitlines() if l.strip()]
+        assert len(lines) == 1, (seq, text)
+        u = lines[0]
+        u.pop("commit", None)
+        rec.write(json.dumps(u) + "\n")
+        while pos < len(sent) and sent[pos]["pose"] != u["pose"]:
+            pos += 1  # samples lost with a killed daemon: only at chunk ends
+        assert pos < len(sent), "batch %d was never sent" % seq
+        offsets[seq] = pos
+        pos += 1
+for seq in range(2, n + 1):
+    a, b = offsets[seq - 1], offsets[seq]
+    assert b == a + 1 or b % chunk == 0, "batch %d skips samples %d..%d within a chunk" % (seq, a + 1, b - 1)
+assert n >= prev, "the store lost batches: %d < %d" % (n, prev)
+# Everything acknowledged is in the store.
+acked = 0
+for l in open(subp, errors="replace"):
+    try:
+        acked = max(acked, json.loads(l)["seq"])
+    except Exception:
+        pass
+for l in open(statusp, errors="replace"):
+    m = re.search(r'"status": \{"seq": (\d+)', l)
+    if m:
+        acked = max(acked, int(m.group(1)))
+assert acked <= n, "seq %d acknowledged, the store holds %d" % (acked, n)
+# After a reopen the change stream goes on with the next seq.
+seqs = []
+for l in open(subp, errors="replace"):
+    try:
+        seqs.append(json.loads(l)["seq"])
+    except Exception:
+        pass
+if i > 0 and seqs:
+    assert min(seqs) > prev, "after a reopen at seq %d the stream printed seq %d" % (prev, min(seqs))
+facts = {json.loads(l)["seq"] for l in open(factsp)}
+assert facts == {n}, "reopened at %s, the store holds %d" % (facts, n)
+open(np, "w").write(str(n))
+PY
+      n=$(cat "$tmp/n")
+      "$cli" replay "$scene" "$tmp/recorded.jsonl" --quiet >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "kill $i: reference replay"
+      "${PYTHON:-python3}" - "$tmp/ref.out" "$tmp/facts.jsonl" <<'PY' || fail "kill $i ($crash): facts differ from a replay of the recorded batches"
+import json, sys
+cur = set()
+for l in open(sys.argv[1]):
+    j = json.loads(l)
+    k = (j["rel"], j["subject"], j.get("object"))
+    if j["op"] == "-":
+        cur.remove(k)
+    else:
+        cur.add(k)
+got = {(j["rel"], j["subject"], j.get("object")) for j in map(json.loads, open(sys.argv[2]))}
+assert got == cur, sorted(got ^ cur)[:5]
+PY
+      if [[ -n $crash && $crash != snapshot:* ]]; then exact=$((exact + 1)); fi
+      prev=$n
+    done
+    ((prev > kills)) || fail "only $prev batches recorded over $kills kills"
+    echo "store_crash: $kills kills ($exact at exact points of the batch path), $prev batches recorded, every reopen equal to a replay"
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
