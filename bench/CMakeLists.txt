@@ -102,3 +102,15 @@ if(BUILD_TESTING)
     COMMAND semap_load_bench --benchmark_min_time=0.01
             --benchmark_filter=BM_Load/)
 endif()
+
+# The batch path with the store (sync normal and full) against no store, and
+# the reopen of a store beside replaying every batch.
+add_executable(semap_store_bench store_bench.cpp)
+target_link_libraries(semap_store_bench PRIVATE semap::store benchmark::benchmark)
+target_compile_definitions(semap_store_bench PRIVATE
+  SEMAP_OFFICE_YAML="${PROJECT_SOURCE_DIR}/examples/office/office.yaml")
+semap_warnings(semap_store_bench)
+if(BUILD_TESTING)
+  add_test(NAME store_bench_smoke
+    COMMAND semap_store_bench --benchmark_filter=BM_Batch/0)
+endif()

@@ -523,7 +523,8 @@ EOF
   # ---- semap query ---------------------------------------------------------------
   query_readme_tour)
     # Every `$ semap ...` command of README.md's tour, run from the source
-    # tree with S=examples/office/office.yaml, prints what the README shows:
+    # tree with S=examples/office/office.yaml and TMPDIR a fresh directory
+    # (for the store the tour records), prints what the README shows:
     # exactly, or where the README elides lines with `...`, the shown lines
     # in order (the first and last ones at the ends); stderr stays empty.
     (cd "$SRC" && "$PYTHON" - "$SEMAP" README.md) <<'EOF' || fail "a README tour output differs"
@@ -543,7 +544,10 @@ for line in tour.splitlines():
     elif cases:
         cases[-1][1].append(line.rstrip())
 assert sum(c.startswith("semap query") for c, _ in cases) >= 12, "too few queries"
-env = dict(os.environ, S="examples/office/office.yaml", SEMAP_BIN=semap)
+import tempfile
+# The store the tour records lives in a fresh directory of its own.
+env = dict(os.environ, S="examples/office/office.yaml", SEMAP_BIN=semap,
+           TMPDIR=tempfile.mkdtemp(dir=os.environ.get("WORK")))
 bad = 0
 for command, want in cases:
     shell = 'semap() { "$SEMAP_BIN" "$@"; }; ' + command
