@@ -87,26 +87,49 @@ std::string RosFrameName(const char* frame_id) {
   return s;
 }
 
-UpdateBatch TfToBatch(const tf2_msgs_msg_dds__TFMessage_& m,
-                      const World& world, uint64_t* ignored) {
-  UpdateBatch b;
-  const FrameTree& tree = world.frame_tree();
+std::vector<TfTransform> DecodeTf(const tf2_msgs_msg_dds__TFMessage_& m) {
+  std::vector<TfTransform> out;
+  out.reserve(m.transforms_._length);
   for (uint32_t i = 0; i < m.transforms_._length; ++i) {
     const auto& t = m.transforms_._buffer[i];
-    const std::string child = RosFrameName(t.child_frame_id_);
-    const std::string parent = RosFrameName(t.header_.frame_id_);
-    std::optional<FrameId> f = tree.Find(child);
-    if (!f || tree.is_root(*f) || tree.name(tree.parent(*f)) != parent) {
-      ++*ignored;
-      continue;
-    }
     const auto& tr = t.transform_.translation_;
     const auto& r = t.transform_.rotation_;
     const double p[3] = {tr.x_, tr.y_, tr.z_};
     const double q[4] = {r.x_, r.y_, r.z_, r.w_};
-    b.Pose(child, MakePose(p, q));
+    out.push_back(TfTransform{RosFrameName(t.header_.frame_id_),
+                              RosFrameName(t.child_frame_id_), MakePose(p, q)});
+  }
+  return out;
+}
+
+UpdateBatch TfToBatch(const std::vector<TfTransform>& transforms,
+                      const World& world, uint64_t* ignored) {
+  UpdateBatch b;
+  const FrameTree& tree = world.frame_tree();
+  for (const TfTransform& t : transforms) {
+    std::optional<FrameId> f = tree.Find(t.child);
+    if (!f || tree.is_root(*f) || tree.name(tree.parent(*f)) != t.parent) {
+      ++*ignored;
+      continue;
+    }
+    b.Pose(t.child, t.pose);
   }
   return b;
+}
+
+UpdateBatch TfToBatch(const tf2_msgs_msg_dds__TFMessage_& m,
+                      const World& world, uint64_t* ignored) {
+  return TfToBatch(DecodeTf(m), world, ignored);
+}
+
+JointStateValues DecodeJointState(const sensor_msgs_msg_dds__JointState_& m) {
+  JointStateValues v;
+  for (uint32_t i = 0; i < m.name_._length; ++i) {
+    v.names.push_back(Str(m.name_._buffer[i]));
+  }
+  v.positions.assign(m.position_._buffer,
+                     m.position_._buffer + m.position_._length);
+  return v;
 }
 
 void JointIndex::Rebuild(const World& world) {
@@ -125,14 +148,20 @@ void JointIndex::Rebuild(const World& world) {
 Expected<UpdateBatch> JointIndex::ToBatch(
     const sensor_msgs_msg_dds__JointState_& m, const World& world,
     uint64_t* ignored) const {
-  if (m.position_._length != m.name_._length) {
+  return ToBatch(DecodeJointState(m), world, ignored);
+}
+
+Expected<UpdateBatch> JointIndex::ToBatch(const JointStateValues& m,
+                                          const World& world,
+                                          uint64_t* ignored) const {
+  if (m.positions.size() != m.names.size()) {
     return ErrorInfo{ErrorCode::kBadValue, "JointState",
-                     std::to_string(m.name_._length) + " names but " +
-                         std::to_string(m.position_._length) + " positions"};
+                     std::to_string(m.names.size()) + " names but " +
+                         std::to_string(m.positions.size()) + " positions"};
   }
   std::vector<std::pair<std::string, JointValues>> groups;
-  for (uint32_t i = 0; i < m.name_._length; ++i) {
-    const std::string full = Str(m.name_._buffer[i]);
+  for (size_t i = 0; i < m.names.size(); ++i) {
+    const std::string& full = m.names[i];
     std::string inst, joint;
     const size_t slash = full.rfind('/');
     if (slash != std::string::npos) {
@@ -154,7 +183,7 @@ Expected<UpdateBatch> JointIndex::ToBatch(
       groups.emplace_back(inst, JointValues{});
       g = groups.end() - 1;
     }
-    g->second[joint] = m.position_._buffer[i];
+    g->second[joint] = m.positions[i];
   }
   UpdateBatch b;
   for (auto& [inst, q] : groups) b.Joints(inst, q);

@@ -38,6 +38,25 @@ std::string RosFrameName(const char* frame_id);
 incremental::UpdateBatch TfToBatch(const tf2_msgs_msg_dds__TFMessage_& m,
                                    const World& world, uint64_t* ignored);
 
+/** One transform of a TFMessage as values: what the intake thread keeps
+ * (the world is not needed until it is applied). */
+struct TfTransform {
+  std::string parent;  // header.frame_id, without a leading '/'
+  std::string child;   // child_frame_id, likewise
+  incremental::PoseValue pose;
+};
+std::vector<TfTransform> DecodeTf(const tf2_msgs_msg_dds__TFMessage_& m);
+/** TfToBatch on decoded transforms. */
+incremental::UpdateBatch TfToBatch(const std::vector<TfTransform>& transforms,
+                                   const World& world, uint64_t* ignored);
+
+/** A JointState's names and positions as values. */
+struct JointStateValues {
+  std::vector<std::string> names;
+  std::vector<double> positions;
+};
+JointStateValues DecodeJointState(const sensor_msgs_msg_dds__JointState_& m);
+
 /**
  * Maps ROS joint names to (instance, joint): "instance/joint" names that
  * joint of that instance; a bare name maps to the one instance whose model
@@ -53,6 +72,9 @@ class JointIndex {
   Expected<incremental::UpdateBatch> ToBatch(
       const sensor_msgs_msg_dds__JointState_& m, const World& world,
       uint64_t* ignored) const;
+  Expected<incremental::UpdateBatch> ToBatch(const JointStateValues& m,
+                                             const World& world,
+                                             uint64_t* ignored) const;
 
  private:
   std::map<std::string, std::string> bare_;  // joint -> instance ("" = ambiguous)

@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -124,6 +125,22 @@ bool TouchesInstances(const UpdateBatch& b) {
 
 }  // namespace
 
+// A sample as the intake thread takes it: a batch (semap's topics, or the
+// reason it is none), or a TFMessage's transforms or a JointState's values
+// (converted against the world when applied).
+struct Intake {
+  enum class Kind { kBatch, kTf, kJointState };
+  Kind kind = Kind::kBatch;
+  Expected<UpdateBatch> batch = UpdateBatch();
+  std::vector<internal::TfTransform> tf;  // a superseded one has no child
+  internal::JointStateValues joints;
+  std::string what;
+  dds_time_t stamp = 0;
+};
+
+// Samples queued before the intake thread stops taking reliable topics.
+constexpr size_t kIntakeMax = 100000;
+
 // An accepted batch for the query thread's replica, with the changes of
 // derived classes (`Office(room_4)`) the rules made in it.
 struct ReplicaBatch {
@@ -174,6 +191,11 @@ class Daemon::Impl {
                           "dds_create_participant");
     const dds_entity_t pp = participant_.get();
     waitset_ = Entity(dds_create_waitset(pp), "dds_create_waitset");
+    intake_waitset_ = Entity(dds_create_waitset(pp), "dds_create_waitset");
+    intake_guard_ =
+        Entity(dds_create_guardcondition(pp), "dds_create_guardcondition");
+    Check(dds_waitset_attach(waitset_.get(), intake_guard_.get(), 0),
+          "dds_waitset_attach");
 
     Qos stream;
     internal::SetReliableKeepAll(stream);
@@ -184,13 +206,17 @@ class Daemon::Impl {
       topics_.push_back(internal::MakeTopic(pp, d, n));
       return topics_.back().get();
     };
-    auto reader = [&](dds_entity_t t, const Qos& q) {
+    // Update readers wake the intake thread; ping and query readers the
+    // update loop.
+    auto reader = [&](dds_entity_t t, const Qos& q, bool update = true) {
       readers_.push_back(Entity(dds_create_reader(pp, t, q.get(), nullptr),
                                 "dds_create_reader"));
       const dds_entity_t r = readers_.back().get();
       const dds_entity_t cond = Check(
           dds_create_readcondition(r, DDS_ANY_STATE), "dds_create_readcondition");
-      Check(dds_waitset_attach(waitset_.get(), cond, r), "dds_waitset_attach");
+      Check(dds_waitset_attach(update ? intake_waitset_.get() : waitset_.get(),
+                               cond, r),
+            "dds_waitset_attach");
       return r;
     };
     auto writer = [&](dds_entity_t t, const Qos& q) {
@@ -202,7 +228,8 @@ class Daemon::Impl {
     r_cmd_ = reader(topic(&semap_ObjectCommand_desc, ep.command_topic()), stream);
     r_pose_ = reader(topic(&semap_PoseUpdate_desc, ep.pose_topic()), stream);
     r_joints_ = reader(topic(&semap_JointUpdate_desc, ep.joints_topic()), stream);
-    r_ping_ = reader(topic(&semap_PoseUpdate_desc, ep.ping_topic()), stream);
+    r_ping_ =
+        reader(topic(&semap_PoseUpdate_desc, ep.ping_topic()), stream, false);
     w_pong_ = writer(topic(&semap_PoseUpdate_desc, ep.pong_topic()), stream);
     w_changes_ =
         writer(topic(&semap_RelationChange_desc, ep.changes_topic()), stream);
@@ -214,7 +241,8 @@ class Daemon::Impl {
     }
     w_status_ = writer(topic(&semap_Status_desc, ep.status_topic()), latched);
     r_query_ = reader(
-        topic(&semap_QueryRequest_desc, ep.query_request_topic()), stream);
+        topic(&semap_QueryRequest_desc, ep.query_request_topic()), stream,
+        false);
     {
       // Keyed by client id, transient-local: a reply written before this
       // writer discovered the client's reader still reaches it.
@@ -225,10 +253,13 @@ class Daemon::Impl {
     }
 
     if (opt_.ros) {
-      // rt/tf: tf2_ros DynamicListenerQoS (reliable, volatile, keep-last 100).
+      // rt/tf: matches tf2_ros's publishers (reliable, volatile); where
+      // tf2_ros's listener keeps the last 100, this reader keeps every
+      // sample until the intake thread takes it (history is not part of
+      // QoS matching), so a burst is never cut to its last 100.
       Qos tf;
       dds_qset_reliability(tf.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-      dds_qset_history(tf.get(), DDS_HISTORY_KEEP_LAST, 100);
+      dds_qset_history(tf.get(), DDS_HISTORY_KEEP_ALL, 0);
       r_tf_ = reader(topic(&tf2_msgs_msg_dds__TFMessage__desc, kRosTfTopic), tf);
       // rt/tf_static: StaticListenerQoS (reliable, transient-local, 100).
       Qos tfs;
@@ -259,6 +290,7 @@ class Daemon::Impl {
     WriteStatus();
     if (opt_.fail_evaluation > 0) InjectKernelFailure(opt_.fail_evaluation);
     query_thread_ = std::thread([this] { QueryLoop(); });
+    intake_thread_ = std::thread([this] { IntakeLoop(); });
   }
 
   Impl(const Impl&) = delete;
@@ -271,6 +303,12 @@ class Daemon::Impl {
     }
     cv_.notify_one();
     if (query_thread_.joinable()) query_thread_.join();
+    {
+      std::lock_guard<std::mutex> lock(intake_mu_);
+      stop_intake_ = true;
+    }
+    intake_space_.notify_one();
+    if (intake_thread_.joinable()) intake_thread_.join();
   }
 
   void Run(const std::atomic<bool>& stop) {
@@ -284,6 +322,7 @@ class Daemon::Impl {
         continue;
       }
       pending.clear();
+      dds_take_guardcondition(intake_guard_.get(), nullptr);
       Collect(pending);
       if (opt_.coalesce_us > 0 && !pending.empty()) {
         const auto deadline = std::chrono::steady_clock::now() +
@@ -309,6 +348,8 @@ class Daemon::Impl {
   DaemonCounters counters() const {
     DaemonCounters c = c_;
     c.seq = map_.engine().seq();
+    c.samples = samples_.load();
+    c.coalesced = coalesced_.load();
     c.queries = queries_.load();
     c.query_errors = query_errors_.load();
     c.write_errors = write_errors_.load();
@@ -354,9 +395,7 @@ class Daemon::Impl {
       }
       for (int i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
-          ++c_.samples;
-          stamp_ = infos[i].source_timestamp;
-          f(*static_cast<const T*>(samples[i]));
+          f(*static_cast<const T*>(samples[i]), infos[i].source_timestamp);
         }
       }
       if (n > 0) dds_return_loan(reader, samples, n);
@@ -374,39 +413,152 @@ class Daemon::Impl {
     out.push_back(Pending{std::move(b.value()), std::move(what), stamp_});
   }
 
+  // The update loop's readers (pings, queries), then what the intake
+  // thread took, converted against the current world.
   void Collect(std::vector<Pending>& out) {
-    TakeAll<semap_PoseUpdate>(r_ping_, [&](const semap_PoseUpdate& s) {
+    TakeAll<semap_PoseUpdate>(r_ping_, [&](const semap_PoseUpdate& s, dds_time_t) {
       Write(w_pong_, &s, "dds_write(pong)");
     });
     // Queries see the world as it was when they arrived (before this
     // wake's updates).
-    TakeAll<semap_QueryRequest>(r_query_, [&](const semap_QueryRequest& s) {
+    TakeAll<semap_QueryRequest>(r_query_, [&](const semap_QueryRequest& s, dds_time_t) {
       Answer(s);
     });
-    TakeAll<semap_ObjectCommand>(r_cmd_, [&](const semap_ObjectCommand& s) {
-      Add(out, internal::ToBatch(s),
-          "ObjectCommand " + internal::Str(s.op) + " \"" +
-              internal::Str(s.name) + "\"");
-    });
-    TakeAll<semap_PoseUpdate>(r_pose_, [&](const semap_PoseUpdate& s) {
-      Add(out, internal::ToBatch(s),
-          "PoseUpdate \"" + internal::Str(s.frame) + "\"");
-    });
-    TakeAll<semap_JointUpdate>(r_joints_, [&](const semap_JointUpdate& s) {
-      Add(out, internal::ToBatch(s),
-          "JointUpdate \"" + internal::Str(s.instance) + "\"");
-    });
-    auto tf = [&](const tf2_msgs_msg_dds__TFMessage_& m) {
-      Add(out, internal::TfToBatch(m, map_.engine().world(), &c_.ignored),
-          "TFMessage");
-    };
-    TakeAll<tf2_msgs_msg_dds__TFMessage_>(r_tfs_, tf);
-    TakeAll<tf2_msgs_msg_dds__TFMessage_>(r_tf_, tf);
-    TakeAll<sensor_msgs_msg_dds__JointState_>(
-        r_js_, [&](const sensor_msgs_msg_dds__JointState_& m) {
-          Add(out, joint_index_.ToBatch(m, map_.engine().world(), &c_.ignored),
-              "JointState");
+    std::deque<Intake> taken;
+    {
+      std::lock_guard<std::mutex> lock(intake_mu_);
+      taken.swap(intake_);
+      intake_tf_.clear();
+    }
+    intake_space_.notify_one();
+    for (Intake& in : taken) {
+      stamp_ = in.stamp;
+      switch (in.kind) {
+        case Intake::Kind::kBatch:
+          Add(out, std::move(in.batch), std::move(in.what));
+          break;
+        case Intake::Kind::kTf: {
+          const size_t before = in.tf.size();
+          std::erase_if(in.tf, [](const internal::TfTransform& t) {
+            return t.child.empty();  // superseded (coalesced)
+          });
+          if (in.tf.empty() && before > 0) break;
+          Add(out, internal::TfToBatch(in.tf, map_.engine().world(), &c_.ignored),
+              std::move(in.what));
+          break;
+        }
+        case Intake::Kind::kJointState:
+          Add(out,
+              joint_index_.ToBatch(in.joints, map_.engine().world(), &c_.ignored),
+              std::move(in.what));
+          break;
+      }
+    }
+  }
+
+  // ---- The intake thread ----------------------------------------------------
+
+  // Takes the update topics' samples as they arrive into a queue (so that a
+  // keep-last reader such as rt/tf never overflows while a batch is being
+  // applied), converted as far as they can be without the world. When the
+  // queue is full, reliable keep-all topics wait in DDS (nothing is lost);
+  // a transform of a frame whose earlier transform is still queued
+  // supersedes it (latest pose wins), counted as coalesced.
+  void IntakeLoop() {
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(intake_mu_);
+        if (stop_intake_) return;
+      }
+      const dds_return_t n = dds_waitset_wait(intake_waitset_.get(), nullptr,
+                                              0, DDS_MSECS(50));
+      if (n < 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        continue;
+      }
+      bool full;
+      {
+        std::lock_guard<std::mutex> lock(intake_mu_);
+        full = intake_.size() >= kIntakeMax;
+      }
+      std::vector<Intake> got;
+      auto batch = [&](Expected<UpdateBatch> b, std::string what, dds_time_t t) {
+        Intake in;
+        in.kind = Intake::Kind::kBatch;
+        in.batch = std::move(b);
+        in.what = std::move(what);
+        in.stamp = t;
+        got.push_back(std::move(in));
+      };
+      if (!full) {
+        TakeAll<semap_ObjectCommand>(r_cmd_, [&](const semap_ObjectCommand& s, dds_time_t t) {
+          batch(internal::ToBatch(s),
+                "ObjectCommand " + internal::Str(s.op) + " \"" +
+                    internal::Str(s.name) + "\"",
+                t);
         });
+        TakeAll<semap_PoseUpdate>(r_pose_, [&](const semap_PoseUpdate& s, dds_time_t t) {
+          batch(internal::ToBatch(s), "PoseUpdate \"" + internal::Str(s.frame) + "\"", t);
+        });
+        TakeAll<semap_JointUpdate>(r_joints_, [&](const semap_JointUpdate& s, dds_time_t t) {
+          batch(internal::ToBatch(s),
+                "JointUpdate \"" + internal::Str(s.instance) + "\"", t);
+        });
+      }
+      auto tf = [&](const tf2_msgs_msg_dds__TFMessage_& m, dds_time_t t) {
+        Intake in;
+        in.kind = Intake::Kind::kTf;
+        in.tf = internal::DecodeTf(m);
+        in.what = "TFMessage";
+        in.stamp = t;
+        got.push_back(std::move(in));
+      };
+      TakeAll<tf2_msgs_msg_dds__TFMessage_>(r_tfs_, tf);
+      TakeAll<tf2_msgs_msg_dds__TFMessage_>(r_tf_, tf);
+      TakeAll<sensor_msgs_msg_dds__JointState_>(
+          r_js_, [&](const sensor_msgs_msg_dds__JointState_& m, dds_time_t t) {
+            Intake in;
+            in.kind = Intake::Kind::kJointState;
+            in.joints = internal::DecodeJointState(m);
+            in.what = "JointState";
+            in.stamp = t;
+            got.push_back(std::move(in));
+          });
+      if (got.empty()) {
+        if (full) {
+          std::unique_lock<std::mutex> lock(intake_mu_);
+          intake_space_.wait_for(lock, std::chrono::milliseconds(20), [this] {
+            return stop_intake_ || intake_.size() < kIntakeMax;
+          });
+        }
+        continue;
+      }
+      samples_ += got.size();
+      {
+        std::lock_guard<std::mutex> lock(intake_mu_);
+        for (Intake& in : got) Enqueue(std::move(in));
+      }
+      dds_set_guardcondition(intake_guard_.get(), true);
+    }
+  }
+
+  // Appends under intake_mu_; a transform supersedes the queued one of the
+  // same (parent, child).
+  void Enqueue(Intake in) {
+    if (in.kind == Intake::Kind::kTf) {
+      for (size_t k = 0; k < in.tf.size(); ++k) {
+        const std::string key = in.tf[k].parent + '\0' + in.tf[k].child;
+        auto [it, fresh] =
+            intake_tf_.try_emplace(key, std::make_pair(intake_.size(), k));
+        if (!fresh) {
+          internal::TfTransform& old = intake_[it->second.first].tf[it->second.second];
+          old.child.clear();
+          ++coalesced_;
+          it->second = {intake_.size(), k};
+        }
+      }
+    }
+    intake_.push_back(std::move(in));
   }
 
   // The test seam of DaemonOptions::fail_evaluation. The engine inside the
@@ -721,6 +873,8 @@ class Daemon::Impl {
     s.rejected = c_.rejected;
     s.ignored = c_.ignored;
     s.last_error = const_cast<char*>(last_error_.c_str());
+    s.samples = samples_.load();
+    s.coalesced = coalesced_.load();
     Write(w_status_, &s, "dds_write(Status)");
     status_dirty_ = false;
   }
@@ -753,12 +907,25 @@ class Daemon::Impl {
   std::thread query_thread_;
   std::string last_error_;
   bool status_dirty_ = false;
+
+  // The intake thread and its queue (IntakeLoop).
+  std::thread intake_thread_;
+  std::mutex intake_mu_;
+  std::condition_variable intake_space_;
+  std::deque<Intake> intake_;
+  // (parent, child) -> (queue index, transform index) of its queued transform.
+  std::unordered_map<std::string, std::pair<size_t, size_t>> intake_tf_;
+  bool stop_intake_ = false;
+  std::atomic<uint64_t> samples_{0};
+  std::atomic<uint64_t> coalesced_{0};
   dds_time_t stamp_ = 0;  // source timestamp of the sample being converted
 
   // The participant is declared before its children, so they are deleted
   // first and it last.
   Entity participant_;
   Entity waitset_;
+  Entity intake_waitset_;
+  Entity intake_guard_;
   std::vector<Entity> topics_;
   std::vector<Entity> readers_;
   std::vector<Entity> writers_;

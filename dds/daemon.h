@@ -50,7 +50,8 @@ struct DaemonOptions {
 
 /** Counters since start. Copyable value type. */
 struct DaemonCounters {
-  uint64_t samples = 0;    // samples taken (all topics)
+  uint64_t samples = 0;    // samples taken from the update topics
+  uint64_t coalesced = 0;  // transforms superseded before they were applied
   uint64_t batches = 0;    // batches applied (each one seq)
   uint64_t applied = 0;    // samples applied
   uint64_t rejected = 0;   // samples rejected

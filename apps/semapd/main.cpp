@@ -95,11 +95,12 @@ int main(int argc, char** argv) {
     daemon->Run(g_stop);
     const semap::dds::DaemonCounters c = daemon->counters();
     std::fprintf(stderr,
-                 "semapd: stopped: seq %llu, %llu samples, %llu applied, "
-                 "%llu rejected, %llu ignored, %llu changes, %llu write "
-                 "errors, %llu queries (%llu failed)\n",
+                 "semapd: stopped: seq %llu, %llu samples, %llu coalesced, "
+                 "%llu applied, %llu rejected, %llu ignored, %llu changes, "
+                 "%llu write errors, %llu queries (%llu failed)\n",
                  static_cast<unsigned long long>(c.seq),
                  static_cast<unsigned long long>(c.samples),
+                 static_cast<unsigned long long>(c.coalesced),
                  static_cast<unsigned long long>(c.applied),
                  static_cast<unsigned long long>(c.rejected),
                  static_cast<unsigned long long>(c.ignored),

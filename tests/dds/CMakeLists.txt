@@ -29,10 +29,17 @@ gtest_discover_tests(semap_dds_convert_tests DISCOVERY_TIMEOUT 60)
 # topics; one-shot queries over DDS, a publisher killed mid-stream, two
 # publishers; a long query while updates flow, and the query work limit.
 foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
-        query_concurrent query_limit kernel_failure store_crash)
+        query_concurrent query_limit kernel_failure store_crash flood)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT ${dds_timeout})
 endforeach()
+
+# A ROS 2-style rt/tf publisher writing as fast as it can
+# (dds_test.sh flood).
+add_executable(semap-dds-tf-flood tf_flood.cpp)
+target_include_directories(semap-dds-tf-flood PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(semap-dds-tf-flood PRIVATE semap_dds)
+semap_warnings(semap-dds-tf-flood)

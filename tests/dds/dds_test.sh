@@ -20,6 +20,12 @@
 #               rejected and rolled back; the daemon serves on
 #   query_limit a pair query over --query-max-pairs gets ok=false (too
 #               large) and the daemon serves on
+#   flood       a ROS 2-style rt/tf publisher writing 20000 messages as fast
+#               as it can, then 5000 semap PoseUpdates as fast as they go:
+#               semapd takes every sample (none lost), applies every
+#               PoseUpdate as its own batch, and supersedes queued transforms
+#               of a frame by later ones (counted as coalesced); the last
+#               pose of every frame is the one that holds
 #   store_crash semapd --store fed by a publisher, SIGKILLed
 #               SEMAP_CRASH_KILLS times (default 50) at random moments and at
 #               the points of its batch path, reopened each time with
@@ -358,6 +364,45 @@ case "$mode" in
     diff "$tmp/cli_small.out" "$tmp/dds_small.out" >"$tmp/diff_small.err" || fail "small query rows differ"
     echo "query_limit: $(grep -o '[0-9]* pairs' "$tmp/big.msg") refused over the limit of 1000; a small query answered as the CLI; daemon serves on"
     stop_daemon
+    ;;
+  flood)
+    flood="$bin/tests/dds/semap-dds-tf-flood"
+    start_daemon
+    frames=(mug_1 mug_2 mug_3 mug_4 mug_5 mug_6 mug_7 mug_8 mug_9 mug_10)
+    "$flood" 20000 "${frames[@]}" >"$tmp/flood.out" 2>"$tmp/flood.err" || fail "tf flood"
+    "${PYTHON:-python3}" -c '
+import json, sys
+with open(sys.argv[1], "w") as f:
+    for k in range(5000):
+        z = 5.0 if k >= 4995 else 1.5
+        f.write(json.dumps({"pose": {"frame": "mug_%d" % (11 + k % 5),
+                "xyz": [1.0 + 2 * (k % 5), 12.0, z], "quat": [0, 0, 0, 1]}}) + "\n")
+' "$tmp/poses.jsonl"
+    "$pub" "${common[@]}" --rate 0 replay "$tmp/poses.jsonl" 2>"$tmp/pub.err" || fail "pose flood"
+    # Every sample taken; the facts once the backlog is applied.
+    for ((w = 0; w < 100; ++w)); do
+      "$sub" "${common[@]}" --facts --idle-ms 500 >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
+      n=$(grep -c '"rel":"object_in_room","subject":"mug_[0-9]*","object":"room_10"' "$tmp/facts.out" || true)
+      [[ $n -ge 10 ]] && break
+      sleep 0.2
+    done
+    stop_daemon
+    line=$(grep 'semapd: stopped' "$tmp/semapd.err")
+    read -r seq samples coalesced applied rejected ignored < <(echo "$line" |
+      sed -E 's/.*seq ([0-9]+), ([0-9]+) samples, ([0-9]+) coalesced, ([0-9]+) applied, ([0-9]+) rejected, ([0-9]+) ignored.*/\1 \2 \3 \4 \5 \6/')
+    [[ $samples -eq 25000 ]] || fail "took $samples of 25000 samples ($line)"
+    [[ $((applied + coalesced + rejected + ignored)) -eq 25000 ]] || fail "samples unaccounted for: $line"
+    [[ $seq -eq $applied ]] || fail "seq $seq, applied $applied"
+    [[ $applied -ge 5000 ]] || fail "PoseUpdates lost: $line"
+    [[ $coalesced -gt 0 ]] || fail "never behind: nothing coalesced ($line)"
+    # The last transform of each tf frame (z 5, over the corridor room_10)
+    # and the last PoseUpdate of mug_11..mug_15 (z 5 at y 12) hold.
+    for k in 1 2 3 4 5 6 7 8 9 10; do
+      grep -q "\"rel\":\"object_in_room\",\"subject\":\"mug_$k\",\"object\":\"room_10\"" "$tmp/facts.out" ||
+        fail "mug_$k is not where its last transform put it"
+      grep -q "\"rel\":\"mug_on_table\",\"subject\":\"mug_$k\"" "$tmp/facts.out" && fail "mug_$k still on a table"
+    done
+    echo "flood: $(cat "$tmp/flood.out"); semapd took all 25000 samples, applied $applied, coalesced $coalesced"
     ;;
   store_crash)
     scene="$src/tests/data/store/two_rooms.yaml"

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: Apache-2.0
+// semap-dds-tf-flood: writes N TFMessages on rt/tf as fast as it can, as a
+// ROS 2 node's tf2 broadcaster would (reliable, volatile, keep-last 100),
+// each moving one of the given frames (child of `map`) a little; the last
+// message of each frame lifts it to z = 5. Then waits for every
+// acknowledgement and prints the count and the rate on stdout.
+//   semap-dds-tf-flood N FRAME... (inside scripts/netns.sh)
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "dds/client.h"
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: semap-dds-tf-flood N FRAME...\n");
+    return 2;
+  }
+  const long n = std::strtol(argv[1], nullptr, 10);
+  const std::vector<std::string> frames(argv + 2, argv + argc);
+  semap::dds::RosPublisher pub(0);
+  if (!pub.WaitForSubscribers(20000)) {
+    std::fprintf(stderr, "semap-dds-tf-flood: no rt/tf reader\n");
+    return 1;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (long i = 0; i < n; ++i) {
+    const size_t f = static_cast<size_t>(i) % frames.size();
+    semap::dds::RosTransform t;
+    t.parent = "map";
+    t.child = frames[f];
+    const bool last = i >= n - static_cast<long>(frames.size());
+    t.xyz = {1.0 + 2.0 * static_cast<double>(f), 9.0 + 1e-6 * static_cast<double>(i % 1000),
+             last ? 5.0 : 1.5};
+    pub.PublishTf({t}, false);
+  }
+  const double s = std::chrono::duration<double>(
+                       std::chrono::steady_clock::now() - start)
+                       .count();
+  const bool acked = pub.WaitForAcks(60000);
+  std::printf("%ld messages in %.3f s (%.0f/s)%s\n", n, s, static_cast<double>(n) / s,
+              acked ? "" : ", not all acknowledged");
+  return acked ? 0 : 1;
+}
