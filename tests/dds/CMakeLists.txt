@@ -43,3 +43,6 @@ add_executable(semap-dds-tf-flood tf_flood.cpp)
 target_include_directories(semap-dds-tf-flood PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(semap-dds-tf-flood PRIVATE semap_dds)
 semap_warnings(semap-dds-tf-flood)
+# Fifty SIGKILLs of semapd, each with a restart and a reference replay.
+math(EXPR dds_long_timeout "600 * ${SEMAP_TIMEOUT_FACTOR}")
+set_tests_properties(dds_store_crash PROPERTIES TIMEOUT ${dds_long_timeout})
