@@ -530,24 +530,29 @@ class Engine::Impl {
     return it == st.resume.end() ? nullptr : &it->second;
   }
 
-  ResumePoint Checkpoint() const {
-    ResumePoint r;
-    r.seq = seq_;
+  // Every fact as a `+` line of batch `seq`, sorted, with its current value
+  // or (`reported`) the value last reported.
+  std::vector<ChangeLine> FactLines(uint64_t seq, bool reported) const {
+    std::vector<ChangeLine> out;
     for (const auto& st : specs_) {
       st->facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
         ChangeLine l;
-        l.seq = seq_;
+        l.seq = seq;
         l.op = '+';
         l.rel = st->spec.name;
         l.subject = st->subject.parties[s].name;
         l.object = st->object.parties[o].name;
-        l.value = d.reported;
+        l.value = reported ? d.reported : d.value;
         l.label = d.label;
-        r.facts.push_back(std::move(l));
+        out.push_back(std::move(l));
       });
     }
-    std::sort(r.facts.begin(), r.facts.end(), ChangeLineLess);
-    return r;
+    std::sort(out.begin(), out.end(), ChangeLineLess);
+    return out;
+  }
+
+  ResumePoint Checkpoint() const {
+    return ResumePoint{seq_, FactLines(seq_, true)};
   }
 
   std::vector<RelationSpecDesc> spec_descs() const {
@@ -590,20 +595,7 @@ class Engine::Impl {
   ChangeSet InitialGrounding() const {
     ChangeSet cs;
     cs.seq = 0;
-    for (const auto& st : specs_) {
-      st->facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
-        ChangeLine l;
-        l.seq = 0;
-        l.op = '+';
-        l.rel = st->spec.name;
-        l.subject = st->subject.parties[s].name;
-        l.object = st->object.parties[o].name;
-        l.value = d.value;
-        l.label = d.label;
-        cs.changes.push_back(std::move(l));
-      });
-    }
-    std::sort(cs.changes.begin(), cs.changes.end(), ChangeLineLess);
+    cs.changes = FactLines(0, false);
     cs.counters = counters_;
     return cs;
   }

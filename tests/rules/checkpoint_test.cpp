@@ -17,6 +17,7 @@
 #include "core/scene/scene.h"
 #include "incremental/checkpoint.h"
 #include "rules/semantic_map.h"
+#include "tests/common/office_moves.h"
 
 namespace semap::rules {
 namespace {
@@ -28,15 +29,9 @@ using incremental::UpdateBatch;
 const std::string kOffice =
     std::string(SEMAP_SOURCE_DIR) + "/examples/office/office.yaml";
 
-std::string Text(const std::vector<ChangeLine>& lines) {
-  std::string out;
-  for (const ChangeLine& l : lines) out += FormatChangeLine(l) + "\n";
-  return out;
-}
-
 // The current facts as seq-0 lines, values as reported by the engine now.
 std::string Facts(const SemanticMap& map) {
-  return Text(map.InitialGrounding().changes);
+  return testing::ChangeText(map.InitialGrounding().changes);
 }
 
 RelationSpecDesc Near() {
@@ -64,57 +59,45 @@ RelationSpecDesc Carried() {
 
 struct Stream {
   std::mt19937 rng{11};
-  std::vector<std::string> mugs, tables;
-  std::vector<Vec3> tops;
+  testing::OfficeSpots spots;
   int added = 0;
 
   size_t Pick(size_t n) {
     return std::uniform_int_distribution<size_t>(0, n - 1)(rng);
   }
 
-  explicit Stream(const World& w) {
-    for (InstanceId id : w.instances()) {
-      const std::string& cls = w.model(w.instance(id).model()).class_name;
-      const Aabb3& b = w.geometry(id)->aabb3;
-      if (w.taxonomy().IsA(cls, "Mug")) mugs.push_back(w.instance(id).name());
-      if (w.taxonomy().IsA(cls, "Table")) {
-        tables.push_back(w.instance(id).name());
-        tops.push_back(Vec3(0.5 * (b.min.x() + b.max.x()),
-                            0.5 * (b.min.y() + b.max.y()), b.max.z() + 0.001));
-      }
-    }
-  }
+  explicit Stream(const World& w) : spots(w) {}
 
   UpdateBatch Next(const World& w) {
     UpdateBatch b;
     const size_t kind = Pick(10);
     if (kind < 5) {  // a mug onto a table top, or a small step
-      const std::string& m = mugs[Pick(mugs.size())];
-      const Vec3 p = tops[Pick(tops.size())] +
+      const std::string& m = spots.mugs[Pick(spots.mugs.size())];
+      const Vec3 p = spots.tops[Pick(spots.tops.size())] +
                      Vec3(0.07 * static_cast<double>(Pick(5)), 0.0, 0.0);
       b.Pose(m, MakeTransform(p, Eigen::AngleAxisd(0.37 * static_cast<double>(Pick(9)),
                                                    Vec3::UnitZ())
                                      .toRotationMatrix()));
-      if (Pick(2) == 0) b.Pose(mugs[Pick(mugs.size())], MakeTransform(p + Vec3(0.3 + 0.04 * static_cast<double>(Pick(10)), 0, 0), Mat3::Identity()));
+      if (Pick(2) == 0) b.Pose(spots.mugs[Pick(spots.mugs.size())], MakeTransform(p + Vec3(0.3 + 0.04 * static_cast<double>(Pick(10)), 0, 0), Mat3::Identity()));
     } else if (kind < 7) {  // a table moves (carrying what rides on it)
-      const size_t t = Pick(tables.size());
-      const auto id = w.FindInstance(tables[t]);
+      const size_t t = Pick(spots.tables.size());
+      const auto id = w.FindInstance(spots.tables[t]);
       Transform X = w.frame_tree().relative_pose(w.instance(*id).frame());
       X.translation() += Vec3(0.013 * static_cast<double>(Pick(7)) - 0.04,
                               0.011 * static_cast<double>(Pick(5)), 0.0);
       X.rotate(Eigen::AngleAxisd(0.05, Vec3::UnitZ()));
-      b.Pose(tables[t], X);
+      b.Pose(spots.tables[t], X);
     } else if (kind < 8) {  // reparent a mug, keeping its world pose
-      b.Reparent(mugs[Pick(mugs.size())], tables[Pick(tables.size())]);
+      b.Reparent(spots.mugs[Pick(spots.mugs.size())], spots.tables[Pick(spots.tables.size())]);
     } else if (kind < 9) {
       const std::string name = "mug_new_" + std::to_string(added++);
       b.Add(name, "mug", "map",
-            MakeTransform(tops[Pick(tops.size())], Mat3::Identity()));
-      mugs.push_back(name);
+            MakeTransform(spots.tops[Pick(spots.tops.size())], Mat3::Identity()));
+      spots.mugs.push_back(name);
     } else {
-      const size_t k = Pick(mugs.size());
-      b.Remove(mugs[k]);
-      mugs.erase(mugs.begin() + static_cast<long>(k));
+      const size_t k = Pick(spots.mugs.size());
+      b.Remove(spots.mugs[k]);
+      spots.mugs.erase(spots.mugs.begin() + static_cast<long>(k));
     }
     return b;
   }
@@ -183,7 +166,7 @@ TEST(Checkpoint, AResumedMapHasTheSameFactsAndGivesTheSameChanges) {
               << a.world_pose(id).matrix() << "\n" << c.world_pose(*other).matrix();
         }
       }
-      ASSERT_EQ(Text(got->changes), Text(want->changes)) << "batch " << i;
+      ASSERT_EQ(testing::ChangeText(got->changes), testing::ChangeText(want->changes)) << "batch " << i;
       for (const ChangeLine& l : want->changes) {
         plus += l.op == '+';
         minus += l.op == '-';

@@ -20,6 +20,7 @@
 #include "core/common/pose.h"
 #include "core/scene/scene.h"
 #include "rules/semantic_map.h"
+#include "tests/common/office_moves.h"
 #include "store/store.h"
 
 namespace semap::store {
@@ -31,12 +32,6 @@ using incremental::UpdateBatch;
 
 const std::string kOffice =
     std::string(SEMAP_SOURCE_DIR) + "/examples/office/office.yaml";
-
-std::string Text(const std::vector<ChangeLine>& lines) {
-  std::string out;
-  for (const ChangeLine& l : lines) out += FormatChangeLine(l) + "\n";
-  return out;
-}
 
 class StoreTest : public ::testing::Test {
  protected:
@@ -56,24 +51,12 @@ class StoreTest : public ::testing::Test {
 // reparents, additions, removals; a spec with hysteresis and a threshold.
 struct Stream {
   std::mt19937 rng;
-  std::vector<std::string> mugs, tables;
-  std::vector<Vec3> tops;
+  testing::OfficeSpots spots;
   int added = 0, n = 0;
 
   size_t Pick(size_t k) { return std::uniform_int_distribution<size_t>(0, k - 1)(rng); }
 
-  Stream(const World& w, unsigned seed) : rng(seed) {
-    for (InstanceId id : w.instances()) {
-      const std::string& cls = w.model(w.instance(id).model()).class_name;
-      const Aabb3& b = w.geometry(id)->aabb3;
-      if (w.taxonomy().IsA(cls, "Mug")) mugs.push_back(w.instance(id).name());
-      if (w.taxonomy().IsA(cls, "Table")) {
-        tables.push_back(w.instance(id).name());
-        tops.push_back(Vec3(0.5 * (b.min.x() + b.max.x()),
-                            0.5 * (b.min.y() + b.max.y()), b.max.z() + 0.001));
-      }
-    }
-  }
+  Stream(const World& w, unsigned seed) : rng(seed), spots(w) {}
 
   UpdateBatch Next() {
     UpdateBatch b;
@@ -95,21 +78,21 @@ struct Stream {
     const size_t kind = Pick(10);
     const double t = 100.0 + n;
     if (kind < 6) {
-      const Vec3 p = tops[Pick(tops.size())] + Vec3(0.07 * static_cast<double>(Pick(5)), 0, 0);
-      b.Pose(mugs[Pick(mugs.size())], MakeTransform(p, Mat3::Identity()));
+      const Vec3 p = spots.tops[Pick(spots.tops.size())] + Vec3(0.07 * static_cast<double>(Pick(5)), 0, 0);
+      b.Pose(spots.mugs[Pick(spots.mugs.size())], MakeTransform(p, Mat3::Identity()));
     } else if (kind < 7) {
-      b.Reparent(mugs[Pick(mugs.size())], tables[Pick(tables.size())]);
+      b.Reparent(spots.mugs[Pick(spots.mugs.size())], spots.tables[Pick(spots.tables.size())]);
     } else if (kind < 8) {
-      b.Pose(tables[Pick(tables.size())],
-             MakeTransform(tops[Pick(tops.size())] - Vec3(0, 0, 0.75), Mat3::Identity()));
+      b.Pose(spots.tables[Pick(spots.tables.size())],
+             MakeTransform(spots.tops[Pick(spots.tops.size())] - Vec3(0, 0, 0.75), Mat3::Identity()));
     } else if (kind < 9) {
       const std::string name = "mug_new_" + std::to_string(added++);
-      b.Add(name, "mug", "map", MakeTransform(tops[Pick(tops.size())], Mat3::Identity()));
-      mugs.push_back(name);
+      b.Add(name, "mug", "map", MakeTransform(spots.tops[Pick(spots.tops.size())], Mat3::Identity()));
+      spots.mugs.push_back(name);
     } else {
-      const size_t k = Pick(mugs.size());
-      b.Remove(mugs[k]);
-      mugs.erase(mugs.begin() + static_cast<long>(k));
+      const size_t k = Pick(spots.mugs.size());
+      b.Remove(spots.mugs[k]);
+      spots.mugs.erase(spots.mugs.begin() + static_cast<long>(k));
     }
     for (auto& u : b.updates) u.t = t;
     return b;
@@ -123,8 +106,8 @@ TEST_F(StoreTest, AReopenedMapEqualsTheMapThatNeverStopped) {
   const std::string path = Path("office.semap");
   rules::SemanticMap reference(LoadScene(kOffice));
   std::optional<Opened> live(CreateStore(path, kOffice, options));
-  ASSERT_EQ(Text(live->map.InitialGrounding().changes),
-            Text(reference.InitialGrounding().changes));
+  ASSERT_EQ(testing::ChangeText(live->map.InitialGrounding().changes),
+            testing::ChangeText(reference.InitialGrounding().changes));
   Stream stream(reference.engine().world(), 5);
   std::mt19937 when(9);
   int reopens = 0, from_snapshot = 0, with_replay = 0;
@@ -137,7 +120,7 @@ TEST_F(StoreTest, AReopenedMapEqualsTheMapThatNeverStopped) {
       auto got = incremental::ApplyRecorded(live->map, b, live->store,
                                             live->store.base());
       ASSERT_TRUE(got) << got.errors().front().ToString();
-      ASSERT_EQ(Text(got->changes), Text(want->changes));
+      ASSERT_EQ(testing::ChangeText(got->changes), testing::ChangeText(want->changes));
     }
     live.reset();  // the process stops
     live.emplace(OpenStore(path, options));
@@ -147,8 +130,8 @@ TEST_F(StoreTest, AReopenedMapEqualsTheMapThatNeverStopped) {
     SCOPED_TRACE("reopen " + std::to_string(reopens));
     ASSERT_EQ(live->map.engine().seq(), reference.engine().seq());
     ASSERT_EQ(live->store.seq(), reference.engine().seq());
-    ASSERT_EQ(Text(live->map.InitialGrounding().changes),
-              Text(reference.InitialGrounding().changes));
+    ASSERT_EQ(testing::ChangeText(live->map.InitialGrounding().changes),
+              testing::ChangeText(reference.InitialGrounding().changes));
   }
   EXPECT_EQ(reopens, 10);
   EXPECT_GT(from_snapshot, 2);
@@ -311,7 +294,7 @@ TEST_F(StoreTest, ABatchThatDoesNotFitIsRefusedAndChangesNothing) {
   int refused = 0, recorded = 0;
   for (int i = 0; i < 400 && refused < 3; ++i) {
     const UpdateBatch b = gen.Next();
-    const std::string before = Text(live.map.InitialGrounding().changes);
+    const std::string before = testing::ChangeText(live.map.InitialGrounding().changes);
     const uint64_t seq = live.map.engine().seq();
     auto r = incremental::ApplyRecorded(live.map, b, live.store, live.store.base());
     if (r) {
@@ -323,18 +306,18 @@ TEST_F(StoreTest, ABatchThatDoesNotFitIsRefusedAndChangesNothing) {
         << r.errors().front().ToString();
     EXPECT_EQ(live.map.engine().seq(), seq);
     EXPECT_EQ(live.store.seq(), seq);
-    EXPECT_EQ(Text(live.map.InitialGrounding().changes), before);
+    EXPECT_EQ(testing::ChangeText(live.map.InitialGrounding().changes), before);
     EXPECT_FALSE(live.store.History({}).empty());  // reads still served
   }
   EXPECT_GT(recorded, 0);
   ASSERT_GT(refused, 0);
   EXPECT_EQ(live.store.counters().refused, static_cast<uint64_t>(refused));
   const uint64_t seq = live.store.seq();
-  const std::string facts = Text(live.map.InitialGrounding().changes);
+  const std::string facts = testing::ChangeText(live.map.InitialGrounding().changes);
   // Without the cap, the store reopens with exactly what was acknowledged.
   live = Opened(OpenStore(path));
   EXPECT_EQ(live.store.seq(), seq);
-  EXPECT_EQ(Text(live.map.InitialGrounding().changes), facts);
+  EXPECT_EQ(testing::ChangeText(live.map.InitialGrounding().changes), facts);
 }
 
 TEST_F(StoreTest, RetentionPrunesOnlyClosedIntervals) {
