@@ -579,7 +579,6 @@ class Daemon::Impl {
   // update loop; an explanation reads a few facts). Pair and nearest
   // queries go to the query thread.
   void Answer(const semap_QueryRequest& req) {
-    --c_.samples;  // not an update sample
     if (req.why == nullptr || req.why[0] == '\0') {
       QueryJob job;
       job.request_id = req.request_id;
