@@ -22,8 +22,12 @@ sanitize_cmake_args=(
 # per seed of the engine differential.
 export SEMAP_QUERY_SEEDS="${SEMAP_QUERY_SEEDS:-1}"
 export SEMAP_DIFF_BATCHES="${SEMAP_DIFF_BATCHES:-60}"
-# Ten SIGKILLs of the store's crash test instead of fifty.
+# Ten SIGKILLs of the store's crash tests instead of fifty; ten geometry
+# seeds instead of sixty; a tenth of the iterations of the randomized solid
+# tests (tests/common/test_scale.h).
 export SEMAP_CRASH_KILLS="${SEMAP_CRASH_KILLS:-10}"
+export SEMAP_GEOMETRY_SEEDS="${SEMAP_GEOMETRY_SEEDS:-10}"
+export SEMAP_TEST_SCALE="${SEMAP_TEST_SCALE:-0.1}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$sanitize_root/.ci/ubsan.supp}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$sanitize_root/.ci/lsan.supp:print_suppressions=0}"

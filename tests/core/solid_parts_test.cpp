@@ -23,6 +23,7 @@
 #include "core/spatial/metric.h"
 #include "core/spatial/topology.h"
 #include "tests/common/mesh_reference.h"
+#include "tests/common/test_scale.h"
 
 namespace semap {
 namespace {
@@ -191,7 +192,7 @@ Aabb3 GrownPart(std::mt19937& rng, const Boxes& boxes) {
 
 TEST(SolidParts, BoxUnionDistanceIsSmallestBoxPairDistance) {
   std::mt19937 rng(11);
-  for (int iter = 0; iter < 150; ++iter) {
+  for (int iter = 0; iter < testing::Scaled(150); ++iter) {
     const Boxes a = RandomUnion(rng, 4);
     const Boxes b = RandomUnion(rng, 3);
     SCOPED_TRACE(Describe(a) + " vs " + Describe(b));

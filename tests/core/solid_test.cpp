@@ -25,6 +25,7 @@
 #include "core/spatial/topology.h"
 #include "tests/common/expect_error.h"
 #include "tests/common/mesh_reference.h"
+#include "tests/common/test_scale.h"
 
 namespace semap {
 namespace {
@@ -463,7 +464,7 @@ Transform RandomPose(std::mt19937& rng, double spread) {
 TEST(SolidRandomized, AabbFastPathsMatchSampledReference) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> grid(0, 4);
-  for (int iter = 0; iter < 150; ++iter) {
+  for (int iter = 0; iter < testing::Scaled(150); ++iter) {
     SCOPED_TRACE(iter);
     // Boxes on a coarse integer grid, so touching and equal faces are
     // frequent.
@@ -520,7 +521,7 @@ TEST(SolidRandomized, AabbFastPathsMatchSampledReference) {
 TEST(SolidRandomized, ObbSatMatchesHullReference) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> size(0.2, 1.5);
-  for (int iter = 0; iter < 150; ++iter) {
+  for (int iter = 0; iter < testing::Scaled(150); ++iter) {
     SCOPED_TRACE(iter);
     const GeometrySet a = SetOf(MeshOf(BoxShape(Vec3(size(rng), size(rng),
                                                      size(rng)))),
