@@ -400,14 +400,21 @@ std::optional<QueryAnswer> QueryClient::Why(const std::string& fact,
   return Send(QueryOptions{}, fact, timeout_ms);
 }
 
+std::optional<QueryAnswer> QueryClient::History(const std::string& filter,
+                                                int timeout_ms) {
+  return Send(QueryOptions{}, "", timeout_ms, filter);
+}
+
 std::optional<QueryAnswer> QueryClient::Send(const QueryOptions& q,
                                              const std::string& why,
-                                             int timeout_ms) {
+                                             int timeout_ms,
+                                             const std::string& history) {
   const uint64_t id = impl_->next_id++;
   semap_QueryRequest s = internal::ToSample(q);
   s.request_id = id;
   s.client_id = Borrow(impl_->client_id);
   s.why = Borrow(why);
+  s.history = Borrow(history);
   Write(impl_->request, &s, "dds_write(QueryRequest)");
 
   const auto deadline = std::chrono::steady_clock::now() +
@@ -425,6 +432,7 @@ std::optional<QueryAnswer> QueryClient::Send(const QueryOptions& q,
           a.error = internal::Str(r.error);
           a.holds = r.holds;
           a.explanation = internal::Str(r.explanation);
+          a.intervals = internal::Str(r.intervals);
           a.seq = r.seq;
           for (uint32_t k = 0; k < r.rows._length; ++k) {
             const semap_QueryRow& row = r.rows._buffer[k];

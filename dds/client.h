@@ -183,6 +183,7 @@ struct QueryAnswer {
   std::vector<QueryRowValue> rows;
   bool holds = false;       // why requests
   std::string explanation;  // why requests: `semap why --json`'s object
+  std::string intervals;    // history requests: `semap history --json`'s lines
   /** The seq of the world the answer was computed on. */
   uint64_t seq = 0;
 };
@@ -209,11 +210,16 @@ class QueryClient {
   /** Asks why a fact holds (`Office(room_4)`), as `semap why`.
    * @returns nothing on timeout. */
   std::optional<QueryAnswer> Why(const std::string& fact, int timeout_ms);
+  /** Asks for fact intervals (semapd --store), as `semap history`: `filter`
+   * is the JSON object of QueryRequest.history.
+   * @returns nothing on timeout. */
+  std::optional<QueryAnswer> History(const std::string& filter, int timeout_ms);
   const std::string& client_id() const;
 
  private:
   std::optional<QueryAnswer> Send(const QueryOptions& q, const std::string& why,
-                                  int timeout_ms);
+                                  int timeout_ms,
+                                  const std::string& history = "");
   class Impl;
   std::unique_ptr<Impl> impl_;
 };

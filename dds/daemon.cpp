@@ -73,6 +73,7 @@ struct QueryJob {
   uint64_t request_id = 0;
   std::string client_id;
   QueryOptions options;
+  std::string history;  // a history request's JSON filter (else empty)
 };
 
 // The scene's specs that reparent frames: the replica needs their facts.
@@ -174,6 +175,7 @@ class Daemon::Impl {
         map_(std::move(source.map)),
         base_(std::move(source.base)),
         store_(std::move(source.store)),
+        store_path_(store_ ? store_->path() : std::string()),
         replica_start_(incremental::TakeCheckpoint(base_, map_.engine())),
         replica_classes_(DerivedClassChanges(map_.DerivedFacts())) {
     if (!opt_.log) {
@@ -584,6 +586,7 @@ class Daemon::Impl {
       job.request_id = req.request_id;
       job.client_id = internal::Str(req.client_id);
       job.options = internal::FromSample(req);
+      job.history = internal::Str(req.history);
       {
         std::lock_guard<std::mutex> lock(mu_);
         jobs_.push_back(std::move(job));
@@ -684,7 +687,43 @@ class Daemon::Impl {
 
   // Answers one pair or nearest query on the replica; a bad request gets
   // ok=false with the message, never an exception out of the thread.
+  // A history request, on the query thread: the store read through a
+  // read-only connection of its own (WAL: the batch path goes on writing).
+  void AnswerHistory(const QueryJob& job) {
+    ++queries_;
+    char* client_id = const_cast<char*>(job.client_id.c_str());
+    std::vector<semap_QueryRow> rows;
+    const uint64_t seq = replica_->seq();
+    std::string error;
+    try {
+      if (store_path_.empty()) {
+        throw Error(ErrorCode::kInvalidState, "QueryRequest.history",
+                    "semapd runs without --store: it keeps no fact history");
+      }
+      if (!history_) history_.emplace(store::OpenForReading(store_path_));
+      const store::HistoryQuery q =
+          store::HistoryQueryFromJson(job.history, "QueryRequest.history");
+      const std::optional<double> now = history_->last_time();
+      std::string lines;
+      for (const store::Interval& i : history_->History(q)) {
+        lines += store::IntervalToJson(i, now) + "\n";
+      }
+      WriteReply(job.request_id, client_id, true, error, rows, seq, false, "",
+                 lines);
+      return;
+    } catch (const Error& e) {
+      error = e.info().ToString();
+    } catch (const std::exception& e) {
+      error = std::string("history query failed: ") + e.what();
+    }
+    QueryFailed(job.request_id, client_id, error, seq);
+  }
+
   void AnswerQuery(const QueryJob& job) {
+    if (!job.history.empty()) {
+      AnswerHistory(job);
+      return;
+    }
     ++queries_;
     const World& world = replica_->world();
     const uint64_t seq = replica_->seq();
@@ -745,10 +784,12 @@ class Daemon::Impl {
   void WriteReply(uint64_t request_id, char* client_id, bool ok,
                   const std::string& error, std::vector<semap_QueryRow>& rows,
                   uint64_t seq, bool holds = false,
-                  const std::string& explanation = "") {
+                  const std::string& explanation = "",
+                  const std::string& intervals = "") {
     semap_QueryReply r{};
     r.holds = holds;
     r.explanation = const_cast<char*>(explanation.c_str());
+    r.intervals = const_cast<char*>(intervals.c_str());
     r.request_id = request_id;
     r.client_id = client_id;
     r.seq = seq;
@@ -891,6 +932,8 @@ class Daemon::Impl {
   // batches (none without --store).
   SceneDescription base_;
   std::optional<store::Store> store_;
+  std::string store_path_;  // for the query thread's own connection
+  std::optional<store::Store> history_;  // query thread: read-only
 
   // The query thread: its replica (built on the thread from the map's state
   // at startup), and what the update loop hands it.

@@ -17,6 +17,8 @@
 #include <thread>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
 #include "core/query/relation_spec.h"
 #include "incremental/checkpoint.h"
 #include "incremental/update_batch.h"
@@ -811,6 +813,82 @@ Opened OpenStore(const std::string& path, const StoreOptions& options) {
   impl->StartPruner();
   return Opened{StoreAccess::Make(std::move(impl)), std::move(*map), replayed,
                 from};
+}
+
+std::optional<double> IntervalDuration(const Interval& i,
+                                       std::optional<double> now) {
+  if (!i.t_from) return std::nullopt;
+  if (i.t_to) return *i.t_to - *i.t_from;
+  if (now) return *now - *i.t_from;
+  return std::nullopt;
+}
+
+std::string IntervalToJson(const Interval& i, std::optional<double> now) {
+  using nlohmann::json;
+  auto opt = [](const auto& v) { return v ? json(*v) : json(); };
+  json j;
+  j["rel"] = i.rel;
+  j["subject"] = i.subject;
+  if (!i.object.empty()) j["object"] = i.object;
+  if (!i.label.empty()) j["label"] = i.label;
+  if (i.value) j["value"] = *i.value;
+  j["from_seq"] = i.from_seq;
+  j["to_seq"] = opt(i.to_seq);
+  j["t_from"] = opt(i.t_from);
+  j["t_to"] = opt(i.t_to);
+  j["duration"] = opt(IntervalDuration(i, now));
+  return j.dump();
+}
+
+HistoryQuery HistoryQueryFromJson(const std::string& text,
+                                  const std::string& where) {
+  using nlohmann::json;
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    throw Error(ErrorCode::kParse, where,
+                "a history request must be a JSON object");
+  }
+  auto bad = [&](const std::string& key, const std::string& want) {
+    return Error(ErrorCode::kBadValue, where + " " + key, key + " must be " + want);
+  };
+  HistoryQuery q;
+  int times = 0;
+  for (const auto& [key, v] : j.items()) {
+    if (key == "rel" || key == "subject" || key == "object") {
+      if (!v.is_string()) throw bad(key, "a string");
+      (key == "rel" ? q.rel : key == "subject" ? q.subject : q.object) =
+          v.get<std::string>();
+    } else if (key == "at") {
+      if (!v.is_number()) throw bad(key, "a number (seconds)");
+      q.at = v.get<double>();
+      ++times;
+    } else if (key == "between") {
+      if (!v.is_array() || v.size() != 2 || !v[0].is_number() ||
+          !v[1].is_number()) {
+        throw bad(key, "two numbers [t1, t2]");
+      }
+      q.from = v[0].get<double>();
+      q.to = v[1].get<double>();
+      ++times;
+    } else if (key == "at_seq") {
+      if (!v.is_number_unsigned()) throw bad(key, "a batch number");
+      q.at_seq = v.get<uint64_t>();
+      ++times;
+    } else if (key == "open" || key == "last") {
+      if (!v.is_boolean()) throw bad(key, "true or false");
+      (key == "open" ? q.open_only : q.last_only) = v.get<bool>();
+    } else {
+      throw Error(ErrorCode::kBadValue, where,
+                  "unknown key \"" + key +
+                      "\" (rel, subject, object, at, between, at_seq, open, "
+                      "last)");
+    }
+  }
+  if (times > 1) {
+    throw Error(ErrorCode::kBadValue, where,
+                "at most one of at, between and at_seq");
+  }
+  return q;
 }
 
 Store OpenForReading(const std::string& path) {

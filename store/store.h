@@ -76,6 +76,26 @@ struct HistoryQuery {
   bool last_only = false;          // per fact, only the latest interval
 };
 
+/** How long the interval lasted, in seconds; an open one until `now` (the
+ * last batch's time). None without a start time (seq 0) or an end. */
+std::optional<double> IntervalDuration(const Interval& i,
+                                       std::optional<double> now);
+
+/** One interval as the JSON object of `semap history --json` (and of the
+ * DDS history reply): rel, subject, object and label when not empty, value,
+ * from_seq, to_seq, t_from, t_to, duration (null when unknown). */
+std::string IntervalToJson(const Interval& i, std::optional<double> now);
+
+/**
+ * A HistoryQuery from a JSON object with the options of `semap history`:
+ * {"rel", "subject", "object": strings, "at": t, "between": [t1, t2],
+ * "at_seq": n, "open": bool, "last": bool}, all optional.
+ * @throws Error kParse (not a JSON object), kBadValue (an unknown key, a
+ *   wrong type, more than one of at / between / at_seq), located `where`.
+ */
+HistoryQuery HistoryQueryFromJson(const std::string& text,
+                                  const std::string& where);
+
 struct StoreCounters {
   uint64_t batches = 0;       // recorded by this process
   uint64_t refused = 0;       // batches not recorded (full disk, I/O)

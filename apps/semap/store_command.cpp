@@ -16,8 +16,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "apps/semap/check_command.h"
 #include "store/store.h"
 
@@ -37,15 +35,6 @@ std::string Num(double v) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-// Seconds the interval lasted; an open one until `now` (the last batch).
-std::optional<double> Duration(const store::Interval& i,
-                               std::optional<double> now) {
-  if (!i.t_from) return std::nullopt;
-  if (i.t_to) return *i.t_to - *i.t_from;
-  if (now) return *now - *i.t_from;
-  return std::nullopt;
 }
 
 std::string FactText(const store::Interval& i) {
@@ -76,24 +65,13 @@ int RunHistory(HistoryArgs& a) {
   double total = 0.0;
   size_t timed = 0;
   for (const store::Interval& i : rows) {
-    const std::optional<double> d = Duration(i, now);
+    const std::optional<double> d = store::IntervalDuration(i, now);
     if (d) {
       total += *d;
       ++timed;
     }
     if (a.json) {
-      nlohmann::json j;
-      j["rel"] = i.rel;
-      j["subject"] = i.subject;
-      if (!i.object.empty()) j["object"] = i.object;
-      if (!i.label.empty()) j["label"] = i.label;
-      if (i.value) j["value"] = *i.value;
-      j["from_seq"] = i.from_seq;
-      j["to_seq"] = i.to_seq ? nlohmann::json(*i.to_seq) : nlohmann::json();
-      j["t_from"] = i.t_from ? nlohmann::json(*i.t_from) : nlohmann::json();
-      j["t_to"] = i.t_to ? nlohmann::json(*i.t_to) : nlohmann::json();
-      j["duration"] = d ? nlohmann::json(*d) : nlohmann::json();
-      out += j.dump() + "\n";
+      out += store::IntervalToJson(i, now) + "\n";
       continue;
     }
     out += FactText(i);

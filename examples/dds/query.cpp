@@ -2,7 +2,9 @@
 // semap-dds-query: asks semapd one one-shot query over DDS (QueryRequest /
 // QueryReply) with the options of `semap query`, and prints the rows as
 // `semap query --json` does; with --why FACT it prints the explanation as
-// `semap why --json` does (exit 1 when the fact does not hold). A reply
+// `semap why --json` does (exit 1 when the fact does not hold); with
+// --history JSON the fact intervals of a semapd with --store, as `semap
+// history --json` prints them. A reply
 // with ok=false prints the daemon's message on stderr and exits 3; no reply
 // in --timeout-ms exits 4.
 // Run it inside scripts/netns.sh.
@@ -40,6 +42,10 @@ int main(int argc, char** argv) {
   app.add_flag("--per-link", q.per_link, "test link by link");
   std::string why;
   app.add_option("--why", why, "explain a fact (as semap why) instead of a query");
+  std::string history;
+  app.add_option("--history", history,
+                 "fact intervals (semapd --store): a JSON object of semap "
+                 "history's options, e.g. {\"rel\": \"on\", \"last\": true}");
   app.add_option("--timeout-ms", timeout_ms, "wait for semapd and the reply");
   app.add_option("--repeat", repeat, "ask the same query N times (prints the last)");
   CLI11_PARSE(app, argc, argv);
@@ -52,7 +58,9 @@ int main(int argc, char** argv) {
     }
     std::optional<semap::dds::QueryAnswer> a;
     for (int i = 0; i < std::max(repeat, 1); ++i) {
-      a = why.empty() ? client.Ask(q, timeout_ms) : client.Why(why, timeout_ms);
+      a = !history.empty() ? client.History(history, timeout_ms)
+          : why.empty()    ? client.Ask(q, timeout_ms)
+                           : client.Why(why, timeout_ms);
       if (!a) {
         std::fprintf(stderr, "semap-dds-query: no reply in %d ms\n", timeout_ms);
         return 4;
@@ -64,6 +72,7 @@ int main(int argc, char** argv) {
     }
     std::string out;
     if (!why.empty()) out = a->explanation + "\n";
+    if (!history.empty()) out = a->intervals;
     for (const auto& r : a->rows) {
       out += q.nearest_to.empty()
                  ? semap::FormatQueryLine(q.test, r.subject, r.object, r.value,

@@ -29,7 +29,7 @@ gtest_discover_tests(semap_dds_convert_tests DISCOVERY_TIMEOUT 60)
 # topics; one-shot queries over DDS, a publisher killed mid-stream, two
 # publishers; a long query while updates flow, and the query work limit.
 foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
-        query_concurrent query_limit kernel_failure store_crash flood)
+        query_concurrent query_limit kernel_failure store_crash flood history)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}

@@ -26,6 +26,9 @@
 #               PoseUpdate as its own batch, and supersedes queued transforms
 #               of a frame by later ones (counted as coalesced); the last
 #               pose of every frame is the one that holds
+#   history     a history request over DDS answers what `semap history
+#               --json` answers on the same live store; without --store the
+#               request gets ok=false and a message
 #   store_crash semapd --store fed by a publisher, SIGKILLed
 #               SEMAP_CRASH_KILLS times (default 50) at random moments and at
 #               the points of its batch path, reopened each time with
@@ -403,6 +406,34 @@ with open(sys.argv[1], "w") as f:
       grep -q "\"rel\":\"mug_on_table\",\"subject\":\"mug_$k\"" "$tmp/facts.out" && fail "mug_$k still on a table"
     done
     echo "flood: $(cat "$tmp/flood.out"); semapd took all 25000 samples, applied $applied, coalesced $coalesced"
+    ;;
+  history)
+    scene="$src/tests/data/store/two_rooms.yaml"
+    cat >"$tmp/u.jsonl" <<'JSON'
+{"pose": {"frame": "mug_1", "xyz": [6, 1, 0], "quat": [0, 0, 0, 1]}}
+{"pose": {"frame": "mug_1", "xyz": [2, 2, 0.75], "quat": [0, 0, 0, 1]}}
+{"pose": {"frame": "mug_1", "xyz": [6, 1, 0], "quat": [0, 0, 0, 1]}}
+JSON
+    start_daemon --store "$tmp/s.semap" --no-ros
+    "$pub" "${common[@]}" replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
+    "$sub" "${common[@]}" --until-seq 3 --wait-ms 20000 --idle-ms 15000 >/dev/null 2>"$tmp/sub.err" || fail "until seq 3"
+    filter='{"rel": "in_room", "subject": "mug_1"}'
+    "$qry" "${common[@]}" --history "$filter" >"$tmp/dds.out" 2>"$tmp/qry.err" || fail "history request"
+    "$cli" history "$tmp/s.semap" --rel in_room --subject mug_1 --json >"$tmp/cli.out" 2>"$tmp/cli.err" || fail "semap history"
+    [[ $(wc -l <"$tmp/cli.out") -eq 4 ]] || fail "want 4 intervals of in_room(mug_1, ...)"
+    diff "$tmp/cli.out" "$tmp/dds.out" >"$tmp/diff.err" || fail "DDS history differs from semap history"
+    rc=0
+    "$qry" "${common[@]}" --history '{"rel": 3}' >/dev/null 2>"$tmp/bad.err" || rc=$?
+    [[ $rc -eq 3 ]] || fail "a bad filter is not ok=false (exit $rc)"
+    grep -q 'rel must be a string' "$tmp/bad.err" || fail "bad filter message"
+    stop_daemon
+    start_daemon --no-ros
+    rc=0
+    "$qry" "${common[@]}" --history "$filter" >/dev/null 2>"$tmp/nostore.err" || rc=$?
+    [[ $rc -eq 3 ]] || fail "history without a store is not ok=false (exit $rc)"
+    grep -q 'without --store' "$tmp/nostore.err" || fail "no-store message"
+    stop_daemon
+    echo "history: 4 intervals over DDS equal to semap history --json; bad filter and no store refused"
     ;;
   store_crash)
     scene="$src/tests/data/store/two_rooms.yaml"
