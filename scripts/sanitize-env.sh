@@ -28,6 +28,9 @@ export SEMAP_DIFF_BATCHES="${SEMAP_DIFF_BATCHES:-60}"
 export SEMAP_CRASH_KILLS="${SEMAP_CRASH_KILLS:-10}"
 export SEMAP_GEOMETRY_SEEDS="${SEMAP_GEOMETRY_SEEDS:-10}"
 export SEMAP_TEST_SCALE="${SEMAP_TEST_SCALE:-0.1}"
+# The rt/tf flood at a quarter of the Release rate (semapd's DDS receive
+# thread is slower here too).
+export SEMAP_FLOOD_RATE="${SEMAP_FLOOD_RATE:-5000}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1:suppressions=$sanitize_root/.ci/ubsan.supp}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$sanitize_root/.ci/lsan.supp:print_suppressions=0}"

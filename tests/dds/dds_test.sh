@@ -20,8 +20,11 @@
 #               rejected and rolled back; the daemon serves on
 #   query_limit a pair query over --query-max-pairs gets ok=false (too
 #               large) and the daemon serves on
-#   flood       a ROS 2-style rt/tf publisher writing 20000 messages as fast
-#               as it can, then 5000 semap PoseUpdates as fast as they go:
+#   flood       a ROS 2-style rt/tf publisher writing 20000 messages at
+#               SEMAP_FLOOD_RATE a second (default 20000, faster than semapd
+#               applies them as batches: a keep-last 100 reader taken
+#               between batches lost most of them), then 5000 semap
+#               PoseUpdates as fast as they go:
 #               semapd takes every sample (none lost), applies every
 #               PoseUpdate as its own batch, and supersedes queued transforms
 #               of a frame by later ones (counted as coalesced); the last
@@ -372,7 +375,7 @@ case "$mode" in
     flood="$bin/tests/dds/semap-dds-tf-flood"
     start_daemon
     frames=(mug_1 mug_2 mug_3 mug_4 mug_5 mug_6 mug_7 mug_8 mug_9 mug_10)
-    "$flood" 20000 "${frames[@]}" >"$tmp/flood.out" 2>"$tmp/flood.err" || fail "tf flood"
+    "$flood" 20000 "${SEMAP_FLOOD_RATE:-20000}" "${frames[@]}" >"$tmp/flood.out" 2>"$tmp/flood.err" || fail "tf flood"
     "${PYTHON:-python3}" -c '
 import json, sys
 with open(sys.argv[1], "w") as f:
