@@ -25,7 +25,8 @@ set_target_properties(semap_dds_types PROPERTIES LINKER_LANGUAGE C)
 add_library(semap_dds STATIC
   convert.cpp
   daemon.cpp
-  client.cpp)
+  client.cpp
+  security.cpp)
 add_library(semap::dds ALIAS semap_dds)
 target_include_directories(semap_dds PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -55,9 +55,8 @@ bool WaitSubscriptionMatched(dds_entity_t r, uint32_t n, int timeout_ms) {
 
 // A participant with a waitset and helpers to make entities.
 struct Node {
-  explicit Node(uint32_t domain) {
-    participant = Entity(dds_create_participant(domain, nullptr, nullptr),
-                         "dds_create_participant");
+  explicit Node(const Endpoint& endpoint) {
+    participant = internal::CreateParticipant(endpoint);
     waitset = Entity(dds_create_waitset(participant.get()), "dds_create_waitset");
   }
   dds_entity_t Topic(const dds_topic_descriptor_t* d, const std::string& n) {
@@ -133,7 +132,7 @@ int64_t MonotonicNanoseconds() { return internal::MonotonicNs(); }
 
 class UpdatePublisher::Impl {
  public:
-  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+  explicit Impl(const Endpoint& ep) : node(ep) {
     Qos q;
     internal::SetReliableKeepAll(q);
     pose = node.Writer(node.Topic(&semap_PoseUpdate_desc, ep.pose_topic()), q);
@@ -248,7 +247,7 @@ bool UpdatePublisher::WaitForAcks(int timeout_ms) {
 
 class ChangeSubscriber::Impl {
  public:
-  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+  explicit Impl(const Endpoint& ep) : node(ep) {
     Qos q;
     internal::SetReliableKeepAll(q);
     changes = node.Reader(
@@ -309,7 +308,7 @@ std::optional<DaemonStatus> ChangeSubscriber::Status() {
 
 class FactSubscriber::Impl {
  public:
-  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+  explicit Impl(const Endpoint& ep) : node(ep) {
     Qos q;
     internal::SetTransientLocal(q, 1);
     facts =
@@ -356,7 +355,7 @@ const std::map<FactSubscriber::Key, ChangeLine>& FactSubscriber::facts()
 
 class QueryClient::Impl {
  public:
-  Impl(const Endpoint& ep, std::string id) : node(ep.domain), client_id(std::move(id)) {
+  Impl(const Endpoint& ep, std::string id) : node(ep), client_id(std::move(id)) {
     if (client_id.empty()) {
       client_id = "client-" + std::to_string(::getpid()) + "-" +
                   std::to_string(reinterpret_cast<uintptr_t>(this)) + "-" +
@@ -449,7 +448,7 @@ std::optional<QueryAnswer> QueryClient::Send(const QueryOptions& q,
 
 class RosPublisher::Impl {
  public:
-  explicit Impl(uint32_t domain) : node(domain) {
+  explicit Impl(const Endpoint& ep) : node(ep) {
     // The rmw disables autodispose (writer_data_lifecycle false).
     Qos tfq;
     dds_qset_reliability(tfq.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
@@ -474,8 +473,8 @@ class RosPublisher::Impl {
   dds_entity_t tf = 0, tf_static = 0, joints = 0;
 };
 
-RosPublisher::RosPublisher(uint32_t domain)
-    : impl_(std::make_unique<Impl>(domain)) {}
+RosPublisher::RosPublisher(const Endpoint& endpoint)
+    : impl_(std::make_unique<Impl>(endpoint)) {}
 RosPublisher::RosPublisher(RosPublisher&&) noexcept = default;
 RosPublisher& RosPublisher::operator=(RosPublisher&&) noexcept = default;
 RosPublisher::~RosPublisher() = default;
@@ -539,7 +538,7 @@ bool RosPublisher::WaitForAcks(int timeout_ms) {
 
 class Pinger::Impl {
  public:
-  explicit Impl(const Endpoint& ep) : node(ep.domain) {
+  explicit Impl(const Endpoint& ep) : node(ep) {
     Qos q;
     internal::SetReliableKeepAll(q);
     ping = node.Writer(node.Topic(&semap_PoseUpdate_desc, ep.ping_topic()), q);

@@ -123,10 +123,11 @@ struct RosTransform {
 /** Publishes ROS 2 messages exactly as rmw_cyclonedds does: rt/tf
  * (reliable, volatile, keep-last 100), rt/tf_static (reliable,
  * transient-local, keep-last 1), rt/joint_states (reliable, volatile,
- * keep-last 10). Move-only. */
+ * keep-last 10), on the endpoint's domain (its topic prefix is not used).
+ * Move-only. */
 class RosPublisher {
  public:
-  explicit RosPublisher(uint32_t domain);
+  explicit RosPublisher(const Endpoint& endpoint);
   RosPublisher(const RosPublisher&) = delete;
   RosPublisher& operator=(const RosPublisher&) = delete;
   RosPublisher(RosPublisher&&) noexcept;

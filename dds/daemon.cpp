@@ -170,8 +170,7 @@ class Daemon::Impl {
       log(s);
     };
     const Endpoint& ep = opt_.endpoint;
-    participant_ = Entity(dds_create_participant(ep.domain, nullptr, nullptr),
-                          "dds_create_participant");
+    participant_ = internal::CreateParticipant(ep);
     const dds_entity_t pp = participant_.get();
     waitset_ = Entity(dds_create_waitset(pp), "dds_create_waitset");
 

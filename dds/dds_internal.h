@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Internal to dds/: RAII over Cyclone DDS entity handles, the return-code
 // check that turns every negative dds_return_t into a semap Error naming the
-// call, QoS helpers and the topic names. Includes <dds/dds.h>; never
-// include this from outside dds/.
+// call, QoS helpers, the participant of an endpoint and topics. Includes
+// <dds/dds.h>; never include this from outside dds/.
 #pragma once
 
 #include <dds/dds.h>
@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "core/common/error.h"
+#include "dds/topics.h"
 
 namespace semap::dds::internal {
 
@@ -84,6 +85,12 @@ inline void SetTransientLocal(const Qos& q, int depth) {
                               DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
                               DDS_LENGTH_UNLIMITED);
 }
+
+/** The participant of an endpoint on its domain: with the DDS Security
+ * properties of its identity when it names a security directory
+ * (security.cpp), plain otherwise. @throws Error kFileNotFound for a
+ * missing security file, kInvalidState when Cyclone refuses. */
+Entity CreateParticipant(const Endpoint& endpoint);
 
 /** Creates a topic of a generated type. */
 inline Entity MakeTopic(dds_entity_t participant,

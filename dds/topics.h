@@ -2,7 +2,8 @@
 // The DDS topic names semapd and its clients use (DESIGN section 5). All of
 // semap's own topics share a prefix so that tests can isolate themselves
 // (unique topic names, as Cyclone's create_unique_topic_name); the ROS 2
-// topics are fixed by rmw_cyclonedds ("rt/" + ROS name).
+// topics are fixed by rmw_cyclonedds ("rt/" + ROS name). An Endpoint also
+// says which DDS Security identity a participant takes, if any.
 #pragma once
 
 #include <cstdint>
@@ -13,10 +14,17 @@ namespace semap::dds {
 /** Default prefix of semap's own topics. */
 inline constexpr const char* kDefaultTopicPrefix = "semap/";
 
-/** Where to meet: domain id and topic prefix. Copyable value type. */
+/** Where to meet: domain id and topic prefix, and who we are when the
+ * domain is secured (dds/security.h). Copyable value type. */
 struct Endpoint {
   uint32_t domain = 0;
   std::string topic_prefix = kDefaultTopicPrefix;
+  /** DDS Security directory (certificates, governance, permissions);
+   * empty: a participant without security, as before. */
+  std::string security_dir;
+  /** The identity in security_dir: NAME_cert.pem, NAME_key.pem,
+   * NAME_permissions.p7s. */
+  std::string identity;
 
   std::string pose_topic() const { return topic_prefix + "pose"; }        // PoseUpdate
   std::string joints_topic() const { return topic_prefix + "joints"; }    // JointUpdate

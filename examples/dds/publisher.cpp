@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   try {
     auto num = [&](size_t i) { return std::stod(args.at(i)); };
     if (*tf || *js) {
-      semap::dds::RosPublisher ros(ep.domain);
+      semap::dds::RosPublisher ros(ep);
       if (!ros.WaitForSubscribers(wait_ms)) {
         std::fprintf(stderr, "semap-dds-pub: no subscriber on rt/ topics\n");
         return 1;

@@ -25,6 +25,16 @@ target_link_libraries(semap_dds_convert_tests PRIVATE semap_dds semap_dds_types
 semap_warnings(semap_dds_convert_tests)
 gtest_discover_tests(semap_dds_convert_tests DISCOVERY_TIMEOUT 60)
 
+# dds/security.cpp in process: the files of an identity and the participant
+# QoS properties, with no participant either.
+add_executable(semap_dds_security_tests security_test.cpp)
+target_include_directories(semap_dds_security_tests PRIVATE
+  ${PROJECT_SOURCE_DIR})
+target_link_libraries(semap_dds_security_tests PRIVATE semap_dds
+  semap_dds_types semap_test_common GTest::gtest_main)
+semap_warnings(semap_dds_security_tests)
+gtest_discover_tests(semap_dds_security_tests DISCOVERY_TIMEOUT 60)
+
 # The change stream, late joiners, bad samples, coalescing and the ROS 2
 # topics; one-shot queries over DDS, a publisher killed mid-stream, two
 # publishers; a long query while updates flow, and the query work limit.
