@@ -5,8 +5,10 @@
 // change stream, the current fact set and its Status. With --store, every
 // accepted batch is recorded in an embedded store before it is published,
 // and `semapd --store FILE` (no scene) comes back with the same world,
-// facts and seq. Stops cleanly on SIGINT / SIGTERM. Run it inside
-// scripts/netns.sh.
+// facts and seq. With --security DIR, its participant authenticates as
+// --identity (default semapd) and only participants whose permissions
+// allow writing the update topics are matched. Stops cleanly on SIGINT /
+// SIGTERM. Run it inside scripts/netns.sh.
 #include <atomic>
 #include <optional>
 #include <csignal>
@@ -48,6 +50,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--topic-prefix", options.endpoint.topic_prefix,
                  "prefix of semap's topics (default semap/)");
+  options.endpoint.identity = "semapd";
+  app.add_option("--security", options.endpoint.security_dir,
+                 "DDS Security directory (scripts/make-security.sh): "
+                 "authenticated participants only, topics by permissions");
+  app.add_option("--identity", options.endpoint.identity,
+                 "identity in the --security directory")
+      ->capture_default_str();
   app.add_option("--wait-subscribers", options.wait_subscribers,
                  "wait for N change subscribers before publishing seq 0");
   app.add_option("--wait-ms", options.wait_ms, "how long to wait for them");
@@ -88,10 +97,14 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(opened.replayed));
       daemon.emplace(std::move(opened), options);
     }
-    std::fprintf(stderr, "semapd: serving %s on domain %u (prefix %s)\n",
+    const std::string secure =
+        options.endpoint.security_dir.empty()
+            ? ""
+            : ", DDS Security as " + options.endpoint.identity;
+    std::fprintf(stderr, "semapd: serving %s on domain %u (prefix %s%s)\n",
                  scene_path.empty() ? store_path.c_str() : scene_path.c_str(),
                  options.endpoint.domain,
-                 options.endpoint.topic_prefix.c_str());
+                 options.endpoint.topic_prefix.c_str(), secure.c_str());
     daemon->Run(g_stop);
     const semap::dds::DaemonCounters c = daemon->counters();
     std::fprintf(stderr,

@@ -9,7 +9,8 @@
 //   tf PARENT CHILD x y z qx qy qz qw [--static]   (ROS 2 rt/tf)
 //   joint-state NAME=POS...                        (ROS 2 rt/joint_states)
 // Waits for the daemon's readers first and for acknowledgements at the end.
-// Run it inside scripts/netns.sh.
+// With --security DIR --identity NAME it joins a secured domain as NAME
+// (dds/README.md, Security). Run it inside scripts/netns.sh.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -87,6 +88,13 @@ int main(int argc, char** argv) {
   int wait_ms = 10000;
   app.add_option("--domain", ep.domain, "DDS domain id");
   app.add_option("--topic-prefix", ep.topic_prefix, "prefix of semap's topics");
+  auto* security = app.add_option("--security", ep.security_dir,
+                                  "DDS Security directory "
+                                  "(scripts/make-security.sh)");
+  auto* identity = app.add_option("--identity", ep.identity,
+                                  "identity in the --security directory");
+  security->needs(identity);
+  identity->needs(security);
   app.add_option("--rate", rate, "samples (or office steps) per second");
   app.add_option("--wait-ms", wait_ms, "how long to wait for semapd");
 

@@ -4,7 +4,8 @@
 // `semap query --json` does; with --why FACT it prints the explanation as
 // `semap why --json` does (exit 1 when the fact does not hold). A reply
 // with ok=false prints the daemon's message on stderr and exits 3; no reply
-// in --timeout-ms exits 4.
+// in --timeout-ms exits 4. With --security DIR --identity NAME it joins a
+// secured domain as NAME.
 // Run it inside scripts/netns.sh.
 #include <cstdio>
 #include <initializer_list>
@@ -26,6 +27,13 @@ int main(int argc, char** argv) {
   int repeat = 1;
   app.add_option("--domain", ep.domain, "DDS domain id");
   app.add_option("--topic-prefix", ep.topic_prefix, "prefix of semap's topics");
+  auto* security = app.add_option("--security", ep.security_dir,
+                                  "DDS Security directory "
+                                  "(scripts/make-security.sh)");
+  auto* identity = app.add_option("--identity", ep.identity,
+                                  "identity in the --security directory");
+  security->needs(identity);
+  identity->needs(security);
   // The options of `semap query`, as text: semapd parses them.
   for (auto [flag, field] : std::initializer_list<std::pair<const char*, std::string*>>{
            {"--test", &q.test}, {"--subject", &q.subject}, {"--object", &q.object},

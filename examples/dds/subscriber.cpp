@@ -4,7 +4,8 @@
 // receives (transient-local), as `+` lines with seq 0. Stops on SIGINT /
 // SIGTERM, after --idle-ms without data, or once the daemon's Status reached
 // --until-seq (and --until-rejected) and the stream went quiet. The final
-// Status goes to stderr. Run it inside scripts/netns.sh.
+// Status goes to stderr. With --security DIR --identity NAME it joins a
+// secured domain as NAME. Run it inside scripts/netns.sh.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -42,6 +43,13 @@ int main(int argc, char** argv) {
   int wait_ms = 10000;
   app.add_option("--domain", ep.domain, "DDS domain id");
   app.add_option("--topic-prefix", ep.topic_prefix, "prefix of semap's topics");
+  auto* security = app.add_option("--security", ep.security_dir,
+                                  "DDS Security directory "
+                                  "(scripts/make-security.sh)");
+  auto* identity = app.add_option("--identity", ep.identity,
+                                  "identity in the --security directory");
+  security->needs(identity);
+  identity->needs(security);
   app.add_flag("--facts", facts, "print the current fact set and exit");
   app.add_option("--idle-ms", idle_ms, "exit after this long without data");
   app.add_option("--until-seq", until_seq, "exit once Status.seq reached N");
