@@ -37,9 +37,10 @@ gtest_discover_tests(semap_dds_security_tests DISCOVERY_TIMEOUT 60)
 
 # The change stream, late joiners, bad samples, coalescing and the ROS 2
 # topics; one-shot queries over DDS, a publisher killed mid-stream, two
-# publishers; a long query while updates flow, and the query work limit.
+# publishers; a long query while updates flow, and the query work limit;
+# semapd with DDS Security: who may move the world.
 foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
-        query_concurrent query_limit kernel_failure store_crash)
+        query_concurrent query_limit kernel_failure store_crash security)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}

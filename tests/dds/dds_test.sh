@@ -28,6 +28,13 @@
 #               samples sent, in order, none twice, none skipped; its facts
 #               equal `semap replay` of those batches; after a reopen the
 #               change stream goes on with the next seq
+#   security    semapd --security (scripts/make-security.sh): an
+#               authorised publisher moves the mug and its change arrives; an
+#               authenticated intruder whose permissions only allow reading
+#               (refused by its own participant, or, when that does not
+#               check, by semapd) and a publisher without security move
+#               nothing (Status, the daemon's sample count); missing files
+#               are named
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -483,6 +490,83 @@ PY
     done
     ((prev > kills)) || fail "only $prev batches recorded over $kills kills"
     echo "store_crash: $kills kills ($exact at exact points of the batch path), $prev batches recorded, every reopen equal to a replay"
+    ;;
+  security)
+    sec="$tmp/security"
+    "$src/scripts/make-security.sh" "$sec" --prefix "$prefix" 2>"$tmp/make.err" || fail "make-security.sh"
+    publisher=(--security "$sec" --identity publisher)
+    intruder=(--security "$sec" --identity intruder)
+    status() {  # status ARGS...: "seq applied rejected" of the latched Status, or nothing
+      "$sub" "${common[@]}" "$@" --until-seq 0 --wait-ms 20000 --idle-ms 3000 \
+        >/dev/null 2>"$tmp/status.err" || fail "status subscriber $*"
+      sed -n 's/.*"seq": \([0-9]*\), "applied": \([0-9]*\), "rejected": \([0-9]*\).*/\1 \2 \3/p' "$tmp/status.err"
+    }
+    # A missing file is named before DDS is called.
+    rc=0; "$semapd" "$scene" "${common[@]}" --security "$tmp/nowhere" >/dev/null 2>"$tmp/missing.out" || rc=$?
+    [[ $rc -eq 1 ]] && grep -q "cannot read $tmp/nowhere/identity_ca.pem" "$tmp/missing.out" \
+      || fail "semapd with a missing security dir: exit $rc, $(cat "$tmp/missing.out")"
+    rc=0; "$pub" "${common[@]}" --security "$sec" --identity nobody pose mug_fig11 0 0 0 0 0 0 1 >/dev/null 2>"$tmp/missing.out" || rc=$?
+    [[ $rc -eq 1 ]] && grep -q "cannot read $sec/nobody_cert.pem" "$tmp/missing.out" \
+      || fail "publisher with an unknown identity: exit $rc, $(cat "$tmp/missing.out")"
+    # The authorised publisher: its change arrives at a secure subscriber.
+    "$sub" "${common[@]}" "${publisher[@]}" --until-seq 1 --wait-ms 30000 --idle-ms 20000 \
+      >"$tmp/sub.out" 2>"$tmp/sub.err" &
+    sub_pid=$!
+    start_daemon --security "$sec" --wait-subscribers 1 --wait-ms 30000
+    lift=(pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277)
+    down=(pose mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277)
+    "$pub" "${common[@]}" "${publisher[@]}" --wait-ms 30000 "${lift[@]}" 2>"$tmp/pub.err" \
+      || fail "authorised publisher"
+    wait "$sub_pid" || fail "secure subscriber"
+    grep -q '"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" \
+      || fail "the authorised publisher's change did not arrive"
+    grep -q '"seq": 1, "applied": 1, "rejected": 0' "$tmp/sub.err" || fail "Status is not seq 1, applied 1"
+    # Its queries are answered; the intruder may not ask.
+    "$qry" "${common[@]}" "${publisher[@]}" --timeout-ms 20000 --why 'Office(room_2)' \
+      >"$tmp/why.out" 2>"$tmp/why.err" || fail "secure query: $(cat "$tmp/why.err")"
+    [[ -s "$tmp/why.out" ]] || fail "secure query: no answer"
+    rc=0; "$qry" "${common[@]}" "${intruder[@]}" --timeout-ms 5000 --why 'Office(room_2)' \
+      >/dev/null 2>"$tmp/intruder_q.out" || rc=$?
+    [[ $rc -ne 0 ]] || fail "the intruder's query was answered"
+    # The intruder (same CA, read-only permissions): its writers are refused
+    # or never matched, on semap's topics and on rt/tf.
+    rc=0; "$pub" "${common[@]}" "${intruder[@]}" --wait-ms 5000 "${down[@]}" 2>"$tmp/intruder.out" || rc=$?
+    [[ $rc -ne 0 ]] || fail "the intruder's pose was accepted by its participant"
+    rc=0; "$pub" "${intruder[@]}" --wait-ms 5000 tf map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 \
+      2>"$tmp/intruder_tf.out" || rc=$?
+    [[ $rc -ne 0 ]] || fail "the intruder's rt/tf writer was matched"
+    # An intruder whose own participant does not check write access (a
+    # governance without it, signed by the same CA: what a patched library
+    # would do) creates its writers; semapd does not match them.
+    lax="$tmp/lax"
+    cp -r "$sec" "$lax"
+    sed 's|<enable_write_access_control>true|<enable_write_access_control>false|' \
+      "$sec/governance.xml" >"$lax/governance.xml"
+    openssl smime -sign -text -in "$lax/governance.xml" -out "$lax/governance.p7s" \
+      -signer "$sec/permissions_ca.pem" -inkey "$sec/ca_key.pem" || fail "signing the lax governance"
+    rc=0; "$pub" "${common[@]}" --security "$lax" --identity intruder --wait-ms 5000 "${down[@]}" \
+      2>"$tmp/lax.out" || rc=$?
+    [[ $rc -ne 0 ]] && grep -q "semapd not found" "$tmp/lax.out" \
+      || fail "the lax intruder: exit $rc, $(cat "$tmp/lax.out")"
+    grep -q "match_remote_writer .* security_attributes mismatch" "$tmp/semapd.err" \
+      || fail "semapd did not refuse the lax intruder's writers"
+    # A publisher without security is not matched either.
+    rc=0; "$pub" "${common[@]}" --wait-ms 5000 "${down[@]}" 2>"$tmp/plain.out" || rc=$?
+    [[ $rc -ne 0 ]] && grep -q "semapd not found" "$tmp/plain.out" || fail "a plain publisher: exit $rc, $(cat "$tmp/plain.out")"
+    rc=0; "$pub" --wait-ms 5000 tf map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 2>"$tmp/plain_tf.out" || rc=$?
+    [[ $rc -ne 0 ]] || fail "a plain rt/tf writer was matched"
+    sleep 1  # anything that reached semapd is taken by now
+    # Nothing applied: the intruder itself may read the Status (so it was
+    # authenticated and matched for reading), a plain subscriber gets none.
+    read -r seq applied rejected < <(status "${intruder[@]}")
+    [[ -n "$seq" ]] || fail "the intruder could not read the Status (authentication failed?)"
+    [[ "$seq" -eq 1 && "$applied" -eq 1 && "$rejected" -eq 0 ]] \
+      || fail "after the intruder and the plain publisher: seq $seq applied $applied rejected $rejected"
+    [[ -z "$(status)" ]] || fail "a subscriber without security read the Status"
+    stop_daemon
+    grep -q "semapd: stopped: seq 1, 1 samples, 1 applied, 0 rejected" "$tmp/semapd.err" \
+      || fail "semapd took samples besides the authorised one: $(grep stopped "$tmp/semapd.err")"
+    echo "security: authorised publisher applied (seq 1); intruder ($(grep -o 'semap-dds-pub: .*' "$tmp/intruder.out" | head -1); unchecked: not matched by semapd) and plain publisher ($(grep -o 'semapd not found' "$tmp/plain.out")) moved nothing; semapd took 1 sample"
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
