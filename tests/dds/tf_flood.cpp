@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   const long n = std::strtol(argv[1], nullptr, 10);
   const double rate = std::strtod(argv[2], nullptr);
   const std::vector<std::string> frames(argv + 3, argv + argc);
-  semap::dds::RosPublisher pub(0);
+  semap::dds::RosPublisher pub(semap::dds::Endpoint{});
   if (!pub.WaitForSubscribers(20000)) {
     std::fprintf(stderr, "semap-dds-tf-flood: no rt/tf reader\n");
     return 1;
