@@ -18,13 +18,14 @@ sanitize_cmake_args=(
 )
 # The heaviest randomized tests run fewer seeds and batches here (their
 # brute-force references are ten times slower under the sanitizers; the
-# Release stage runs them in full): one seed of the query tests, 60 batches
+# Release stage runs them in full): one seed of the query tests, 25 batches
 # per seed of the engine differential.
 export SEMAP_QUERY_SEEDS="${SEMAP_QUERY_SEEDS:-1}"
-export SEMAP_DIFF_BATCHES="${SEMAP_DIFF_BATCHES:-60}"
+export SEMAP_DIFF_BATCHES="${SEMAP_DIFF_BATCHES:-25}"
 # Ten SIGKILLs of the store's crash tests instead of fifty; ten geometry
 # seeds instead of sixty; a tenth of the iterations of the randomized solid
-# tests (tests/common/test_scale.h).
+# tests and every 11th (or so) configuration of the exhaustive box-oracle
+# grids (tests/common/test_scale.h).
 export SEMAP_CRASH_KILLS="${SEMAP_CRASH_KILLS:-10}"
 export SEMAP_GEOMETRY_SEEDS="${SEMAP_GEOMETRY_SEEDS:-10}"
 export SEMAP_TEST_SCALE="${SEMAP_TEST_SCALE:-0.1}"

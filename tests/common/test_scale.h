@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 
 namespace semap::testing {
@@ -18,6 +19,13 @@ inline int Scaled(int n) {
   const double f = env != nullptr ? std::atof(env) : 1.0;
   if (!(f > 0.0) || f >= 1.0) return n;
   return std::max(1, static_cast<int>(std::lround(n * f)));
+}
+
+/** A stride over exhaustive grids, widened by 1 / SEMAP_TEST_SCALE (plus
+ * one, so the sample does not fall on the grid's period). */
+inline size_t ScaledStride(size_t stride) {
+  const int k = static_cast<int>(std::lround(100.0 / Scaled(100)));
+  return k > 1 ? stride * static_cast<size_t>(k) + 1 : stride;
 }
 
 }  // namespace semap::testing

@@ -23,6 +23,7 @@
 #include "core/geometry/geometry_set.h"
 #include "core/geometry/mesh.h"
 #include "core/spatial/relation_test.h"
+#include "tests/common/test_scale.h"
 
 namespace semap {
 namespace {
@@ -341,7 +342,8 @@ TEST(BoxOracle, DirectionalBoxesOnTheGrid3d) {
   for (size_t i = 0; i < strides.size(); ++i) {
     Tally tally;
     CompareDirectional(Grid3d(), kDirs3d, strides[i].first,
-                       k3d[(i + 2) % k3d.size()], strides[i].second, 3, tally);
+                       k3d[(i + 2) % k3d.size()],
+                       testing::ScaledStride(strides[i].second), 3, tally);
     tally.Expect(ToString(strides[i].first));
   }
 }
@@ -385,7 +387,8 @@ TEST(BoxOracle, OnOnTheGrid) {
     const GeometrySet oset = SetOf(object);
     for (size_t k = 0; k < k3d.size(); ++k) {
       const GeometryKind sk = k3d[k];
-      const size_t stride = sk == GeometryKind::kBody ? 5 : 1;
+      const size_t stride =
+          testing::ScaledStride(sk == GeometryKind::kBody ? 5 : 1);
       const Operand oo{&oset, k3d[(k + 2) % 5], "object"};
       const std::vector<Subject>& subjects = IsPosition(sk) ? points : Grid3d();
       for (const auto& gap_scale : kGapScales) {
