@@ -9,7 +9,7 @@
 // with <store> none, normal (--sync normal) or full (--sync full, the
 // default). The store rows carry x_vs_none (their time over the no-store
 // time of the same run: 1.25 means the store costs 20 % of throughput) and
-// BM_Reopen/<batches> the time to reopen a store holding that many batches
+// BM_Reopen/<batches> (20 000 and 200 000) the time to reopen a store holding that many batches
 // (snapshots every 1000) beside BM_ReplayAll/<batches>, the same state
 // rebuilt from the scene by replaying every batch. Stores live in
 // SEMAP_BENCH_DIR (default /tmp).
@@ -189,7 +189,7 @@ void BM_ReplayAll(benchmark::State& state) {
   ReplayAllMs(n) = total / 1e6 / static_cast<double>(state.iterations());
   state.counters["ms"] = ReplayAllMs(n);
 }
-BENCHMARK(BM_ReplayAll)->Arg(20000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplayAll)->Arg(20000)->Arg(200000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_Reopen(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -208,7 +208,7 @@ void BM_Reopen(benchmark::State& state) {
   state.counters["replayed"] = static_cast<double>(replayed);
   if (ReplayAllMs(n) > 0) state.counters["x_faster_than_replay_all"] = ReplayAllMs(n) / ms;
 }
-BENCHMARK(BM_Reopen)->Arg(20000)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Reopen)->Arg(20000)->Arg(200000)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace semap
