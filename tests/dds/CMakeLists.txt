@@ -41,6 +41,7 @@ gtest_discover_tests(semap_dds_security_tests DISCOVERY_TIMEOUT 60)
 # semapd with DDS Security: who may move the world.
 foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
         query_concurrent query_limit kernel_failure store_crash flood history
+        disk_full
         security)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh

@@ -32,6 +32,10 @@
 #   history     a history request over DDS answers what `semap history
 #               --json` answers on the same live store; without --store the
 #               request gets ok=false and a message
+#   disk_full   semapd --store capped at 256 KiB (--store-max-bytes): the
+#               batches that do not fit are rejected and reported (Status,
+#               stderr), queries are still answered, and the store reopens
+#               to exactly the batches the Status acknowledged
 #   store_crash semapd --store fed by a publisher, SIGKILLed
 #               SEMAP_CRASH_KILLS times (default 50) at random moments and at
 #               the points of its batch path, reopened each time with
@@ -416,6 +420,35 @@ with open(sys.argv[1], "w") as f:
       grep -q "\"rel\":\"mug_on_table\",\"subject\":\"mug_$k\"" "$tmp/facts.out" && fail "mug_$k still on a table"
     done
     echo "flood: $(cat "$tmp/flood.out"); semapd took all 25000 samples, applied $applied, coalesced $coalesced"
+    ;;
+  disk_full)
+    scene="$src/tests/data/store/two_rooms.yaml"
+    "${PYTHON:-python3}" -c '
+import json, sys
+with open(sys.argv[1], "w") as f:
+    for k in range(3000):
+        x = [2, 6, 7.2, 1][k % 4] + k * 1e-6
+        f.write(json.dumps({"pose": {"frame": "mug_%d" % (1 + k % 4), "xyz": [x, 2, 0.75 if k % 2 else 0],
+                                     "quat": [0, 0, 0, 1]}}) + "\n")
+' "$tmp/u.jsonl"
+    start_daemon --store "$tmp/s.semap" --no-ros --store-max-bytes 262144 --snapshot-batches 0 --snapshot-seconds 0
+    "$pub" "${common[@]}" replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
+    "$sub" "${common[@]}" --until-seq 1 --until-rejected 1 --wait-ms 20000 --idle-ms 3000 \
+      >/dev/null 2>"$tmp/sub.err" || fail "subscriber"
+    # Reads are still served.
+    "$qry" "${common[@]}" --test in --subject Mug --object Room --geometry aabb2d \
+      >"$tmp/q.out" 2>"$tmp/q.err" || fail "a query after the disk filled up"
+    [[ $(wc -l <"$tmp/q.out") -ge 4 ]] || fail "query rows"
+    stop_daemon
+    line=$(grep 'semapd: stopped' "$tmp/semapd.err")
+    read -r seq applied rejected < <(echo "$line" |
+      sed -E 's/.*seq ([0-9]+), .* ([0-9]+) applied, ([0-9]+) rejected.*/\1 \2 \3/')
+    [[ $rejected -gt 0 && $applied -gt 0 && $((applied + rejected)) -eq 3000 ]] ||
+      fail "want applied + rejected = 3000, both > 0: $line"
+    grep -q 'was not recorded (database or disk is full)' "$tmp/semapd.err" || fail "no refusal reported"
+    "$cli" facts "$tmp/s.semap" --quiet >"$tmp/facts.jsonl" 2>"$tmp/facts.err" || fail "the full store does not reopen"
+    grep -q "\"seq\":$seq," "$tmp/facts.jsonl" || fail "reopened at another seq than $seq"
+    echo "disk_full: $applied batches recorded, $rejected refused and reported, queries served, reopened at seq $seq"
     ;;
   history)
     scene="$src/tests/data/store/two_rooms.yaml"
