@@ -9,6 +9,8 @@
 // checks that each of those was exercised.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <deque>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "incremental/checkpoint.h"
 #include "rules/semantic_map.h"
 #include "tests/common/office_moves.h"
+#include "tests/common/test_scale.h"
 
 namespace semap::rules {
 namespace {
@@ -61,6 +64,9 @@ struct Stream {
   std::mt19937 rng{11};
   testing::OfficeSpots spots;
   int added = 0;
+  // Steps that follow a mug placed beside another: 0.12 (past the spec's
+  // `~` threshold) and 0.02 (below it: the reported value lags).
+  std::deque<UpdateBatch> nudges;
 
   size_t Pick(size_t n) {
     return std::uniform_int_distribution<size_t>(0, n - 1)(rng);
@@ -70,6 +76,11 @@ struct Stream {
 
   UpdateBatch Next(const World& w) {
     UpdateBatch b;
+    if (!nudges.empty()) {
+      b = std::move(nudges.front());
+      nudges.pop_front();
+      return b;
+    }
     const size_t kind = Pick(10);
     if (kind < 5) {  // a mug onto a table top, or a small step
       const std::string& m = spots.mugs[Pick(spots.mugs.size())];
@@ -78,7 +89,15 @@ struct Stream {
       b.Pose(m, MakeTransform(p, Eigen::AngleAxisd(0.37 * static_cast<double>(Pick(9)),
                                                    Vec3::UnitZ())
                                      .toRotationMatrix()));
-      if (Pick(2) == 0) b.Pose(spots.mugs[Pick(spots.mugs.size())], MakeTransform(p + Vec3(0.3 + 0.04 * static_cast<double>(Pick(10)), 0, 0), Mat3::Identity()));
+      const std::string& other = spots.mugs[Pick(spots.mugs.size())];
+      if (Pick(2) == 0 && other != m) {
+        const Vec3 q = p + Vec3(0.3 + 0.04 * static_cast<double>(Pick(10)), 0, 0);
+        b.Pose(other, MakeTransform(q, Mat3::Identity()));
+        for (double step : {0.12, 0.14}) {
+          nudges.emplace_back().Pose(
+              other, MakeTransform(q + Vec3(step, 0, 0), Mat3::Identity()));
+        }
+      }
     } else if (kind < 7) {  // a table moves (carrying what rides on it)
       const size_t t = Pick(spots.tables.size());
       const auto id = w.FindInstance(spots.tables[t]);
@@ -115,7 +134,8 @@ TEST(Checkpoint, AResumedMapHasTheSameFactsAndGivesTheSameChanges) {
   std::mt19937 when(3);
   int resumes = 0, exact_poses = 0, stale_reported = 0, compared = 0;
   int plus = 0, minus = 0, tilde = 0;
-  for (int round = 0; round < 12; ++round) {
+  const int rounds = std::max(4, testing::Scaled(12));
+  for (int round = 0; round < rounds; ++round) {
     const int run = std::uniform_int_distribution<int>(3, 25)(when);
     for (int i = 0; i < run; ++i) {
       auto r = map.Apply(stream.Next(map.engine().world()));
@@ -176,13 +196,13 @@ TEST(Checkpoint, AResumedMapHasTheSameFactsAndGivesTheSameChanges) {
     }
     stream = copy;
   }
-  EXPECT_EQ(resumes, 12);
+  EXPECT_EQ(resumes, rounds);
   EXPECT_GT(exact_poses, 0) << "no reparent kept an exact world pose";
   EXPECT_GT(stale_reported, 0) << "no fact's reported value lagged its value";
   EXPECT_GT(plus, 10);
   EXPECT_GT(minus, 10);
   EXPECT_GT(tilde, 0);
-  EXPECT_EQ(compared, 12 * 15);
+  EXPECT_EQ(compared, rounds * 15);
 }
 
 TEST(Checkpoint, ABadDocumentIsRefused) {
