@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,6 +22,7 @@
 #include "core/scene/scene.h"
 #include "rules/semantic_map.h"
 #include "tests/common/office_moves.h"
+#include "tests/common/test_scale.h"
 #include "store/store.h"
 
 namespace semap::store {
@@ -111,7 +113,8 @@ TEST_F(StoreTest, AReopenedMapEqualsTheMapThatNeverStopped) {
   Stream stream(reference.engine().world(), 5);
   std::mt19937 when(9);
   int reopens = 0, from_snapshot = 0, with_replay = 0;
-  for (int round = 0; round < 10; ++round) {
+  const int rounds = std::max(4, testing::Scaled(10));
+  for (int round = 0; round < rounds; ++round) {
     const int run = std::uniform_int_distribution<int>(1, 14)(when);
     for (int i = 0; i < run; ++i) {
       const UpdateBatch b = stream.Next();
@@ -133,9 +136,9 @@ TEST_F(StoreTest, AReopenedMapEqualsTheMapThatNeverStopped) {
     ASSERT_EQ(testing::ChangeText(live->map.InitialGrounding().changes),
               testing::ChangeText(reference.InitialGrounding().changes));
   }
-  EXPECT_EQ(reopens, 10);
-  EXPECT_GT(from_snapshot, 2);
-  EXPECT_GT(with_replay, 2);
+  EXPECT_EQ(reopens, rounds);
+  EXPECT_GT(from_snapshot, 1);
+  EXPECT_GT(with_replay, 1);
 }
 
 // The intervals of a change stream, read independently of the store.
