@@ -32,8 +32,10 @@ namespace fs = std::filesystem;
 using incremental::ChangeSet;
 using incremental::UpdateBatch;
 
-const std::string kOffice =
-    std::string(SEMAP_SOURCE_DIR) + "/examples/office/office.yaml";
+// Two rooms, two tables, four mugs, specs with hysteresis, a threshold and
+// rules: small enough that the sanitizer build reopens it quickly.
+const std::string kScene =
+    std::string(SEMAP_SOURCE_DIR) + "/tests/data/store/two_rooms.yaml";
 
 class StoreTest : public ::testing::Test {
  protected:
@@ -49,7 +51,7 @@ class StoreTest : public ::testing::Test {
   fs::path dir_;
 };
 
-// Random batches over the office: mugs onto table tops, tables moving,
+// Random batches over the scene: mugs onto table tops, tables moving,
 // reparents, additions, removals; a spec with hysteresis and a threshold.
 struct Stream {
   std::mt19937 rng;
@@ -65,11 +67,11 @@ struct Stream {
     ++n;
     if (n == 1) {
       RelationSpecDesc d;
-      d.name = "mug_near_mug";
+      d.name = "mug_close_to_mug";
       d.test = "within_range";
       d.subject.class_name = "Mug";
       d.object.class_name = "Mug";
-      d.range = 0.8;
+      d.range = 1.0;
       d.hysteresis_enter = 0.1;
       d.hysteresis_exit = 0.2;
       d.threshold = 0.05;
@@ -87,7 +89,7 @@ struct Stream {
     } else if (kind < 8) {
       b.Pose(spots.tables[Pick(spots.tables.size())],
              MakeTransform(spots.tops[Pick(spots.tops.size())] - Vec3(0, 0, 0.75), Mat3::Identity()));
-    } else if (kind < 9) {
+    } else if (kind < 9 || spots.mugs.size() < 3) {
       const std::string name = "mug_new_" + std::to_string(added++);
       b.Add(name, "mug", "map", MakeTransform(spots.tops[Pick(spots.tops.size())], Mat3::Identity()));
       spots.mugs.push_back(name);
@@ -106,8 +108,8 @@ TEST_F(StoreTest, AReopenedMapEqualsTheMapThatNeverStopped) {
   options.snapshot_batches = 9;
   options.snapshot_seconds = 0;
   const std::string path = Path("office.semap");
-  rules::SemanticMap reference(LoadScene(kOffice));
-  std::optional<Opened> live(CreateStore(path, kOffice, options));
+  rules::SemanticMap reference(LoadScene(kScene));
+  std::optional<Opened> live(CreateStore(path, kScene, options));
   ASSERT_EQ(testing::ChangeText(live->map.InitialGrounding().changes),
             testing::ChangeText(reference.InitialGrounding().changes));
   Stream stream(reference.engine().world(), 5);
@@ -170,7 +172,7 @@ IntervalsOf(const std::vector<ChangeSet>& stream) {
 
 TEST_F(StoreTest, HistoryHoldsEveryIntervalOfTheChangeStream) {
   const std::string path = Path("history.semap");
-  Opened live = CreateStore(path, kOffice);
+  Opened live = CreateStore(path, kScene);
   std::vector<ChangeSet> stream{live.map.InitialGrounding()};
   Stream gen(live.map.engine().world(), 17);
   for (int i = 0; i < 60; ++i) {
@@ -232,9 +234,9 @@ ErrorCode CodeOfOpen(const std::string& path) {
 
 TEST_F(StoreTest, BadFilesAreRefusedWithAClearError) {
   const std::string path = Path("a.semap");
-  { Opened created = CreateStore(path, kOffice); }
+  { Opened created = CreateStore(path, kScene); }
   try {
-    CreateStore(path, kOffice);
+    CreateStore(path, kScene);
     ADD_FAILURE() << "created over an existing store";
   } catch (const Error& e) {
     EXPECT_EQ(e.info().code, ErrorCode::kDuplicateName);
@@ -289,7 +291,7 @@ TEST_F(StoreTest, ABatchThatDoesNotFitIsRefusedAndChangesNothing) {
   options.max_bytes = 0;
   const std::string path = Path("full.semap");
   uint64_t size = 0;
-  { Opened created = CreateStore(path, kOffice, options); }
+  { Opened created = CreateStore(path, kScene, options); }
   size = fs::file_size(path);
   options.max_bytes = size + 64 * 1024;
   Opened live = OpenStore(path, options);
@@ -327,7 +329,7 @@ TEST_F(StoreTest, RetentionPrunesOnlyClosedIntervals) {
   StoreOptions options;
   options.keep_intervals = 10;
   const std::string path = Path("keep.semap");
-  Opened live = CreateStore(path, kOffice, options);
+  Opened live = CreateStore(path, kScene, options);
   Stream gen(live.map.engine().world(), 8);
   for (int i = 0; i < 60; ++i) {
     ASSERT_TRUE(incremental::ApplyRecorded(live.map, gen.Next(), live.store, live.store.base()));
