@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/common/error.h"
+#include "examples/dds/endpoint_flags.h"
 #include "dds/client.h"
 #include "incremental/update_batch.h"
 
@@ -86,15 +87,7 @@ int main(int argc, char** argv) {
   Endpoint ep;
   double rate = 0;
   int wait_ms = 10000;
-  app.add_option("--domain", ep.domain, "DDS domain id");
-  app.add_option("--topic-prefix", ep.topic_prefix, "prefix of semap's topics");
-  auto* security = app.add_option("--security", ep.security_dir,
-                                  "DDS Security directory "
-                                  "(scripts/make-security.sh)");
-  auto* identity = app.add_option("--identity", ep.identity,
-                                  "identity in the --security directory");
-  security->needs(identity);
-  identity->needs(security);
+  semap::examples::AddEndpointFlags(app, ep);
   app.add_option("--rate", rate, "samples (or office steps) per second");
   app.add_option("--wait-ms", wait_ms, "how long to wait for semapd");
 

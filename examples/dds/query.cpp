@@ -19,6 +19,7 @@
 #include "core/common/error.h"
 #include "core/query/query.h"
 #include "core/query/query_options.h"
+#include "examples/dds/endpoint_flags.h"
 #include "dds/client.h"
 
 int main(int argc, char** argv) {
@@ -27,15 +28,7 @@ int main(int argc, char** argv) {
   semap::QueryOptions q;
   int timeout_ms = 10000;
   int repeat = 1;
-  app.add_option("--domain", ep.domain, "DDS domain id");
-  app.add_option("--topic-prefix", ep.topic_prefix, "prefix of semap's topics");
-  auto* security = app.add_option("--security", ep.security_dir,
-                                  "DDS Security directory "
-                                  "(scripts/make-security.sh)");
-  auto* identity = app.add_option("--identity", ep.identity,
-                                  "identity in the --security directory");
-  security->needs(identity);
-  identity->needs(security);
+  semap::examples::AddEndpointFlags(app, ep);
   // The options of `semap query`, as text: semapd parses them.
   for (auto [flag, field] : std::initializer_list<std::pair<const char*, std::string*>>{
            {"--test", &q.test}, {"--subject", &q.subject}, {"--object", &q.object},

@@ -18,6 +18,7 @@
 
 #include "core/common/error.h"
 #include "core/query/relation_spec.h"
+#include "examples/dds/endpoint_flags.h"
 #include "dds/client.h"
 
 namespace {
@@ -41,15 +42,7 @@ int main(int argc, char** argv) {
   int64_t until_seq = -1;
   int64_t until_rejected = -1;
   int wait_ms = 10000;
-  app.add_option("--domain", ep.domain, "DDS domain id");
-  app.add_option("--topic-prefix", ep.topic_prefix, "prefix of semap's topics");
-  auto* security = app.add_option("--security", ep.security_dir,
-                                  "DDS Security directory "
-                                  "(scripts/make-security.sh)");
-  auto* identity = app.add_option("--identity", ep.identity,
-                                  "identity in the --security directory");
-  security->needs(identity);
-  identity->needs(security);
+  semap::examples::AddEndpointFlags(app, ep);
   app.add_flag("--facts", facts, "print the current fact set and exit");
   app.add_option("--idle-ms", idle_ms, "exit after this long without data");
   app.add_option("--until-seq", until_seq, "exit once Status.seq reached N");
