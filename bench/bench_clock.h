@@ -13,6 +13,13 @@ inline double ThreadCpuNs() {
   return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
 }
 
+/** CPU time of the whole process (every thread), in nanoseconds. */
+inline double ProcessCpuNs() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
+}
+
 /** Monotonic wall time, in nanoseconds. */
 inline double WallNs() {
   timespec ts;

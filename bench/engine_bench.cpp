@@ -20,8 +20,11 @@
 // once inline, where feasible: brute force up to SEMAP_BENCH_BRUTE_MAX
 // instances (default 1000: at 10 k it takes ≈ 50 s, so it is opt-in there),
 // from-scratch grounding up to 10 k (BM_FullGrounding times it beyond).
-// BM_FullGrounding also reports where the memory goes, in heap bytes per
-// object (heap_world_B, heap_geometry_B, heap_engine_B; MeasureMemorySplit).
+// BM_FullGrounding times wall clock per step (total_ms; the narrow phase runs
+// on SEMAP_THREADS threads, default all) and the CPU of every thread
+// (cpu_ms, the baseline of x_vs_reground), and reports where the memory
+// goes, in heap bytes per object (heap_world_B, heap_geometry_B,
+// heap_engine_B; MeasureMemorySplit).
 #include <malloc.h>
 #include <time.h>
 
@@ -46,6 +49,7 @@
 #include "core/world/world.h"
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
+#include "incremental/worker_pool.h"
 
 namespace semap {
 namespace {
@@ -326,21 +330,26 @@ MemorySplit MeasureMemorySplit(const SceneDescription& scene) {
 void BM_FullGrounding(benchmark::State& state, int n) {
   SizeData& d = GetSize(n);
   const size_t objects = d.scene.instances.size();
-  double world_ns = 0, engine_ns = 0, initial_ns = 0, rss_delta = 0;
+  // Wall time per step (the engine's narrow phase runs on every thread,
+  // SEMAP_THREADS), and the CPU time of all threads in all.
+  double world_ns = 0, engine_ns = 0, initial_ns = 0, cpu_ns = 0;
+  double rss_delta = 0;
   size_t facts = 0;
   for (auto _ : state) {
     state.PauseTiming();
     malloc_trim(0);
     const double rss0 = RssBytes();
     state.ResumeTiming();
-    const double t0 = CpuNs();
+    const double c0 = bench::ProcessCpuNs();
+    const double t0 = bench::WallNs();
     World world = BuildWorld(d.scene);
-    const double t1 = CpuNs();
+    const double t1 = bench::WallNs();
     auto e = std::make_unique<Engine>(std::move(world), d.scene.relations);
-    const double t2 = CpuNs();
+    const double t2 = bench::WallNs();
     const double rss1 = RssBytes();
     ChangeSet cs = e->InitialGrounding();
-    const double t3 = CpuNs();
+    const double t3 = bench::WallNs();
+    cpu_ns += bench::ProcessCpuNs() - c0;
     benchmark::DoNotOptimize(cs.changes.data());
     world_ns += t1 - t0;
     engine_ns += t2 - t1;
@@ -353,11 +362,13 @@ void BM_FullGrounding(benchmark::State& state, int n) {
     state.ResumeTiming();
   }
   const double it = static_cast<double>(state.iterations());
-  d.reground_ns = (world_ns + engine_ns + initial_ns) / it;
+  d.reground_ns = cpu_ns / it;
   state.counters["build_world_ms"] = world_ns / it / 1e6;
   state.counters["engine_ms"] = engine_ns / it / 1e6;
   state.counters["initial_grounding_ms"] = initial_ns / it / 1e6;
-  state.counters["total_ms"] = d.reground_ns / 1e6;
+  state.counters["total_ms"] = (world_ns + engine_ns + initial_ns) / it / 1e6;
+  state.counters["cpu_ms"] = cpu_ns / it / 1e6;
+  state.counters["threads"] = incremental::WorkerPool::DefaultThreads();
   state.counters["facts"] = static_cast<double>(facts);
   state.counters["instances"] = static_cast<double>(objects);
   state.counters["rss_MB"] = rss_delta / 1e6;

@@ -17,12 +17,13 @@ add_library(semap_incremental STATIC
   update_batch.cpp
   fact_store.cpp
   engine.cpp
+  worker_pool.cpp
   checkpoint.cpp)
 add_library(semap::incremental ALIAS semap_incremental)
 target_include_directories(semap_incremental PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(semap_incremental
   PUBLIC semap::core semap_incremental_bvh
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(semap_incremental PUBLIC cxx_std_20)
 semap_warnings(semap_incremental)

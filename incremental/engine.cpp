@@ -7,6 +7,7 @@
 #include "incremental/engine.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "core/spatial/test_catalogue.h"
 #include "incremental/dynamic_bvh.h"
 #include "incremental/fact_store.h"
+#include "incremental/worker_pool.h"
 
 namespace semap::incremental {
 namespace {
@@ -1257,6 +1259,9 @@ class Engine::Impl {
   // O(world) — a failing batch is the exception.
   void RollBack() {
     journal_ = false;
+    jobs_.clear();
+    outcomes_.clear();
+    erase_.clear();
     for (auto it = world_undo_.rbegin(); it != world_undo_.rend(); ++it) {
       Undo(*it);
     }
@@ -1644,15 +1649,106 @@ class Engine::Impl {
   }
 
   // ---- Narrow phase -----------------------------------------------------
+  //
+  // A pass (ProcessSubjects, ProcessObjects) collects the pairs to test as
+  // jobs, evaluates them (on the worker pool when there are many), then
+  // applies the outcomes in collection order: the same facts, lines and
+  // first failure as testing one pair after the other.
 
-  void TestPair(SpecState& st, uint32_t s, uint32_t o) {
-    const PartyRec& S = st.subject.parties[s];
-    const PartyRec& O = st.object.parties[o];
+  struct PairJob {
+    uint32_t s, o;
+    bool held;
+  };
+
+  // Jobs per evaluation round; a pass with more runs several rounds.
+  static constexpr size_t kRoundJobs = 1 << 16;
+  // Fewer jobs than this stay on the caller's thread.
+  static constexpr size_t kParallelJobs = 256;
+
+  void AddJob(SpecState& st, uint32_t s, uint32_t o) {
     ++counters_.narrow_phase_tests;
+    const bool held =
+        st.facts.Find(s, o) != nullptr || FindResume(st, s, o) != nullptr;
+    jobs_.push_back(PairJob{s, o, held});
+  }
+
+  // Evaluates jobs_, applies the outcomes in order, then erases erase_; the
+  // round is over either way (a throw rolls the batch back).
+  void RunJobs(SpecState& st) {
+    struct Clear {
+      Impl& impl;
+      ~Clear() {
+        impl.jobs_.clear();
+        impl.outcomes_.clear();
+        impl.erase_.clear();
+      }
+    } clear{*this};
+    outcomes_.resize(jobs_.size());
+    if (!Parallel()) {
+      for (size_t i = 0; i < jobs_.size(); ++i) {
+        const PairJob& j = jobs_[i];
+        outcomes_[i] = Evaluate(st, st.subject.parties[j.s],
+                                st.object.parties[j.o], j.held);
+      }
+    } else {
+      EvaluateInParallel(st);
+    }
+    for (size_t i = 0; i < jobs_.size(); ++i) {
+      ApplyOutcome(st, jobs_[i].s, jobs_[i].o, std::move(outcomes_[i]));
+    }
+    for (const auto& [s, o] : erase_) EraseFact(st, s, o);
+  }
+
+  bool Parallel() const {
+    return jobs_.size() >= kParallelJobs && !hook_ && pool().threads() > 1;
+  }
+
+  WorkerPool& pool() const {
+    if (!pool_) pool_ = std::make_unique<WorkerPool>(threads_);
+    return *pool_;
+  }
+
+  // The world's geometry caches and frame poses fill on first read: read
+  // every operand once here, so that the threads only read.
+  void EvaluateInParallel(const SpecState& st) {
+    for (const PairJob& j : jobs_) {
+      MakeOperand(world_, st.subject.parties[j.s].party, st.spec.subject);
+      MakeOperand(world_, st.object.parties[j.o].party, st.spec.object);
+    }
+    counters_.parallel_tests += static_cast<int>(jobs_.size());
+    std::vector<std::string> failures(jobs_.size());
+    std::atomic<bool> failed{false};
+    pool().ForEach(jobs_.size(), 64, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        const PairJob& j = jobs_[i];
+        try {
+          outcomes_[i] = EvaluateFact(
+              st.spec, MakeOperand(world_, st.subject.parties[j.s].party,
+                                   st.spec.subject),
+              MakeOperand(world_, st.object.parties[j.o].party,
+                          st.spec.object),
+              j.held);
+        } catch (const std::exception& e) {
+          failures[i] = e.what();
+          if (failures[i].empty()) failures[i] = "unknown failure";
+          failed.store(true, std::memory_order_relaxed);
+        }
+      }
+    });
+    if (!failed.load()) return;
+    for (size_t i = 0; i < jobs_.size(); ++i) {
+      if (failures[i].empty()) continue;
+      const PairJob& j = jobs_[i];
+      throw KernelFailure(FailureText(st, st.subject.parties[j.s],
+                                      st.object.parties[j.o], j.held,
+                                      failures[i]));
+    }
+  }
+
+  void ApplyOutcome(SpecState& st, uint32_t s, uint32_t o, TestOutcome out) {
     FactData* f = st.facts.Find(s, o);
     const std::optional<double>* resumed =
         f == nullptr ? FindResume(st, s, o) : nullptr;
-    TestOutcome out = Evaluate(st, S, O, f != nullptr || resumed != nullptr);
     if (!out.holds) {
       if (f != nullptr) EraseFact(st, s, o);
       return;
@@ -1699,15 +1795,20 @@ class Engine::Impl {
       const Operand oo = MakeOperand(world_, O.party, st.spec.object);
       return EvaluateFact(st.spec, so, oo, held);
     } catch (const std::exception& e) {
-      throw KernelFailure(
-          "relation " + Quote(st.spec.name) + " (" + ToString(st.spec.test) +
-          "), subject " + Quote(S.name) + " (" +
-          ToString(st.spec.subject.geometry) + ", " +
-          PoseText(world_.world_pose(S.party.instance)) + "), object " +
-          Quote(O.name) + " (" + ToString(st.spec.object.geometry) + ", " +
-          PoseText(world_.world_pose(O.party.instance)) + "), held " +
-          (held ? "yes" : "no") + ": " + e.what());
+      throw KernelFailure(FailureText(st, S, O, held, e.what()));
     }
+  }
+
+  std::string FailureText(const SpecState& st, const PartyRec& S,
+                          const PartyRec& O, bool held,
+                          const std::string& what) const {
+    return "relation " + Quote(st.spec.name) + " (" + ToString(st.spec.test) +
+           "), subject " + Quote(S.name) + " (" +
+           ToString(st.spec.subject.geometry) + ", " +
+           PoseText(world_.world_pose(S.party.instance)) + "), object " +
+           Quote(O.name) + " (" + ToString(st.spec.object.geometry) + ", " +
+           PoseText(world_.world_pose(O.party.instance)) + "), held " +
+           (held ? "yes" : "no") + ": " + what;
   }
 
   void ProcessSubjects(SpecState& st) {
@@ -1733,17 +1834,23 @@ class Engine::Impl {
         O.seen = stamp;
         if (O.party.instance == xi) continue;
         ++counters_.candidate_pairs;
-        TestPair(st, s, o);
+        AddJob(st, s, o);
       }
-      scratch_ = st.facts.objects_of(s);
-      for (uint32_t o : scratch_) {
-        if (objects.parties[o].seen != stamp) EraseFact(st, s, o);
+      for (uint32_t o : st.facts.objects_of(s)) {
+        if (objects.parties[o].seen != stamp) erase_.emplace_back(s, o);
       }
+      if (jobs_.size() >= kRoundJobs) RunJobs(st);
     }
+    RunJobs(st);
   }
 
   void ProcessObjects(SpecState& st) {
     Side& subjects = st.subject;
+    // Every live subject dirty (a fresh spec, the initial grounding): their
+    // pass tested every pair already.
+    size_t live_dirty = 0;
+    for (uint32_t s : st.dirty_subjects) live_dirty += subjects.parties[s].alive;
+    if (live_dirty == subjects.num_live) return;
     for (uint32_t o : st.dirty_objects) {
       const PartyRec& Y = st.object.parties[o];
       const uint32_t stamp = ++stamp_;
@@ -1769,9 +1876,11 @@ class Engine::Impl {
         const PartyRec& S = subjects.parties[s];
         if (S.dirty_epoch == epoch_ || S.party.instance == yi) continue;
         ++counters_.candidate_pairs;
-        TestPair(st, s, o);
+        AddJob(st, s, o);
       }
+      if (jobs_.size() >= kRoundJobs) RunJobs(st);
     }
+    RunJobs(st);
   }
 
   // ---- Re-grounding -----------------------------------------------------
@@ -2037,6 +2146,12 @@ class Engine::Impl {
   std::vector<Party> bind_subjects_;
   std::vector<uint32_t> candidates_;
   std::vector<uint32_t> scratch_;
+  // The narrow phase's current round (RunJobs).
+  std::vector<PairJob> jobs_;
+  std::vector<TestOutcome> outcomes_;
+  std::vector<std::pair<uint32_t, uint32_t>> erase_;
+  int threads_ = WorkerPool::DefaultThreads();
+  mutable std::unique_ptr<WorkerPool> pool_;  // made on first parallel pass
 };
 
 // ---------------------------------------------------------------------------

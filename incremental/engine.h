@@ -31,6 +31,7 @@ struct BatchCounters {
   int bvh_queries = 0;
   int candidate_pairs = 0;     // pairs the broad phase let through
   int narrow_phase_tests = 0;  // EvaluateFact calls
+  int parallel_tests = 0;      // of those, run on the worker pool
   int facts_added = 0;
   int facts_removed = 0;
   int facts_changed = 0;  // `~` lines

@@ -4,7 +4,9 @@
 # UndefinedBehaviorSanitizer and libFuzzer's coverage on every library, so
 # the same ./build-asan holds the whole test suite and the fuzz harnesses.
 # -O1 with line tables keeps reports readable; NDEBUG is left undefined so
-# that SEMAP_ASSERT and the libraries' assertions check too. Every report
+# that SEMAP_ASSERT and Eigen's and the standard library's assertions check
+# too. CGAL's own checks are off (CGAL_NDEBUG): they re-verify CGAL's hulls
+# and searches, and guard CGAL's code, not ours. Every report
 # fails its test or harness; third-party leaks and vptr reports are listed,
 # with the reason, in .ci/lsan.supp and .ci/ubsan.supp.
 sanitize_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -14,7 +16,7 @@ sanitize_cmake_args=(
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
   -DSEMAP_BUILD_FUZZ=ON -DSEMAP_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=None
   "-DCMAKE_C_FLAGS=-O1 -gline-tables-only"
-  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only"
+  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only -DCGAL_NDEBUG"
 )
 # The heaviest randomized tests run fewer seeds and batches here (their
 # brute-force references are ten times slower under the sanitizers; the

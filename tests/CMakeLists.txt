@@ -96,6 +96,7 @@ semap_test(NAME semap_incremental_tests
     incremental/update_batch_test.cpp incremental/engine_test.cpp
     incremental/round_hook_test.cpp incremental/differential_test.cpp
     incremental/culling_test.cpp incremental/update_writer_test.cpp
+    incremental/parallel_test.cpp
   LIBS semap_incremental nlohmann_json::nlohmann_json)
 
 # The rule language and its incremental evaluator, with the differential

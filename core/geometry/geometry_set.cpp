@@ -336,14 +336,14 @@ Hull3Result ComputeHull3AndObb3(const std::vector<Vec3>& pts) {
 
 // obb3d of a union of parts (the links of an articulated object in one
 // configuration): of the boxes around the parts' points along each part's
-// obb3d axes and along the frame's axes, the smallest. A few microseconds
-// per configuration where a search costs milliseconds; each part's own
-// search runs once per model link, on the first read of a union's box.
-Obb3 BestPartAlignedBox(const std::vector<LazyObb3>& part_boxes,
+// own axes (its frame_box: the link frame) and along the frame's axes, the
+// smallest. A few microseconds per configuration and no search: an optimal
+// box search costs milliseconds per part.
+Obb3 BestPartAlignedBox(const std::vector<Mat3>& part_axes,
                         const std::vector<Vec3>& points) {
   Obb3 best = FitBox(points, Mat3::Identity());
-  for (const LazyObb3& part : part_boxes) {
-    const Obb3 box = FitBox(points, part.get().axes);
+  for (const Mat3& axes : part_axes) {
+    const Obb3 box = FitBox(points, axes);
     if (Volume(box) < Volume(best)) best = box;
   }
   return best;
@@ -548,6 +548,8 @@ struct LazyHull3::Source {
 struct LazyHull3::Materialized {
   std::once_flag once;
   ConvexHull3 hull;
+  std::once_flag support_once;
+  std::vector<Vec3> support;
 };
 
 LazyHull3::LazyHull3() = default;
@@ -561,7 +563,6 @@ LazyHull3 LazyHull3::Of(std::shared_ptr<const std::vector<Vec3>> points) {
   LazyHull3 out;
   out.source_ = std::make_shared<Source>();
   out.source_->points = std::move(points);
-  out.support_ = out.source_->points;
   out.materialized_ = std::make_unique<Materialized>();
   return out;
 }
@@ -570,7 +571,7 @@ LazyHull3::LazyHull3(const LazyHull3& other)
     : hull_(other.hull_),
       source_(other.source_),
       map_(other.map_),
-      support_(other.support_),
+      mapped_(other.mapped_),
       materialized_(other.source_ ? std::make_unique<Materialized>()
                                   : nullptr) {}
 
@@ -592,7 +593,19 @@ const ConvexHull3& LazyHull3::get() const {
 }
 
 const std::vector<Vec3>& LazyHull3::support() const {
-  return source_ == nullptr ? hull_.mesh.vertices : *support_;
+  if (source_ == nullptr) return hull_.mesh.vertices;
+  if (!mapped_) return *source_->points;
+  Materialized& m = *materialized_;
+  std::call_once(m.support_once, [&] {
+    m.support.reserve(source_->points->size());
+    for (const Vec3& p : *source_->points) m.support.push_back(map_ * p);
+  });
+  return m.support;
+}
+
+size_t LazyHull3::support_size() const {
+  return source_ == nullptr ? hull_.mesh.vertices.size()
+                            : source_->points->size();
 }
 
 LazyObb3 LazyHull3::SourceBox() const {
@@ -606,10 +619,7 @@ LazyHull3 LazyHull3::Transformed(const Transform& X) const {
   LazyHull3 out;
   out.source_ = source_;
   out.map_ = X * map_;
-  auto mapped = std::make_shared<std::vector<Vec3>>();
-  mapped->reserve(support_->size());
-  for (const Vec3& p : *support_) mapped->push_back(X * p);
-  out.support_ = std::move(mapped);
+  out.mapped_ = true;
   out.materialized_ = std::make_unique<Materialized>();
   return out;
 }
@@ -710,6 +720,22 @@ void MapFootprint(const GeometrySet& set, const Transform& X,
   out->obb2.half_extents = set.obb2.half_extents;
 }
 
+// aabb3d and aabb2d of a set turned about z by X (IsYawOnly), from its
+// mapped footprint (out->hull2: the hull of the support's xy) and its z
+// range, which X only shifts: the same boxes as from the mapped support.
+void FillAabbsUnderYaw(const GeometrySet& set, const Transform& X,
+                       GeometrySet* out) {
+  Aabb2 b;
+  for (const Vec2& p : out->hull2.points) {
+    b.min = b.min.cwiseMin(p);
+    b.max = b.max.cwiseMax(p);
+  }
+  out->aabb2 = b;
+  const double tz = X.translation().z();
+  out->aabb3.min = Vec3(b.min.x(), b.min.y(), set.aabb3.min.z() + tz);
+  out->aabb3.max = Vec3(b.max.x(), b.max.y(), set.aabb3.max.z() + tz);
+}
+
 GeometrySet TransformGeometrySet(const GeometrySet& set,
                                  const Transform& X_WB) {
   GeometrySet out;
@@ -717,9 +743,9 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
   out.hull3 = set.hull3.Transformed(X_WB);
   out.obb3 = set.obb3.Transformed(X_WB);
   out.frame_box = set.frame_box.Transformed(X_WB);
-  if (IsYawOnly(X_WB)) {
-    FillAabbs(out.hull3.support(), &out);
+  if (IsYawOnly(X_WB) && !set.hull2.points.empty()) {
     MapFootprint(set, X_WB, &out);
+    FillAabbsUnderYaw(set, X_WB, &out);
   } else {
     FillBoxes(out.hull3.support(), &out);
   }
@@ -731,13 +757,13 @@ GeometrySet TransformGeometrySet(const GeometrySet& set,
 GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
                               const Vec3& position) {
   auto pts = std::make_shared<std::vector<Vec3>>();
-  std::vector<LazyObb3> part_boxes;
+  std::vector<Mat3> part_axes;
   auto body = std::make_shared<TriangleMesh>();
   for (const GeometrySet* s : sets) {
     if (s == nullptr) continue;
     const std::vector<Vec3>& support = s->hull3.support();
     pts->insert(pts->end(), support.begin(), support.end());
-    if (!support.empty()) part_boxes.push_back(s->obb3);
+    if (!support.empty()) part_axes.push_back(s->frame_box.axes);
     if (s->body != nullptr) body->Append(*s->body, s->X_body);
   }
   GeometrySet out;
@@ -753,8 +779,8 @@ GeometrySet MergeGeometrySets(const std::vector<const GeometrySet*>& sets,
   FillBoxes(*pts, &out);
   std::shared_ptr<const std::vector<Vec3>> points = std::move(pts);
   out.obb3 = LazyObb3::Deferred(
-      [points, boxes = std::move(part_boxes)] {
-        return BestPartAlignedBox(boxes, *points);
+      [points, axes = std::move(part_axes)] {
+        return BestPartAlignedBox(axes, *points);
       });
   out.hull3 = LazyHull3::Of(std::move(points));
   out.frame_box = MakeObb3(out.aabb3);

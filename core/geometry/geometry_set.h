@@ -145,9 +145,11 @@ class LazyHull3 {
   /** The hull (computed now when it is the first read). */
   const ConvexHull3& get() const;
   /** Points whose convex hull this is: the hull's vertices when known, else
-   * a superset of them (the parts' hull vertices), in this frame. Reading
-   * them computes nothing. */
+   * a superset of them (the parts' hull vertices), in this frame. A mapped
+   * pending hull maps them on first read (once, shared by nothing else). */
   const std::vector<Vec3>& support() const;
+  /** How many support() has, without mapping them. */
+  size_t support_size() const;
   /** The same hull seen through X. */
   LazyHull3 Transformed(const Transform& X) const;
   /** Whether the hull is known without a computation. */
@@ -160,13 +162,13 @@ class LazyHull3 {
  private:
   struct Source;
   struct Materialized;
-  // Known: hull_ holds the hull. Pending: source_ computes it in its frame,
-  // map_ takes it here, support_ are the source's points mapped here and
-  // materialized_ the mapped hull once read.
+  // Known: hull_ holds the hull. Pending: source_ computes it in its frame
+  // and holds its points, map_ takes both here (mapped_: map_ is not the
+  // identity), and materialized_ holds the mapped hull and points once read.
   ConvexHull3 hull_;
   std::shared_ptr<Source> source_;
   Transform map_ = Transform::Identity();
-  std::shared_ptr<const std::vector<Vec3>> support_;
+  bool mapped_ = false;
   std::unique_ptr<Materialized> materialized_;
 };
 

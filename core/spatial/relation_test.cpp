@@ -98,7 +98,7 @@ std::pair<double, double> ExtentAlong(const GeometrySet& s, const Vec3& u) {
     lo = std::min(lo, u.dot(v));
     hi = std::max(hi, u.dot(v));
   };
-  if (!s.hull3.support().empty()) {
+  if (s.hull3.support_size() != 0) {
     for (const Vec3& v : s.hull3.support()) add(v);
   } else {
     for (const Vec3& v : MakeObb3(s.aabb3).Corners()) add(v);

@@ -51,6 +51,7 @@ ConvexView& ConvexView::operator=(ConvexView&& o) noexcept {
   aabb_ = o.aabb_;
   obb_ = o.obb_;
   hull_ = o.hull_;
+  points_ = o.points_;
   owner_ = o.owner_;
   corners_ = o.corners_;
   return *this;
@@ -107,6 +108,15 @@ ConvexView ConvexView::Hull(const TriangleMesh& hull,
   return v;
 }
 
+ConvexView ConvexView::Points(std::span<const Vec3> points) {
+  SEMAP_DEMAND(!points.empty());
+  ConvexView v;
+  v.type_ = Type::kHull;
+  v.points_ = points;
+  v.dim_ = 3;
+  return v;
+}
+
 std::span<const Vec3> ConvexView::vertices() const {
   switch (type_) {
     case Type::kPoint:
@@ -117,6 +127,7 @@ std::span<const Vec3> ConvexView::vertices() const {
     case Type::kHull:
       break;
   }
+  if (hull_ == nullptr) return points_;
   if (dim_ == 1) return {hull_->vertices.data(), 2};
   return {hull_->vertices.data(), hull_->vertices.size()};
 }
@@ -922,7 +933,7 @@ Solid MakeSolid(const Operand& op) {
       out.convex.emplace(ConvexView::Box(s.obb3.get()));
       return out;
     case GeometryKind::kHull3d:
-      if (s.hull3.support().empty()) BadOperand(op, "has an empty hull");
+      if (s.hull3.support_size() == 0) BadOperand(op, "has an empty hull");
       out.convex.emplace(ConvexView::Hull(s.hull3.get().mesh, &s));
       return out;
     case GeometryKind::kBody:
@@ -932,7 +943,7 @@ Solid MakeSolid(const Operand& op) {
       out.body.set = &s;
       out.body.mesh = FindBodyMesh(s);
       if (out.body.mesh == nullptr) {
-        if (s.hull3.support().empty()) BadOperand(op, "has an empty hull");
+        if (s.hull3.support_size() == 0) BadOperand(op, "has an empty hull");
         out.convex.emplace(ConvexView::Hull(s.hull3.get().mesh, &s));
       }
       return out;
@@ -1134,7 +1145,40 @@ Side SideOfConvex(const ConvexView& c, const Vec3& p) {
   return SideOfPlanes(Planes(c), p);
 }
 
+// A box or hull kind for GJK alone: a hull3d not yet built (an articulated
+// configuration, a large mesh) is read through its support points, whose
+// hull it is, so no hull is built for a distance.
+std::optional<ConvexView> SupportView(const Operand& op) {
+  if (op.set == nullptr) return std::nullopt;
+  const GeometrySet& s = *op.set;
+  switch (op.kind) {
+    case GeometryKind::kAabb3d:
+      if (s.aabb3.is_empty()) return std::nullopt;
+      return ConvexView::Box(s.aabb3);
+    case GeometryKind::kObb3d:
+      return ConvexView::Box(s.obb3.get());
+    case GeometryKind::kHull3d:
+      if (s.hull3.support_size() == 0) return std::nullopt;
+      if (s.hull3.known()) {
+        return ConvexView::Hull(s.hull3.get().mesh, &s);
+      }
+      return ConvexView::Points(s.hull3.support());
+    default:
+      return std::nullopt;
+  }
+}
+
+bool IsPendingHull(const Operand& op) {
+  return op.kind == GeometryKind::kHull3d && op.set != nullptr &&
+         !op.set->hull3.known();
+}
+
 double MinDistance3d(const Operand& a, const Operand& b) {
+  if (IsPendingHull(a) || IsPendingHull(b)) {
+    auto va = SupportView(a);
+    auto vb = SupportView(b);
+    if (va && vb) return Gjk(*va, *vb).distance;
+  }
   return ComputeProximity(MakeSolid(a), MakeSolid(b)).distance;
 }
 

@@ -39,6 +39,12 @@ class ConvexView {
    */
   static ConvexView Hull(const TriangleMesh& hull,
                          const GeometrySet* owner = nullptr);
+  /**
+   * The hull of these points, read through its support function only (no
+   * faces): for GJK, which needs no more. `dim()` is 3 and `hull()` may not
+   * be called. @pre points is not empty and outlives the view.
+   */
+  static ConvexView Points(std::span<const Vec3> points);
 
   ConvexView(const ConvexView&) = delete;
   ConvexView& operator=(const ConvexView&) = delete;
@@ -67,6 +73,7 @@ class ConvexView {
   Aabb3 aabb_;
   Obb3 obb_;
   const TriangleMesh* hull_ = nullptr;
+  std::span<const Vec3> points_;  // Points(): no hull_
   const GeometrySet* owner_ = nullptr;
   std::array<Vec3, 8> corners_{};
 };

@@ -47,7 +47,8 @@ foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT ${dds_timeout})
+  set_tests_properties(dds_${mode} PROPERTIES LABELS dds TIMEOUT ${dds_timeout}
+    ENVIRONMENT SEMAP_TIMEOUT_FACTOR=${SEMAP_TIMEOUT_FACTOR})
 endforeach()
 
 # A ROS 2-style rt/tf publisher writing as fast as it can

@@ -84,15 +84,18 @@ stop_daemon() {
   daemon_pid=""
   grep -q "semapd: stopped" "$tmp/semapd.err" || fail "no clean stop"
 }
+# Waits scale with the build (SEMAP_TIMEOUT_FACTOR: 5 under the sanitizers,
+# where semapd grounds the office several times slower).
+factor=${SEMAP_TIMEOUT_FACTOR:-1}
 common=(--topic-prefix "$prefix")
 nlines=$(grep -c . "$stream")
 
 case "$mode" in
   stream|late_facts)
-    "$sub" "${common[@]}" --until-seq "$nlines" --wait-ms 20000 --idle-ms 15000 \
+    "$sub" "${common[@]}" --until-seq "$nlines" --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
-    start_daemon --wait-subscribers 1 --wait-ms 20000
+    start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
     "$pub" "${common[@]}" replay "$stream" 2>"$tmp/pub.err" || fail "publisher"
     wait "$sub_pid" || fail "subscriber"
     if [[ "$mode" == stream ]]; then
@@ -110,10 +113,10 @@ case "$mode" in
     stop_daemon
     ;;
   bad_sample)
-    "$sub" "${common[@]}" --until-seq 1 --until-rejected 3 --wait-ms 20000 --idle-ms 15000 \
+    "$sub" "${common[@]}" --until-seq 1 --until-rejected 3 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
-    start_daemon --wait-subscribers 1 --wait-ms 20000
+    start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
     "$pub" "${common[@]}" pose mug_fig11 nan 1.4598 0.75 0 0 0 1 2>"$tmp/pub1.err" || fail "pub nan"
     "$pub" "${common[@]}" pose no_such_frame 1 1 1 0 0 0 1 2>"$tmp/pub2.err" || fail "pub frame"
     "$pub" "${common[@]}" add mug99 no_such_model 1 1 1 2>"$tmp/pub3.err" || fail "pub model"
@@ -131,10 +134,10 @@ case "$mode" in
     stop_daemon
     ;;
   ros)
-    "$sub" "${common[@]}" --until-seq 3 --wait-ms 20000 --idle-ms 15000 \
+    "$sub" "${common[@]}" --until-seq 3 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
-    start_daemon --wait-subscribers 1 --wait-ms 20000
+    start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
     # rt/tf: mug_fig11 lifted in its parent (map); base_link is not a semap
     # frame, so its transform is ignored.
     "$pub" tf map mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/tf.err" || fail "tf"
@@ -159,10 +162,10 @@ case "$mode" in
     bad='{"pose": {"frame": "no_such_frame", "xyz": [0, 0, 0]}}'
     printf '%s\n' "$up" "$down" "$up" >"$tmp/good.jsonl"
     printf '%s\n' "$down" "$bad" "$up" >"$tmp/mixed.jsonl"
-    "$sub" "${common[@]}" --until-seq 3 --until-rejected 1 --wait-ms 20000 --idle-ms 15000 \
+    "$sub" "${common[@]}" --until-seq 3 --until-rejected 1 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
-    start_daemon --wait-subscribers 1 --wait-ms 20000 --coalesce-us 300000
+    start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor)) --coalesce-us 300000
     "$pub" "${common[@]}" replay "$tmp/good.jsonl" 2>"$tmp/pub1.err" || fail "pub good"
     sleep 1
     "$pub" "${common[@]}" replay "$tmp/mixed.jsonl" 2>"$tmp/pub2.err" || fail "pub mixed"
@@ -176,7 +179,7 @@ case "$mode" in
     ;;
   query)
     start_daemon
-    ask() { "$qry" "${common[@]}" --timeout-ms 20000 "$@"; }
+    ask() { "$qry" "${common[@]}" --timeout-ms $((20000 * factor)) "$@"; }
     # 1. on Mug -> Table: the same rows (names, values) as the CLI.
     "$cli" query "$scene" --test on --subject Mug --object Table --json \
       >"$tmp/cli_on.out" 2>"$tmp/cli_on.err" || fail "semap query (CLI)"
@@ -255,12 +258,12 @@ case "$mode" in
     # daemon's Status reached seq 4 (a subscriber blocks until then).
     "$pub" "${common[@]}" --rate 10 replay "$stream" 2>"$tmp/pub.err" &
     pub_pid=$!
-    "$sub" "${common[@]}" --until-seq 4 --wait-ms 20000 --idle-ms 15000 \
+    "$sub" "${common[@]}" --until-seq 4 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
       >/dev/null 2>"$tmp/until.err" || fail "until-seq subscriber"
     kill -KILL "$pub_pid"; wait "$pub_pid" 2>/dev/null || true
     sleep 1  # let semapd take what reached it
     status() {  # prints "seq applied rejected" of the latest (latched) Status
-      "$sub" "${common[@]}" --until-seq 0 --wait-ms 20000 --idle-ms 5000 \
+      "$sub" "${common[@]}" --until-seq 0 --wait-ms $((20000 * factor)) --idle-ms $((5000 * factor)) \
         >/dev/null 2>"$tmp/status.err" || fail "status subscriber"
       sed -n 's/.*"seq": \([0-9]*\), "applied": \([0-9]*\), "rejected": \([0-9]*\).*/\1 \2 \3/p' "$tmp/status.err"
     }
@@ -310,7 +313,7 @@ case "$mode" in
     wait "$pa" || fail "publisher A"
     wait "$pb" || fail "publisher B"
     for _ in $(seq 100); do
-      "$sub" "${common[@]}" --until-seq 0 --wait-ms 20000 --idle-ms 5000 >/dev/null 2>"$tmp/status.err" || fail "status"
+      "$sub" "${common[@]}" --until-seq 0 --wait-ms $((20000 * factor)) --idle-ms $((5000 * factor)) >/dev/null 2>"$tmp/status.err" || fail "status"
       grep -q "\"seq\": $total, \"applied\": $total, \"rejected\": 0" "$tmp/status.err" && break
       sleep 0.1
     done
@@ -334,10 +337,10 @@ case "$mode" in
     stop_daemon
     ;;
   kernel_failure)
-    "$sub" "${common[@]}" --until-seq 1 --until-rejected 1 --wait-ms 20000 --idle-ms 15000 \
+    "$sub" "${common[@]}" --until-seq 1 --until-rejected 1 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
-    start_daemon --wait-subscribers 1 --wait-ms 20000 --inject-kernel-failure 1
+    start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor)) --inject-kernel-failure 1
     lift=(pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277)
     "$pub" "${common[@]}" "${lift[@]}" 2>"$tmp/pub1.err" || fail "pub 1"
     kill -0 "$daemon_pid" || fail "semapd died on a failing kernel"
@@ -367,7 +370,7 @@ case "$mode" in
     ;;
   query_limit)
     start_daemon --query-max-pairs 1000
-    ask() { "$qry" "${common[@]}" --timeout-ms 20000 "$@"; }
+    ask() { "$qry" "${common[@]}" --timeout-ms $((20000 * factor)) "$@"; }
     rc=0; ask --test min_distance --subject '*' --object '*' >/dev/null 2>"$tmp/big.msg" || rc=$?
     [[ $rc -eq 3 ]] || fail "over the limit: exit $rc, expected 3 (ok=false)"
     grep -q 'pairs, over the limit of 1000 (semapd --query-max-pairs)' "$tmp/big.msg" \
@@ -398,7 +401,7 @@ with open(sys.argv[1], "w") as f:
     "$pub" "${common[@]}" --rate 0 replay "$tmp/poses.jsonl" 2>"$tmp/pub.err" || fail "pose flood"
     # Every sample taken; the facts once the backlog is applied.
     for ((w = 0; w < 100; ++w)); do
-      "$sub" "${common[@]}" --facts --idle-ms 500 >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
+      "$sub" "${common[@]}" --facts --idle-ms $((500 * factor)) >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
       n=$(grep -c '"rel":"object_in_room","subject":"mug_[0-9]*","object":"room_10"' "$tmp/facts.out" || true)
       [[ $n -ge 10 ]] && break
       sleep 0.2
@@ -433,7 +436,7 @@ with open(sys.argv[1], "w") as f:
 ' "$tmp/u.jsonl"
     start_daemon --store "$tmp/s.semap" --no-ros --store-max-bytes 262144 --snapshot-batches 0 --snapshot-seconds 0
     "$pub" "${common[@]}" replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
-    "$sub" "${common[@]}" --until-seq 1 --until-rejected 1 --wait-ms 20000 --idle-ms 3000 \
+    "$sub" "${common[@]}" --until-seq 1 --until-rejected 1 --wait-ms $((20000 * factor)) --idle-ms $((3000 * factor)) \
       >/dev/null 2>"$tmp/sub.err" || fail "subscriber"
     # Reads are still served.
     "$qry" "${common[@]}" --test in --subject Mug --object Room --geometry aabb2d \
@@ -459,7 +462,7 @@ with open(sys.argv[1], "w") as f:
 JSON
     start_daemon --store "$tmp/s.semap" --no-ros
     "$pub" "${common[@]}" replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
-    "$sub" "${common[@]}" --until-seq 3 --wait-ms 20000 --idle-ms 15000 >/dev/null 2>"$tmp/sub.err" || fail "until seq 3"
+    "$sub" "${common[@]}" --until-seq 3 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) >/dev/null 2>"$tmp/sub.err" || fail "until seq 3"
     filter='{"rel": "in_room", "subject": "mug_1"}'
     "$qry" "${common[@]}" --history "$filter" >"$tmp/dds.out" 2>"$tmp/qry.err" || fail "history request"
     "$cli" history "$tmp/s.semap" --rel in_room --subject mug_1 --json >"$tmp/cli.out" 2>"$tmp/cli.err" || fail "semap history"
@@ -507,7 +510,7 @@ PY
         crash="${points[$(((i / 2) % 4))]}:$((1 + RANDOM % chunk))"
         [[ $crash == snapshot:* ]] && crash="snapshot:1"
       fi
-      "$sub" "${common[@]}" --idle-ms 60000 --wait-ms 60000 >"$tmp/sub.out" 2>"$tmp/sub.status" &
+      "$sub" "${common[@]}" --idle-ms $((60000 * factor)) --wait-ms $((60000 * factor)) >"$tmp/sub.out" 2>"$tmp/sub.status" &
       sub_pid=$!
       SEMAP_STORE_CRASH_AT=$crash "$semapd" "${args[@]}" 2>"$tmp/semapd.err" &
       daemon_pid=$!
@@ -609,7 +612,7 @@ PY
     publisher=(--security "$sec" --identity publisher)
     intruder=(--security "$sec" --identity intruder)
     status() {  # status ARGS...: "seq applied rejected" of the latched Status, or nothing
-      "$sub" "${common[@]}" "$@" --until-seq 0 --wait-ms 20000 --idle-ms 3000 \
+      "$sub" "${common[@]}" "$@" --until-seq 0 --wait-ms $((20000 * factor)) --idle-ms $((3000 * factor)) \
         >/dev/null 2>"$tmp/status.err" || fail "status subscriber $*"
       sed -n 's/.*"seq": \([0-9]*\), "applied": \([0-9]*\), "rejected": \([0-9]*\).*/\1 \2 \3/p' "$tmp/status.err"
     }
@@ -621,30 +624,30 @@ PY
     [[ $rc -eq 1 ]] && grep -q "cannot read $sec/nobody_cert.pem" "$tmp/missing.out" \
       || fail "publisher with an unknown identity: exit $rc, $(cat "$tmp/missing.out")"
     # The authorised publisher: its change arrives at a secure subscriber.
-    "$sub" "${common[@]}" "${publisher[@]}" --until-seq 1 --wait-ms 30000 --idle-ms 20000 \
+    "$sub" "${common[@]}" "${publisher[@]}" --until-seq 1 --wait-ms $((30000 * factor)) --idle-ms $((20000 * factor)) \
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
-    start_daemon --security "$sec" --wait-subscribers 1 --wait-ms 30000
+    start_daemon --security "$sec" --wait-subscribers 1 --wait-ms $((30000 * factor))
     lift=(pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277)
     down=(pose mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277)
-    "$pub" "${common[@]}" "${publisher[@]}" --wait-ms 30000 "${lift[@]}" 2>"$tmp/pub.err" \
+    "$pub" "${common[@]}" "${publisher[@]}" --wait-ms $((30000 * factor)) "${lift[@]}" 2>"$tmp/pub.err" \
       || fail "authorised publisher"
     wait "$sub_pid" || fail "secure subscriber"
     grep -q '"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" \
       || fail "the authorised publisher's change did not arrive"
     grep -q '"seq": 1, "applied": 1, "rejected": 0' "$tmp/sub.err" || fail "Status is not seq 1, applied 1"
     # Its queries are answered; the intruder may not ask.
-    "$qry" "${common[@]}" "${publisher[@]}" --timeout-ms 20000 --why 'Office(room_2)' \
+    "$qry" "${common[@]}" "${publisher[@]}" --timeout-ms $((20000 * factor)) --why 'Office(room_2)' \
       >"$tmp/why.out" 2>"$tmp/why.err" || fail "secure query: $(cat "$tmp/why.err")"
     [[ -s "$tmp/why.out" ]] || fail "secure query: no answer"
-    rc=0; "$qry" "${common[@]}" "${intruder[@]}" --timeout-ms 5000 --why 'Office(room_2)' \
+    rc=0; "$qry" "${common[@]}" "${intruder[@]}" --timeout-ms $((5000 * factor)) --why 'Office(room_2)' \
       >/dev/null 2>"$tmp/intruder_q.out" || rc=$?
     [[ $rc -ne 0 ]] || fail "the intruder's query was answered"
     # The intruder (same CA, read-only permissions): its writers are refused
     # or never matched, on semap's topics and on rt/tf.
-    rc=0; "$pub" "${common[@]}" "${intruder[@]}" --wait-ms 5000 "${down[@]}" 2>"$tmp/intruder.out" || rc=$?
+    rc=0; "$pub" "${common[@]}" "${intruder[@]}" --wait-ms $((5000 * factor)) "${down[@]}" 2>"$tmp/intruder.out" || rc=$?
     [[ $rc -ne 0 ]] || fail "the intruder's pose was accepted by its participant"
-    rc=0; "$pub" "${intruder[@]}" --wait-ms 5000 tf map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 \
+    rc=0; "$pub" "${intruder[@]}" --wait-ms $((5000 * factor)) tf map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 \
       2>"$tmp/intruder_tf.out" || rc=$?
     [[ $rc -ne 0 ]] || fail "the intruder's rt/tf writer was matched"
     # An intruder whose own participant does not check write access (a
@@ -656,16 +659,16 @@ PY
       "$sec/governance.xml" >"$lax/governance.xml"
     openssl smime -sign -text -in "$lax/governance.xml" -out "$lax/governance.p7s" \
       -signer "$sec/permissions_ca.pem" -inkey "$sec/ca_key.pem" || fail "signing the lax governance"
-    rc=0; "$pub" "${common[@]}" --security "$lax" --identity intruder --wait-ms 5000 "${down[@]}" \
+    rc=0; "$pub" "${common[@]}" --security "$lax" --identity intruder --wait-ms $((5000 * factor)) "${down[@]}" \
       2>"$tmp/lax.out" || rc=$?
     [[ $rc -ne 0 ]] && grep -q "semapd not found" "$tmp/lax.out" \
       || fail "the lax intruder: exit $rc, $(cat "$tmp/lax.out")"
     grep -q "match_remote_writer .* security_attributes mismatch" "$tmp/semapd.err" \
       || fail "semapd did not refuse the lax intruder's writers"
     # A publisher without security is not matched either.
-    rc=0; "$pub" "${common[@]}" --wait-ms 5000 "${down[@]}" 2>"$tmp/plain.out" || rc=$?
+    rc=0; "$pub" "${common[@]}" --wait-ms $((5000 * factor)) "${down[@]}" 2>"$tmp/plain.out" || rc=$?
     [[ $rc -ne 0 ]] && grep -q "semapd not found" "$tmp/plain.out" || fail "a plain publisher: exit $rc, $(cat "$tmp/plain.out")"
-    rc=0; "$pub" --wait-ms 5000 tf map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 2>"$tmp/plain_tf.out" || rc=$?
+    rc=0; "$pub" --wait-ms $((5000 * factor)) tf map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 2>"$tmp/plain_tf.out" || rc=$?
     [[ $rc -ne 0 ]] || fail "a plain rt/tf writer was matched"
     sleep 1  # anything that reached semapd is taken by now
     # Nothing applied: the intruder itself may read the Status (so it was

@@ -298,6 +298,8 @@ TEST_F(StoreTest, ABatchThatDoesNotFitIsRefusedAndChangesNothing) {
   Stream gen(live.map.engine().world(), 4);
   int refused = 0, recorded = 0;
   for (int i = 0; i < 400 && refused < 3; ++i) {
+    // A refused batch did not happen: the stream forgets its mugs too.
+    const testing::OfficeSpots spots_before = gen.spots;
     const UpdateBatch b = gen.Next();
     const std::string before = testing::ChangeText(live.map.InitialGrounding().changes);
     const uint64_t seq = live.map.engine().seq();
@@ -307,6 +309,7 @@ TEST_F(StoreTest, ABatchThatDoesNotFitIsRefusedAndChangesNothing) {
       continue;
     }
     ++refused;
+    gen.spots = spots_before;
     EXPECT_NE(r.errors().front().message.find("not recorded"), std::string::npos)
         << r.errors().front().ToString();
     EXPECT_EQ(live.map.engine().seq(), seq);
