@@ -96,7 +96,7 @@ case "$mode" in
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
     start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
-    "$pub" "${common[@]}" replay "$stream" 2>"$tmp/pub.err" || fail "publisher"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$stream" 2>"$tmp/pub.err" || fail "publisher"
     wait "$sub_pid" || fail "subscriber"
     if [[ "$mode" == stream ]]; then
       "$ref" "$scene" "$stream" >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "reference"
@@ -105,7 +105,7 @@ case "$mode" in
       echo "stream: $(wc -l <"$tmp/sub.out") change lines identical to the reference"
     else
       # A subscriber that joins after everything happened.
-      "$sub" "${common[@]}" --facts >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
+      "$sub" "${common[@]}" --wait-ms $((10000 * factor)) --facts >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
       "$ref" "$scene" "$stream" --facts >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "reference"
       diff "$tmp/ref.out" "$tmp/facts.out" >"$tmp/diff.err" || fail "fact sets differ"
       echo "late_facts: $(wc -l <"$tmp/facts.out") current facts identical to the reference"
@@ -117,12 +117,12 @@ case "$mode" in
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
     start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
-    "$pub" "${common[@]}" pose mug_fig11 nan 1.4598 0.75 0 0 0 1 2>"$tmp/pub1.err" || fail "pub nan"
-    "$pub" "${common[@]}" pose no_such_frame 1 1 1 0 0 0 1 2>"$tmp/pub2.err" || fail "pub frame"
-    "$pub" "${common[@]}" add mug99 no_such_model 1 1 1 2>"$tmp/pub3.err" || fail "pub model"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) pose mug_fig11 nan 1.4598 0.75 0 0 0 1 2>"$tmp/pub1.err" || fail "pub nan"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) pose no_such_frame 1 1 1 0 0 0 1 2>"$tmp/pub2.err" || fail "pub frame"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) add mug99 no_such_model 1 1 1 2>"$tmp/pub3.err" || fail "pub model"
     kill -0 "$daemon_pid" || fail "semapd died on bad input"
     # A good sample after the bad ones: lift the mug off the desk.
-    "$pub" "${common[@]}" pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/pub4.err" || fail "pub good"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/pub4.err" || fail "pub good"
     wait "$sub_pid" || fail "subscriber"
     grep -q '"rejected": 3' "$tmp/sub.err" || fail "Status does not count 3 rejected"
     grep -q '"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" \
@@ -140,12 +140,12 @@ case "$mode" in
     start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
     # rt/tf: mug_fig11 lifted in its parent (map); base_link is not a semap
     # frame, so its transform is ignored.
-    "$pub" tf map mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/tf.err" || fail "tf"
-    "$pub" tf map base_link 1 2 0 0 0 0 1 2>"$tmp/tf2.err" || fail "tf ignored"
+    "$pub" --wait-ms $((10000 * factor)) tf map mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/tf.err" || fail "tf"
+    "$pub" --wait-ms $((10000 * factor)) tf map base_link 1 2 0 0 0 0 1 2>"$tmp/tf2.err" || fail "tf ignored"
     # rt/tf_static: put it back on the desk.
-    "$pub" tf --static map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 2>"$tmp/tfs.err" || fail "tf_static"
+    "$pub" --wait-ms $((10000 * factor)) tf --static map mug_fig11 1.2174 1.4598 0.75 0 0 -0.40848 0.91277 2>"$tmp/tfs.err" || fail "tf_static"
     # rt/joint_states: instance/joint naming; wheel_joint is unknown.
-    "$pub" joint-state cabinet_1/door_hinge=1.2 wheel_joint=0.3 2>"$tmp/js.err" || fail "joint_states"
+    "$pub" --wait-ms $((10000 * factor)) joint-state cabinet_1/door_hinge=1.2 wheel_joint=0.3 2>"$tmp/js.err" || fail "joint_states"
     wait "$sub_pid" || fail "subscriber"
     grep -q '"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" || fail "rt/tf did not move the mug"
     grep -q '"seq":2,"op":"+","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" || fail "rt/tf_static did not move the mug"
@@ -166,9 +166,9 @@ case "$mode" in
       >"$tmp/sub.out" 2>"$tmp/sub.err" &
     sub_pid=$!
     start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor)) --coalesce-us 300000
-    "$pub" "${common[@]}" replay "$tmp/good.jsonl" 2>"$tmp/pub1.err" || fail "pub good"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$tmp/good.jsonl" 2>"$tmp/pub1.err" || fail "pub good"
     sleep 1
-    "$pub" "${common[@]}" replay "$tmp/mixed.jsonl" 2>"$tmp/pub2.err" || fail "pub mixed"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$tmp/mixed.jsonl" 2>"$tmp/pub2.err" || fail "pub mixed"
     wait "$sub_pid" || fail "subscriber"
     grep -q '"seq": 3, "applied": 5, "rejected": 1' "$tmp/sub.err" || fail "Status is not seq 3, applied 5, rejected 1"
     grep -q '"seq":1,"op":"-","rel":"mug_on_table","subject":"mug_fig11"' "$tmp/sub.out" || fail "coalesced batch"
@@ -241,7 +241,7 @@ case "$mode" in
     rc=0; ask --why 'Nope(room_2)' >/dev/null 2>"$tmp/qw2.err" || rc=$?
     [[ $rc -eq 3 ]] && grep -q 'Nope' "$tmp/qw2.err" || fail "DDS why of an unknown predicate"
     # 6. The query sees the current world: lift mug_fig11 off the desk.
-    "$pub" "${common[@]}" pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/pub.err" || fail "pub"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277 2>"$tmp/pub.err" || fail "pub"
     for _ in $(seq 50); do
       ask --test on --subject mug_fig11 --object Table >"$tmp/dds_moved.out" 2>"$tmp/q4.err" || fail "query after move"
       [[ -s "$tmp/dds_moved.out" ]] || break
@@ -256,7 +256,7 @@ case "$mode" in
     start_daemon
     # Paced replay (10 samples/s, 27 samples), SIGKILLed as soon as the
     # daemon's Status reached seq 4 (a subscriber blocks until then).
-    "$pub" "${common[@]}" --rate 10 replay "$stream" 2>"$tmp/pub.err" &
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) --rate 10 replay "$stream" 2>"$tmp/pub.err" &
     pub_pid=$!
     "$sub" "${common[@]}" --until-seq 4 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
       >/dev/null 2>"$tmp/until.err" || fail "until-seq subscriber"
@@ -277,7 +277,7 @@ case "$mode" in
     diff "$tmp/ref1.out" "$tmp/facts1.out" >"$tmp/diff1.err" || fail "fact set differs from the reference on the applied prefix"
     # A new publisher sends the rest; the daemon ends where the full stream does.
     tail -n +"$((applied + 1))" "$stream" >"$tmp/rest.jsonl"
-    "$pub" "${common[@]}" replay "$tmp/rest.jsonl" 2>"$tmp/pub2.err" || fail "second publisher"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$tmp/rest.jsonl" 2>"$tmp/pub2.err" || fail "second publisher"
     for _ in $(seq 100); do
       read -r seq applied2 rejected < <(status)
       [[ "$applied2" -ge "$nlines" ]] && break
@@ -306,9 +306,9 @@ case "$mode" in
       >"$tmp/b.jsonl"
     na=$(grep -c . "$tmp/a.jsonl"); nb=$(grep -c . "$tmp/b.jsonl"); total=$((na + nb))
     start_daemon
-    "$pub" "${common[@]}" --rate 100 replay "$tmp/a.jsonl" 2>"$tmp/pubA.err" &
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) --rate 100 replay "$tmp/a.jsonl" 2>"$tmp/pubA.err" &
     pa=$!
-    "$pub" "${common[@]}" --rate 100 replay "$tmp/b.jsonl" 2>"$tmp/pubB.err" &
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) --rate 100 replay "$tmp/b.jsonl" 2>"$tmp/pubB.err" &
     pb=$!
     wait "$pa" || fail "publisher A"
     wait "$pb" || fail "publisher B"
@@ -342,11 +342,11 @@ case "$mode" in
     sub_pid=$!
     start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor)) --inject-kernel-failure 1
     lift=(pose mug_fig11 1.2174 1.4598 1.05 0 0 -0.40848 0.91277)
-    "$pub" "${common[@]}" "${lift[@]}" 2>"$tmp/pub1.err" || fail "pub 1"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) "${lift[@]}" 2>"$tmp/pub1.err" || fail "pub 1"
     kill -0 "$daemon_pid" || fail "semapd died on a failing kernel"
     # The same sample again: the kernel works now (only the first
     # evaluation failed), so it is applied as seq 1.
-    "$pub" "${common[@]}" "${lift[@]}" 2>"$tmp/pub2.err" || fail "pub 2"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) "${lift[@]}" 2>"$tmp/pub2.err" || fail "pub 2"
     wait "$sub_pid" || fail "subscriber"
     grep -q '"seq": 1, "applied": 1, "rejected": 1' "$tmp/sub.err" || fail "Status is not seq 1, applied 1, rejected 1"
     grep -q 're-grounding failed, the batch was not applied.*injected failure' "$tmp/sub.err" \
@@ -398,7 +398,7 @@ with open(sys.argv[1], "w") as f:
         f.write(json.dumps({"pose": {"frame": "mug_%d" % (11 + k % 5),
                 "xyz": [1.0 + 2 * (k % 5), 12.0, z], "quat": [0, 0, 0, 1]}}) + "\n")
 ' "$tmp/poses.jsonl"
-    "$pub" "${common[@]}" --rate 0 replay "$tmp/poses.jsonl" 2>"$tmp/pub.err" || fail "pose flood"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) --rate 0 replay "$tmp/poses.jsonl" 2>"$tmp/pub.err" || fail "pose flood"
     # Every sample taken; the facts once the backlog is applied.
     for ((w = 0; w < 100; ++w)); do
       "$sub" "${common[@]}" --facts --idle-ms $((500 * factor)) >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
@@ -435,7 +435,7 @@ with open(sys.argv[1], "w") as f:
                                      "quat": [0, 0, 0, 1]}}) + "\n")
 ' "$tmp/u.jsonl"
     start_daemon --store "$tmp/s.semap" --no-ros --store-max-bytes 262144 --snapshot-batches 0 --snapshot-seconds 0
-    "$pub" "${common[@]}" replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
     "$sub" "${common[@]}" --until-seq 1 --until-rejected 1 --wait-ms $((20000 * factor)) --idle-ms $((3000 * factor)) \
       >/dev/null 2>"$tmp/sub.err" || fail "subscriber"
     # Reads are still served.
@@ -461,7 +461,7 @@ with open(sys.argv[1], "w") as f:
 {"pose": {"frame": "mug_1", "xyz": [6, 1, 0], "quat": [0, 0, 0, 1]}}
 JSON
     start_daemon --store "$tmp/s.semap" --no-ros
-    "$pub" "${common[@]}" replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$tmp/u.jsonl" 2>"$tmp/pub.err" || fail "publisher"
     "$sub" "${common[@]}" --until-seq 3 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) >/dev/null 2>"$tmp/sub.err" || fail "until seq 3"
     filter='{"rel": "in_room", "subject": "mug_1"}'
     "$qry" "${common[@]}" --history "$filter" >"$tmp/dds.out" 2>"$tmp/qry.err" || fail "history request"
@@ -514,7 +514,7 @@ PY
       sub_pid=$!
       SEMAP_STORE_CRASH_AT=$crash "$semapd" "${args[@]}" 2>"$tmp/semapd.err" &
       daemon_pid=$!
-      "$pub" "${common[@]}" --rate 40 replay "$tmp/chunk.jsonl" 2>"$tmp/pub.err" &
+      "$pub" "${common[@]}" --wait-ms $((10000 * factor)) --rate 40 replay "$tmp/chunk.jsonl" 2>"$tmp/pub.err" &
       pub_pid=$!
       if [[ -z $crash ]]; then
         sleep "$(awk -v r=$RANDOM 'BEGIN { printf "%.3f", 0.2 + (r / 32768) * 0.4 }')"
@@ -620,7 +620,7 @@ PY
     rc=0; "$semapd" "$scene" "${common[@]}" --security "$tmp/nowhere" >/dev/null 2>"$tmp/missing.out" || rc=$?
     [[ $rc -eq 1 ]] && grep -q "cannot read $tmp/nowhere/identity_ca.pem" "$tmp/missing.out" \
       || fail "semapd with a missing security dir: exit $rc, $(cat "$tmp/missing.out")"
-    rc=0; "$pub" "${common[@]}" --security "$sec" --identity nobody pose mug_fig11 0 0 0 0 0 0 1 >/dev/null 2>"$tmp/missing.out" || rc=$?
+    rc=0; "$pub" "${common[@]}" --wait-ms $((10000 * factor)) --security "$sec" --identity nobody pose mug_fig11 0 0 0 0 0 0 1 >/dev/null 2>"$tmp/missing.out" || rc=$?
     [[ $rc -eq 1 ]] && grep -q "cannot read $sec/nobody_cert.pem" "$tmp/missing.out" \
       || fail "publisher with an unknown identity: exit $rc, $(cat "$tmp/missing.out")"
     # The authorised publisher: its change arrives at a secure subscriber.
