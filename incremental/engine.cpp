@@ -1722,12 +1722,8 @@ class Engine::Impl {
       for (size_t i = begin; i < end; ++i) {
         const PairJob& j = jobs_[i];
         try {
-          outcomes_[i] = EvaluateFact(
-              st.spec, MakeOperand(world_, st.subject.parties[j.s].party,
-                                   st.spec.subject),
-              MakeOperand(world_, st.object.parties[j.o].party,
-                          st.spec.object),
-              j.held);
+          outcomes_[i] = EvaluatePair(st, st.subject.parties[j.s],
+                                      st.object.parties[j.o], j.held);
         } catch (const std::exception& e) {
           failures[i] = e.what();
           if (failures[i].empty()) failures[i] = "unknown failure";
@@ -1791,12 +1787,18 @@ class Engine::Impl {
                        const PartyRec& O, bool held) {
     try {
       if (hook_) hook_(st.spec, S.party, O.party);
-      const Operand so = MakeOperand(world_, S.party, st.spec.subject);
-      const Operand oo = MakeOperand(world_, O.party, st.spec.object);
-      return EvaluateFact(st.spec, so, oo, held);
+      return EvaluatePair(st, S, O, held);
     } catch (const std::exception& e) {
       throw KernelFailure(FailureText(st, S, O, held, e.what()));
     }
+  }
+
+  // The fact rule on one pair (reads the world only once its caches hold
+  // the pair's geometry, so the pool's threads may call it).
+  TestOutcome EvaluatePair(const SpecState& st, const PartyRec& S,
+                           const PartyRec& O, bool held) const {
+    return EvaluateFact(st.spec, MakeOperand(world_, S.party, st.spec.subject),
+                        MakeOperand(world_, O.party, st.spec.object), held);
   }
 
   std::string FailureText(const SpecState& st, const PartyRec& S,
