@@ -19,9 +19,18 @@ semap_core_part(semap_core_common
 semap_core_part(semap_core_geometry
   geometry/mesh.cpp
   geometry/mesh_io.cpp
-  geometry/geometry_set.cpp)
+  geometry/geometry_set.cpp
+  geometry/box_search.cpp)
 # assimp reads COLLADA only, inside mesh_io.cpp.
 target_link_libraries(semap_core_geometry PRIVATE CGAL::CGAL assimp::assimp)
+# The sanitizer build compiles CGAL's box search optimised and without
+# instrumentation: it is CGAL's code, and instrumented at -O1 (Eigen's 3x3
+# products not inlined) it made grounding the office 40 times slower
+# (79 s instead of 1.8 s), most of the sanitizer stage's time.
+if(SEMAP_SANITIZE)
+  set_source_files_properties(geometry/box_search.cpp
+    PROPERTIES COMPILE_OPTIONS "-O2;-fno-sanitize=all")
+endif()
 
 semap_core_part(semap_core_model
   model/model.cpp

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // The geometry kinds of a body: CGAL's quickhull (convex_hull_3) for hull3d
-// and CGAL's optimal oriented bounding box for obb3d, with flat, linear and
-// single-point inputs handled here before CGAL sees them; monotone chain and
-// rotating calipers for the footprint kinds; projection and half-space boxes
-// of an oriented box. With mesh_io.cpp (CGAL's readers) the only file that
-// includes CGAL.
+// and CGAL's optimal oriented bounding box (box_search.cpp) for obb3d, with
+// flat, linear and single-point inputs handled here before CGAL sees them;
+// monotone chain and rotating calipers for the footprint kinds; projection
+// and half-space boxes of an oriented box. With mesh_io.cpp (CGAL's
+// readers) and box_search.cpp the only files of core/geometry that include
+// CGAL.
 #include "core/geometry/geometry_set.h"
 
 #include <algorithm>
@@ -13,17 +14,12 @@
 #include <sstream>
 #include <utility>
 
-// The optimal bounding box needs CGAL's Eigen support; Eigen is a public
-// dependency of semap_core anyway.
-#ifndef CGAL_EIGEN3_ENABLED
-#define CGAL_EIGEN3_ENABLED
-#endif
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
-#include <CGAL/optimal_bounding_box.h>
 
 #include "core/common/error.h"
+#include "core/geometry/box_search.h"
 
 namespace semap {
 namespace {
@@ -201,22 +197,13 @@ Obb3 SearchObb3(const std::vector<Vec3>& vertices) {
   if (vertices.size() < 4) return aabb_box;
   // The search costs time linear in its points; it only picks the axes,
   // and FitBox below encloses every hull vertex.
-  std::vector<Point3> search;
+  std::vector<Vec3> search;
   const size_t n = std::min(vertices.size(), kObbSearchPoints);
   search.reserve(n);
   for (size_t i = 0; i < n; ++i) {
-    search.push_back(ToCgal(vertices[i * vertices.size() / n]));
+    search.push_back(vertices[i * vertices.size() / n]);
   }
-  Kernel::Aff_transformation_3 X;
-  CGAL::oriented_bounding_box(
-      search, X,
-      CGAL::parameters::use_convex_hull(false).random_seed(kObbRandomSeed));
-  Mat3 R;
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) R(a, b) = X.m(a, b);
-  }
-  // X maps points into the box frame, so the box axes are the rows of X.
-  Mat3 axes = R.transpose();
+  Mat3 axes = internal::SearchBoxAxes(search, kObbRandomSeed);
   if (!axes.allFinite()) return aabb_box;
   // Re-orthonormalise and make right-handed.
   Eigen::JacobiSVD<Mat3> svd(axes, Eigen::ComputeFullU | Eigen::ComputeFullV);
