@@ -288,6 +288,7 @@ class Daemon::Impl {
       initial.seq = map_.engine().seq();
       PublishFacts(initial);
     }
+    if (opt_.observe) opt_.observe(map_.engine().world(), nullptr, initial);
     WriteStatus();
     if (opt_.fail_evaluation > 0) InjectKernelFailure(opt_.fail_evaluation);
     query_thread_ = std::thread([this] { QueryLoop(); });
@@ -849,6 +850,7 @@ class Daemon::Impl {
     ++c_.batches;
     if (TouchesInstances(b)) joint_index_.Rebuild(map_.engine().world());
     Publish(cs);
+    if (opt_.observe) opt_.observe(map_.engine().world(), &b, cs);
     bool wake = false;
     {
       std::lock_guard<std::mutex> lock(mu_);

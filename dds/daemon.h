@@ -18,6 +18,9 @@
 #include <string>
 
 #include "core/scene/scene.h"
+#include "core/world/world.h"
+#include "incremental/engine.h"
+#include "incremental/update_batch.h"
 #include "store/store.h"
 #include "dds/topics.h"
 
@@ -46,6 +49,16 @@ struct DaemonOptions {
    * empty. Called from the update loop and from the query thread, never
    * from both at once. */
   std::function<void(const std::string&)> log;
+  /** Watches the map from the update thread: called once after the
+   * initial fact set is published (batch null; `changes` the initial
+   * grounding, seq 0 or the reopened map's seq) and after each accepted
+   * batch has been published, with the world as the batch left it. An
+   * observer (the web view, the live maps) copies what it needs and
+   * returns: updates wait while it runs. */
+  std::function<void(const World& world,
+                     const incremental::UpdateBatch* batch,
+                     const incremental::ChangeSet& changes)>
+      observe;
 };
 
 /** Counters since start. Copyable value type. */
