@@ -26,7 +26,9 @@ add_library(semap_dds STATIC
   convert.cpp
   daemon.cpp
   client.cpp
-  security.cpp)
+  security.cpp
+  markers.cpp
+  viz.cpp)
 add_library(semap::dds ALIAS semap_dds)
 target_include_directories(semap_dds PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

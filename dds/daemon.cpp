@@ -36,6 +36,7 @@
 #include "core/spatial/relation_test.h"
 #include "dds/convert_internal.h"
 #include "dds/dds_internal.h"
+#include "dds/viz.h"
 #include "incremental/checkpoint.h"
 #include "incremental/engine.h"
 #include "incremental/journal.h"
@@ -288,6 +289,7 @@ class Daemon::Impl {
       initial.seq = map_.engine().seq();
       PublishFacts(initial);
     }
+    StartViz(initial);
     if (opt_.observe) opt_.observe(map_.engine().world(), nullptr, initial);
     WriteStatus();
     if (opt_.fail_evaluation > 0) InjectKernelFailure(opt_.fail_evaluation);
@@ -340,16 +342,19 @@ class Daemon::Impl {
       }
       if (pending.empty()) {
         if (status_dirty_) WriteStatus();
+        if (viz_) viz_->Tick(map_.engine().world());
         continue;
       }
       Process(pending);
       WriteStatus();
+      if (viz_) viz_->Tick(map_.engine().world());
     }
   }
 
   DaemonCounters counters() const {
     DaemonCounters c = c_;
     c.seq = map_.engine().seq();
+    c.markers = viz_ ? viz_->markers_written() : 0;
     c.samples = samples_.load();
     c.coalesced = coalesced_.load();
     c.queries = queries_.load();
@@ -850,6 +855,7 @@ class Daemon::Impl {
     ++c_.batches;
     if (TouchesInstances(b)) joint_index_.Rebuild(map_.engine().world());
     Publish(cs);
+    if (viz_) viz_->Observe(cs.changes);
     if (opt_.observe) opt_.observe(map_.engine().world(), &b, cs);
     bool wake = false;
     {
@@ -907,6 +913,26 @@ class Daemon::Impl {
     status_dirty_ = true;
   }
 
+  // The rviz2 markers, when asked for: every spec they draw must be one of
+  // the map's.
+  void StartViz(const ChangeSet& initial) {
+    if (!opt_.markers) return;
+    for (const std::string& spec : opt_.marker_specs) {
+      if (map_.engine().FindSpec(spec) == nullptr) {
+        throw Error(ErrorCode::kUnknownRelation, "--marker-spec",
+                    "no relation spec named '" + spec + "'");
+      }
+    }
+    internal::VizOptions v;
+    v.marker_specs = opt_.marker_specs;
+    v.period_ms = opt_.viz_period_ms;
+    v.full_period_ms = opt_.markers_full_period_ms;
+    v.log = opt_.log;
+    viz_ = std::make_unique<internal::VizPublisher>(participant_.get(),
+                                                    std::move(v));
+    viz_->Start(map_.engine().world(), initial.changes);
+  }
+
   void WriteStatus() {
     semap_Status s{};
     s.seq = map_.engine().seq();
@@ -950,6 +976,7 @@ class Daemon::Impl {
   std::thread query_thread_;
   std::string last_error_;
   bool status_dirty_ = false;
+  std::unique_ptr<internal::VizPublisher> viz_;  // null: no markers
 
   // The intake thread and its queue (IntakeLoop).
   std::thread intake_thread_;

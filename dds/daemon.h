@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/scene/scene.h"
 #include "core/world/world.h"
@@ -49,6 +50,14 @@ struct DaemonOptions {
    * empty. Called from the update loop and from the query thread, never
    * from both at once. */
   std::function<void(const std::string&)> log;
+  /** rviz2 markers on rt/semap/markers (visualization_msgs/MarkerArray):
+   * a box per instance and, for each spec named in `marker_specs`, a line
+   * per fact. At most one delta per `viz_period_ms`; the whole set every
+   * `markers_full_period_ms` (0: only at start) for late subscribers. */
+  bool markers = false;
+  std::vector<std::string> marker_specs;
+  int viz_period_ms = 100;
+  int markers_full_period_ms = 2000;
   /** Watches the map from the update thread: called once after the
    * initial fact set is published (batch null; `changes` the initial
    * grounding, seq 0 or the reopened map's seq) and after each accepted
@@ -75,6 +84,7 @@ struct DaemonCounters {
   uint64_t query_errors = 0;  // ... of which with ok=false (bad or too
                               // large)
   uint64_t seq = 0;        // engine seq
+  uint64_t markers = 0;    // rviz2 markers written
 };
 
 /** Move-only: owns the DDS entities and the Engine. */

@@ -18,7 +18,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev cyclonedds-dev cyclonedds-tools
   libassimp-dev
-  libserd-dev python3-rdflib python3-yaml
+  libserd-dev python3-rdflib python3-yaml python3-rosidl
   iproute2 util-linux
   ${SEMAP_PACKAGES:-}
 )

@@ -65,12 +65,28 @@ int main(int argc, char** argv) {
                  "refuse pair queries with more subject x object pairs "
                  "(0: no limit)")
       ->capture_default_str();
+  app.add_flag("--markers", options.markers,
+               "publish rviz2 markers on rt/semap/markers "
+               "(visualization_msgs/MarkerArray)");
+  app.add_option("--marker-spec", options.marker_specs,
+                 "draw this spec's facts as lines too (repeatable; implies "
+                 "--markers)");
+  app.add_option("--viz-period-ms", options.viz_period_ms,
+                 "at most one marker update per this many ms")
+      ->check(CLI::Range(1, 60000))
+      ->capture_default_str();
+  app.add_option("--markers-full-period-ms", options.markers_full_period_ms,
+                 "republish every marker this often, for late subscribers "
+                 "(0: only at start)")
+      ->check(CLI::Range(0, 3600000))
+      ->capture_default_str();
   app.add_option("--inject-kernel-failure", options.fail_evaluation,
                  "testing: the N-th pair evaluation after the initial "
                  "grounding throws")
       ->group("");
   CLI11_PARSE(app, argc, argv);
   options.ros = !no_ros;
+  if (!options.marker_specs.empty()) options.markers = true;
   if (scene_path.empty() && store_path.empty()) {
     std::fprintf(stderr, "semapd: give a SCENE, a --store, or both\n");
     return 2;

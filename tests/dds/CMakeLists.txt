@@ -15,6 +15,11 @@ target_link_libraries(semap-dds-query-while-updating PRIVATE semap_dds
   semap_incremental semap_core)
 semap_warnings(semap-dds-query-while-updating)
 
+# Raw samples of the ROS 2 topics semapd publishes for rviz2 and nav2, for
+# the decoder ros_cdr.py (dds_test.sh rviz).
+add_executable(semap-dds-ros-probe ros_probe.cpp)
+target_link_libraries(semap-dds-ros-probe PRIVATE semap_dds_types CLI11::CLI11)
+
 # dds/convert.cpp in process: samples built as structs, no participant and
 # no traffic, so it needs neither root nor a network namespace.
 add_executable(semap_dds_convert_tests convert_test.cpp)
@@ -24,6 +29,15 @@ target_link_libraries(semap_dds_convert_tests PRIVATE semap_dds semap_dds_types
   semap_test_common GTest::gtest_main GTest::gmock)
 semap_warnings(semap_dds_convert_tests)
 gtest_discover_tests(semap_dds_convert_tests DISCOVERY_TIMEOUT 60)
+
+# dds/markers.cpp: the markers rviz2 is sent, in process.
+add_executable(semap_dds_markers_tests markers_test.cpp)
+target_include_directories(semap_dds_markers_tests PRIVATE
+  ${PROJECT_SOURCE_DIR})
+target_link_libraries(semap_dds_markers_tests PRIVATE semap_dds
+  semap_test_common GTest::gtest_main)
+semap_warnings(semap_dds_markers_tests)
+gtest_discover_tests(semap_dds_markers_tests DISCOVERY_TIMEOUT 60)
 
 # dds/security.cpp in process: the files of an identity and the participant
 # QoS properties, with no participant either.
@@ -42,7 +56,7 @@ gtest_discover_tests(semap_dds_security_tests DISCOVERY_TIMEOUT 60)
 foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
         query_concurrent query_limit kernel_failure store_crash flood history
         disk_full
-        security)
+        security rviz)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}

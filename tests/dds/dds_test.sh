@@ -51,6 +51,10 @@
 #               check, by semapd) and a publisher without security move
 #               nothing (Status, the daemon's sample count); missing files
 #               are named
+#   rviz        semapd --markers: rt/semap/markers as a ROS 2 node receives
+#               it (raw CDR, decoded from ROS's .msg files by ros_cdr.py):
+#               a box per instance where the scene puts it, a spec's facts as
+#               lines, and a published pose moving the mug's box
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -60,6 +64,7 @@ pub="$bin/examples/dds/semap-dds-pub"
 sub="$bin/examples/dds/semap-dds-sub"
 ref="$bin/tests/dds/semap-dds-reference"
 qry="$bin/examples/dds/semap-dds-query"
+probe="$bin/tests/dds/semap-dds-ros-probe"
 cli="$bin/apps/semap"
 prefix="semap_test_${mode}_$$/"
 tmp=$(mktemp -d)
@@ -682,6 +687,32 @@ PY
     grep -q "semapd: stopped: seq 1, 1 samples, 0 coalesced, 1 applied, 0 rejected" "$tmp/semapd.err" \
       || fail "semapd took samples besides the authorised one: $(grep stopped "$tmp/semapd.err")"
     echo "security: authorised publisher applied (seq 1); intruder ($(grep -o 'semap-dds-pub: .*' "$tmp/intruder.out" | head -1); unchecked: not matched by semapd) and plain publisher ($(grep -o 'semapd not found' "$tmp/plain.out")) moved nothing; semapd took 1 sample"
+    ;;
+  rviz)
+    # What rviz2 receives on rt/semap/markers, read as raw CDR (a ROS 2
+    # node's bytes) and decoded from ROS's own .msg files (ros_cdr.py):
+    # every instance's box, the facts of one spec as lines, a moved mug.
+    spec=mug_near_office_chair
+    nfacts=$("$cli" ground "$scene" | grep -c "\"rel\":\"$spec\"")
+    [[ $nfacts -gt 0 ]] || fail "no $spec facts to draw"
+    "$probe" --topic rt/semap/markers --type MarkerArray --duration-ms $((8000 * factor)) \
+      >"$tmp/markers.out" 2>"$tmp/probe.err" &
+    probe_pid=$!
+    start_daemon --markers --marker-spec "$spec" --markers-full-period-ms 500 --viz-period-ms 20
+    for ((i = 0; i < 100 * factor; ++i)); do
+      [[ $(grep -vc '^#' "$tmp/markers.out") -gt 0 ]] && break
+      sleep 0.1
+    done
+    [[ $(grep -vc '^#' "$tmp/markers.out") -gt 0 ]] || fail "no markers"
+    # Yaw 0.5 about z: quat (0, 0, sin 0.25, cos 0.25).
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) pose mug_fig11 1.5 1.25 0.75 \
+      0 0 0.24740395925452294 0.9689124217106447 2>"$tmp/pub.err" || fail "publisher"
+    wait "$probe_pid" || fail "probe"
+    stop_daemon
+    /usr/bin/python3 "$src/tests/dds/check_markers.py" "$src/tests/data/ros2_msgs" "$scene" \
+      "$tmp/markers.out" mug_fig11 1.5 1.25 0.75 0.5 "$spec" "$nfacts" 2>"$tmp/check.err" \
+      || fail "markers"
+    grep -q "semapd: stopped: seq 1, 1 samples" "$tmp/semapd.err" || fail "the pose was not applied"
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
