@@ -1,19 +1,21 @@
 # SPDX-License-Identifier: Apache-2.0
 # Fails when a module includes one to its right in
-# core <- incremental <- rules <- dds <- apps, when a folder of core includes
+# core <- incremental <- maps <- rules <- dds <- apps, when a folder of core includes
 # one to its right in the order of docs/architecture.md
 # (common <- geometry <- model <- frames <- world <- qsr <- spatial <- query
 # <- scene), when core headers include a heavy third-party header, or when
 # anything outside dds/ includes Cyclone.
 cmake_policy(SET CMP0057 NEW)
-set(order core incremental rules dds apps)
+set(order core incremental maps rules dds apps)
+list(LENGTH order n_modules)
+math(EXPR last_module "${n_modules} - 1")
 set(failures "")
-foreach(i RANGE 0 4)
+foreach(i RANGE 0 ${last_module})
   list(GET order ${i} module)
   math(EXPR next "${i} + 1")
   set(forbidden "")
-  if(next LESS 5)
-    foreach(j RANGE ${next} 4)
+  if(next LESS n_modules)
+    foreach(j RANGE ${next} ${last_module})
       list(GET order ${j} m)
       list(APPEND forbidden ${m})
     endforeach()
