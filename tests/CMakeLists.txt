@@ -124,6 +124,12 @@ semap_test(NAME semap_rdf_tests
   SOURCES rules/rdf_export_test.cpp
   LIBS semap_rdf)
 
+# Navigation maps (maps/, docs/navmap.md): against an independent
+# rasterisation of examples/navmap, and the live map against a full one.
+semap_test(NAME semap_maps_tests PREFIX maps.
+  SOURCES maps/nav_map_test.cpp maps/live_nav_map_test.cpp
+  LIBS semap_maps)
+
 # The semap program (tests/apps/, label `cli`).
 if(TARGET semap)
   add_subdirectory(apps)

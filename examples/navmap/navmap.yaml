@@ -28,6 +28,12 @@ models:
       - name: plate
         geometry:
           - {polygon: {points: [[-0.5, -0.5], [10.5, -0.5], [10.5, 6.5], [-0.5, 6.5]], height: 0.02}}
+  - name: upper_plate
+    class: Level
+    links:
+      - name: plate
+        geometry:
+          - {polygon: {points: [[-0.5, -0.5], [12, -0.5], [12, 3], [10.5, 6.5], [-0.5, 6.5]], height: 0.02}}
   - name: office_room
     class: Office
     links:
@@ -116,8 +122,9 @@ instances:
   - {name: person_1, model: person, pose: {xyz: [7.5, 4.5, 0]}}
   - {name: lamp_1, model: ceiling_lamp, pose: {xyz: [3.5, 4.5, 0]}}
   - {name: rug_1, model: rug, pose: {xyz: [8, 4.5, 0]}}
-  # First floor, 3 m up: two lounges with a door between them.
-  - {name: first, model: floor_plate, pose: {xyz: [0, 0, 3]}}
+  # First floor, 3 m up, with a balcony (its plate's chamfered corner is
+  # beyond the level: unknown): two lounges with a door between them.
+  - {name: first, model: upper_plate, pose: {xyz: [0, 0, 3]}}
   - {name: lounge_w, model: lounge_west, pose: {xyz: [0, 0, 3]}}
   - {name: lounge_e, model: lounge_east, pose: {xyz: [6, 0, 3]}}
   - {name: door_lounges, model: door, pose: {xyz: [6, 1.5, 3]}}

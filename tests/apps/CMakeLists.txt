@@ -148,3 +148,8 @@ foreach(store_case replay history refused crash disk_full)
   set_tests_properties(store.${store_case} PROPERTIES LABELS "cli;store"
     TIMEOUT ${long_timeout})
 endforeach()
+
+# semap navmap (docs/navmap.md): the map_server files read back by an
+# independent reader, and bad input.
+cli_test(NAME cli_navmap_files CASE navmap_files)
+cli_test(NAME cli_navmap_bad_input CASE navmap_bad_input)

@@ -634,6 +634,57 @@ EOF
     expect_line "skip-unsupported-meshes"
     ;;
 
+  # ---- navmap -------------------------------------------------------------
+  navmap_files)  # the example's two levels, read back as map_server reads
+    run navmap "$SRC/examples/navmap/navmap.yaml" "$SRC/examples/navmap/walk.jsonl" \
+      --out "$WORK/maps" --pad Person=0.5 --json
+    expect_ok
+    [[ -f "$WORK/maps/map_ground.pgm" && -f "$WORK/maps/map_first.yaml" ]] \
+      || fail "expected map_ground.pgm and map_first.yaml"
+    "$PYTHON" "$SRC/tests/maps/check_map_server.py" "$WORK/out" --levels 2 \
+      >"$WORK/check" 2>&1 || { cat "$WORK/check" >&2; fail "map_server reader"; }
+    run navmap "$SRC/examples/office/office.yaml" --out "$WORK/office" --json
+    expect_ok
+    [[ -f "$WORK/office/map.pgm" && -f "$WORK/office/map.yaml" ]] \
+      || fail "expected map.pgm and map.yaml for the one-level office"
+    "$PYTHON" "$SRC/tests/maps/check_map_server.py" "$WORK/out" --levels 1 \
+      >"$WORK/check" 2>&1 || { cat "$WORK/check" >&2; fail "map_server reader"; }
+    ;;
+
+  navmap_bad_input)  # exit 2, one line, no file written
+    scene="$SRC/examples/navmap/navmap.yaml"
+    expect_nothing_written() {
+      [[ ! -e "$WORK/maps" ]] || fail "files written: $(ls "$WORK/maps")"
+    }
+    run navmap "$scene" --out "$WORK/maps" --resolution -1
+    expect_bad_input "--resolution" "must be positive"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --band 2:1
+    expect_bad_input "--band" "not below"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --band high
+    expect_bad_input "--band" "Z0:Z1"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --pad Chiar=0.3
+    expect_bad_input "--pad Chiar" "no class"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --pad Chair=wide
+    expect_bad_input "--pad Chair" "not a number"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --pad Chair=-1
+    expect_bad_input "--pad Chair" "negative"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --size 0,3
+    expect_bad_input "--size" "positive"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --walls maybe
+    expect_bad_input "--walls" "auto, on or off"; expect_nothing_written
+    run navmap "$scene" --out "$WORK/maps" --wall-thickness 0
+    expect_bad_input "--wall-thickness"; expect_nothing_written
+    run navmap "$WORK/missing.yaml" --out "$WORK/maps"
+    expect_bad_input "missing.yaml"; expect_nothing_written
+    echo '{"pose": {"frame": "nobody", "xyz": [0, 0, 0]}}' >"$WORK/bad.jsonl"
+    run navmap "$scene" "$WORK/bad.jsonl" --out "$WORK/maps"
+    expect_bad_input "bad.jsonl" "nobody"; expect_nothing_written
+    touch "$WORK/file"
+    run navmap "$scene" --out "$WORK/file"
+    expect_bad_input "--out" "not a directory"
+    [[ ! -s "$WORK/file" ]] || fail "the file given as --out was written"
+    ;;
+
   *)
     fail "unknown case $case_name"
     ;;
