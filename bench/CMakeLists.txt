@@ -114,3 +114,22 @@ if(BUILD_TESTING)
   add_test(NAME store_bench_smoke
     COMMAND semap_store_bench --benchmark_filter=BM_Batch/0)
 endif()
+
+# Navigation maps (docs/navmap.md): full rasterisation of the office and of
+# a 100 k-object office; one object moving through the live map beside a
+# full re-rasterisation (ratio).
+add_executable(semap_navmap_bench navmap_bench.cpp)
+target_include_directories(semap_navmap_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(semap_navmap_bench PRIVATE semap::maps semap::core
+  benchmark::benchmark)
+add_dependencies(semap_navmap_bench semap-office-gen)
+target_compile_definitions(semap_navmap_bench PRIVATE
+  SEMAP_OFFICE_YAML="${PROJECT_SOURCE_DIR}/examples/office/office.yaml"
+  SEMAP_OFFICE_GEN="$<TARGET_FILE:semap-office-gen>"
+  SEMAP_BENCH_SCENE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+semap_warnings(semap_navmap_bench)
+if(BUILD_TESTING)
+  add_test(NAME navmap_bench_smoke
+    COMMAND semap_navmap_bench --benchmark_min_time=0.01
+            --benchmark_filter=n:300$)
+endif()
