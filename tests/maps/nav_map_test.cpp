@@ -343,7 +343,10 @@ TEST_F(NavMapExample, PaddingGrowsChairsByTheirClass) {
   const double outer = pad / std::cos(std::numbers::pi / 16) + 1e-9;
   for (size_t l = 0; l < map.grids().size(); ++l) {
     const OccupancyGrid& g = map.grids()[l];
-    const std::vector<uint8_t> inside = OracleCells(g, "OfficeChair", pad);
+    // Cells at exactly `pad` (0.3 from an edge on cell lines) touch the
+    // padded footprint; the oracle's sums round either way there.
+    const std::vector<uint8_t> inside =
+        OracleCells(g, "OfficeChair", pad - 1e-9);
     const std::vector<uint8_t> beyond = OracleCells(g, "OfficeChair", outer);
     for (size_t i = 0; i < g.data.size(); ++i) {
       if (inside[i]) {
