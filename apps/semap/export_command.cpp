@@ -42,18 +42,6 @@ rules::RdfFormat ParseFormat(const std::string& name) {
               "unknown RDF format \"" + name + "\" (turtle or ntriples)");
 }
 
-// The first error of a rejected stream or batch, with how many followed.
-Error FirstError(const std::vector<ErrorInfo>& errors,
-                 const std::string& path) {
-  ErrorInfo info = errors.front();
-  info.location = path + ": " + info.location;
-  if (errors.size() > 1) {
-    info.message +=
-        " (and " + std::to_string(errors.size() - 1) + " more errors)";
-  }
-  return Error(std::move(info));
-}
-
 void WriteOutput(const std::string& text, const std::string& path) {
   if (path.empty() || path == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
@@ -86,7 +74,7 @@ int RunExport(const ExportArgs& args) {
     std::vector<incremental::UpdateBatch> batches;
     if (!args.updates.empty()) {
       auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstError(parsed.errors(), args.updates);
+      if (!parsed) throw FirstStreamError(parsed.errors(), args.updates);
       batches = std::move(*parsed);
     }
     LoadedInput input = LoadInput(args.scene, args.input, &progress);
@@ -96,7 +84,7 @@ int RunExport(const ExportArgs& args) {
       progress.Phase("updates");
       progress.Count(i, batches.size());
       auto result = map.Apply(batches[i]);
-      if (!result) throw FirstError(result.errors(), args.updates);
+      if (!result) throw FirstStreamError(result.errors(), args.updates);
     }
     progress.Phase("writing RDF");
     std::vector<rules::DerivedFact> derived;

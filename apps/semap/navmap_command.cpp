@@ -67,17 +67,6 @@ void CheckOutDir(const std::string& dir) {
   }
 }
 
-Error FirstError(const std::vector<ErrorInfo>& errors,
-                 const std::string& path) {
-  ErrorInfo info = errors.front();
-  info.location = path + ": " + info.location;
-  if (errors.size() > 1) {
-    info.message +=
-        " (and " + std::to_string(errors.size() - 1) + " more errors)";
-  }
-  return Error(std::move(info));
-}
-
 struct CellCounts {
   size_t occupied = 0, free = 0, unknown = 0;
 };
@@ -133,7 +122,7 @@ int RunNavmap(const NavmapArgs& args) {
     std::vector<incremental::UpdateBatch> batches;
     if (!args.updates.empty()) {
       auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstError(parsed.errors(), args.updates);
+      if (!parsed) throw FirstStreamError(parsed.errors(), args.updates);
       batches = std::move(*parsed);
     }
     LoadedInput input = LoadInput(args.scene, args.input, &progress);
@@ -143,7 +132,7 @@ int RunNavmap(const NavmapArgs& args) {
       progress.Phase("updates");
       progress.Count(i, batches.size());
       auto result = engine.Apply(batches[i]);
-      if (!result) throw FirstError(result.errors(), args.updates);
+      if (!result) throw FirstStreamError(result.errors(), args.updates);
     }
     progress.Phase("rasterising");
     const std::vector<maps::OccupancyGrid> grids =

@@ -26,6 +26,18 @@
 #include <optional>
 
 namespace semap::apps {
+
+Error FirstStreamError(const std::vector<ErrorInfo>& errors,
+                       const std::string& path) {
+  ErrorInfo info = errors.front();
+  info.location = path + ": " + info.location;
+  if (errors.size() > 1) {
+    info.message +=
+        " (and " + std::to_string(errors.size() - 1) + " more errors)";
+  }
+  return Error(std::move(info));
+}
+
 namespace {
 
 struct ReplayOptions {

@@ -20,6 +20,11 @@ namespace semap::apps {
 Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
     const std::string& path);
 
+/** The first error of a rejected update stream or batch, located in the
+ * stream file `path`, with how many errors followed it. */
+Error FirstStreamError(const std::vector<ErrorInfo>& errors,
+                       const std::string& path);
+
 /** Registers `semap replay`. */
 void AddReplayCommand(CLI::App& app);
 
