@@ -24,6 +24,7 @@ if(TARGET semap_dds)
   add_executable(semapd semapd/main.cpp)
   target_include_directories(semapd PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_features(semapd PRIVATE cxx_std_20)
-  target_link_libraries(semapd PRIVATE semap::dds semap::store CLI11::CLI11)
+  target_link_libraries(semapd PRIVATE semap::dds semap::maps semap::store
+    CLI11::CLI11)
   semap_warnings(semapd)
 endif()

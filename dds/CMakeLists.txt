@@ -33,7 +33,7 @@ add_library(semap::dds ALIAS semap_dds)
 target_include_directories(semap_dds PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(semap_dds
-  PUBLIC semap_store semap_semantic_map semap_incremental semap_core
+  PUBLIC semap_store semap_semantic_map semap_maps semap_incremental semap_core
   PRIVATE semap_dds_types CycloneDDS::ddsc)
 target_compile_features(semap_dds PUBLIC cxx_std_20)
 semap_warnings(semap_dds)

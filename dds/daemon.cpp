@@ -355,6 +355,7 @@ class Daemon::Impl {
     DaemonCounters c = c_;
     c.seq = map_.engine().seq();
     c.markers = viz_ ? viz_->markers_written() : 0;
+    c.map_cells = viz_ ? viz_->map_cells_written() : 0;
     c.samples = samples_.load();
     c.coalesced = coalesced_.load();
     c.queries = queries_.load();
@@ -855,7 +856,7 @@ class Daemon::Impl {
     ++c_.batches;
     if (TouchesInstances(b)) joint_index_.Rebuild(map_.engine().world());
     Publish(cs);
-    if (viz_) viz_->Observe(cs.changes);
+    if (viz_) viz_->Observe(map_.engine().world(), b, cs.changes);
     if (opt_.observe) opt_.observe(map_.engine().world(), &b, cs);
     bool wake = false;
     {
@@ -913,10 +914,10 @@ class Daemon::Impl {
     status_dirty_ = true;
   }
 
-  // The rviz2 markers, when asked for: every spec they draw must be one of
-  // the map's.
+  // The rviz2 markers and the navigation map, when asked for: every spec
+  // the markers draw must be one of the map's.
   void StartViz(const ChangeSet& initial) {
-    if (!opt_.markers) return;
+    if (!opt_.markers && !opt_.navmap) return;
     for (const std::string& spec : opt_.marker_specs) {
       if (map_.engine().FindSpec(spec) == nullptr) {
         throw Error(ErrorCode::kUnknownRelation, "--marker-spec",
@@ -924,7 +925,10 @@ class Daemon::Impl {
       }
     }
     internal::VizOptions v;
+    v.markers = opt_.markers;
     v.marker_specs = opt_.marker_specs;
+    v.navmap = opt_.navmap;
+    v.map_period_ms = opt_.map_period_ms;
     v.period_ms = opt_.viz_period_ms;
     v.full_period_ms = opt_.markers_full_period_ms;
     v.log = opt_.log;

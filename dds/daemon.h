@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "core/world/world.h"
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
+#include "maps/nav_map_options.h"
 #include "store/store.h"
 #include "dds/topics.h"
 
@@ -58,6 +60,12 @@ struct DaemonOptions {
   std::vector<std::string> marker_specs;
   int viz_period_ms = 100;
   int markers_full_period_ms = 2000;
+  /** The navigation map as nav2's map_server offers it: OccupancyGrid on
+   * rt/map (transient-local; republished at most every `map_period_ms`
+   * while it changes) and the changed cells on rt/map_updates (at most
+   * every `viz_period_ms`); more levels on rt/map_LEVEL. None: no map. */
+  std::optional<maps::NavMapOptions> navmap;
+  int map_period_ms = 1000;
   /** Watches the map from the update thread: called once after the
    * initial fact set is published (batch null; `changes` the initial
    * grounding, seq 0 or the reopened map's seq) and after each accepted
@@ -85,6 +93,7 @@ struct DaemonCounters {
                               // large)
   uint64_t seq = 0;        // engine seq
   uint64_t markers = 0;    // rviz2 markers written
+  uint64_t map_cells = 0;  // map cells written (grids and updates)
 };
 
 /** Move-only: owns the DDS entities and the Engine. */

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "apps/semap/check_command.h"
+#include "apps/semap/navmap_flags.h"
 #include "apps/semap/replay_command.h"
 #include "core/common/error.h"
 #include "incremental/engine.h"
@@ -31,31 +32,11 @@ struct NavmapArgs {
   std::string scene;
   std::string updates;
   std::string out;
-  std::string band;
-  double resolution = 0.05;
-  std::string origin;
-  std::string size;
-  std::vector<std::string> pads;
-  double wall_thickness = 0.1;
-  std::string walls = "auto";
+  NavMapFlags map;
   bool json = false;
   InputOptions input;
 };
 
-maps::NavMapOptions MakeOptions(const NavmapArgs& args) {
-  maps::NavMapOptions o;
-  if (!args.band.empty()) maps::ParseBand(args.band, &o);
-  o.resolution = args.resolution;
-  if (!args.origin.empty()) o.origin = maps::ParsePair(args.origin, "--origin");
-  if (!args.size.empty()) o.size = maps::ParsePair(args.size, "--size");
-  for (const std::string& p : args.pads) {
-    o.padding.push_back(maps::ParsePadding(p));
-  }
-  o.wall_thickness = args.wall_thickness;
-  o.walls = maps::ParseWallMode(args.walls);
-  maps::ValidateOptions(o);
-  return o;
-}
 
 // --out must be a directory or a path that can become one.
 void CheckOutDir(const std::string& dir) {
@@ -117,7 +98,7 @@ void PrintSummary(const std::vector<maps::OccupancyGrid>& grids,
 int RunNavmap(const NavmapArgs& args) {
   Progress progress("navmap");
   return RunReportingErrors("navmap", args.scene, &progress, [&] {
-    const maps::NavMapOptions options = MakeOptions(args);
+    const maps::NavMapOptions options = args.map.Get();
     CheckOutDir(args.out);
     std::vector<incremental::UpdateBatch> batches;
     if (!args.updates.empty()) {
@@ -163,30 +144,7 @@ void AddNavmapCommand(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output directory (created if missing)")
       ->type_name("DIR")
       ->required();
-  cmd->add_option("--band", args->band,
-                  "Height band above each floor, metres (default 0.05:1.8)")
-      ->type_name("Z0:Z1");
-  cmd->add_option("--resolution", args->resolution,
-                  "Cell edge in metres (default 0.05)")
-      ->type_name("M");
-  cmd->add_option("--origin", args->origin,
-                  "Lower-left corner of the grid (default: the level's "
-                  "extent)")
-      ->type_name("X,Y");
-  cmd->add_option("--size", args->size,
-                  "Width and height in metres (default: the level's extent)")
-      ->type_name("W,H");
-  cmd->add_option("--pad", args->pads,
-                  "Grow obstacles of a class (and its subclasses) by M "
-                  "metres; repeatable")
-      ->type_name("CLASS=M");
-  cmd->add_option("--wall-thickness", args->wall_thickness,
-                  "Thickness of the rooms' walls (default 0.1)")
-      ->type_name("M");
-  cmd->add_option("--walls", args->walls,
-                  "Walls from room footprints: auto (when the scene has a "
-                  "Door), on, off")
-      ->type_name("MODE");
+  args->map.Add(*cmd);
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   AddInputOptions(*cmd, &args->input);
   cmd->callback([args] {

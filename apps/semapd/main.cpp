@@ -19,6 +19,7 @@
 
 #include "core/common/error.h"
 #include "core/scene/scene.h"
+#include "apps/semap/navmap_flags.h"
 #include "apps/semap/store_flags.h"
 #include "dds/daemon.h"
 #include "store/store.h"
@@ -80,6 +81,16 @@ int main(int argc, char** argv) {
                  "(0: only at start)")
       ->check(CLI::Range(0, 3600000))
       ->capture_default_str();
+  bool navmap = false;
+  semap::apps::NavMapFlags map_flags;
+  app.add_flag("--navmap", navmap,
+               "publish the navigation map on rt/map (nav_msgs/OccupancyGrid, "
+               "as nav2's map_server) and its changes on rt/map_updates");
+  map_flags.Add(app, "map-");
+  app.add_option("--map-period-ms", options.map_period_ms,
+                 "republish rt/map at most this often while it changes")
+      ->check(CLI::Range(1, 3600000))
+      ->capture_default_str();
   app.add_option("--inject-kernel-failure", options.fail_evaluation,
                  "testing: the N-th pair evaluation after the initial "
                  "grounding throws")
@@ -90,6 +101,15 @@ int main(int argc, char** argv) {
   if (scene_path.empty() && store_path.empty()) {
     std::fprintf(stderr, "semapd: give a SCENE, a --store, or both\n");
     return 2;
+  }
+
+  if (navmap) {
+    try {
+      options.navmap = map_flags.Get();
+    } catch (const semap::Error& e) {
+      std::fprintf(stderr, "semapd: %s\n", e.info().ToString().c_str());
+      return 2;
+    }
   }
 
   std::signal(SIGINT, OnSignal);
@@ -126,7 +146,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "semapd: stopped: seq %llu, %llu samples, %llu coalesced, "
                  "%llu applied, %llu rejected, %llu ignored, %llu changes, "
-                 "%llu write errors, %llu queries (%llu failed)\n",
+                 "%llu write errors, %llu queries (%llu failed), %llu "
+                 "markers, %llu map cells\n",
                  static_cast<unsigned long long>(c.seq),
                  static_cast<unsigned long long>(c.samples),
                  static_cast<unsigned long long>(c.coalesced),
@@ -136,7 +157,9 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(c.changes),
                  static_cast<unsigned long long>(c.write_errors),
                  static_cast<unsigned long long>(c.queries),
-                 static_cast<unsigned long long>(c.query_errors));
+                 static_cast<unsigned long long>(c.query_errors),
+                 static_cast<unsigned long long>(c.markers),
+                 static_cast<unsigned long long>(c.map_cells));
   } catch (const semap::Error& e) {
     std::fprintf(stderr, "semapd: %s\n", e.info().ToString().c_str());
     return 1;

@@ -55,6 +55,8 @@
 #               it (raw CDR, decoded from ROS's .msg files by ros_cdr.py):
 #               a box per instance where the scene puts it, a spec's facts as
 #               lines, and a published pose moving the mug's box
+#   navmap      semapd --navmap: rt/map and rt/map_updates as nav2 receives
+#               them, equal to `semap navmap`'s files before and after a move
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -713,6 +715,31 @@ PY
       "$tmp/markers.out" mug_fig11 1.5 1.25 0.75 0.5 "$spec" "$nfacts" 2>"$tmp/check.err" \
       || fail "markers"
     grep -q "semapd: stopped: seq 1, 1 samples" "$tmp/semapd.err" || fail "the pose was not applied"
+    ;;
+  navmap)
+    # The live navigation map as nav2 receives it: rt/map (a late
+    # transient-local subscriber) equal to `semap navmap`'s file, and the
+    # rt/map_updates of a move applied to it equal to the file after the move.
+    scene="$src/examples/navmap/navmap.yaml"
+    head -1 "$src/examples/navmap/walk.jsonl" >"$tmp/move.jsonl"
+    "$cli" navmap "$scene" --pad Person=0.3 --out "$tmp/before" >/dev/null 2>"$tmp/nm.err" || fail "semap navmap"
+    "$cli" navmap "$scene" "$tmp/move.jsonl" --pad Person=0.3 --out "$tmp/after" >/dev/null 2>"$tmp/nm2.err" || fail "semap navmap after"
+    start_daemon --no-ros --navmap --map-pad Person=0.3 --viz-period-ms 20 --map-period-ms 200
+    "$probe" --topic rt/map --type OccupancyGrid --transient-local --count 1 --wait-ms $((20000 * factor)) \
+      >"$tmp/grid.out" 2>"$tmp/probe1.err" || fail "no rt/map"
+    "$probe" --topic rt/map_updates --type OccupancyGridUpdate --duration-ms $((4000 * factor)) \
+      >"$tmp/updates.out" 2>"$tmp/probe2.err" &
+    probe_pid=$!
+    sleep 1  # the update subscriber is matched
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$tmp/move.jsonl" 2>"$tmp/pub.err" || fail "publisher"
+    wait "$probe_pid" || fail "no rt/map_updates"
+    "$probe" --topic rt/map --type OccupancyGrid --transient-local --count 1 --wait-ms $((20000 * factor)) \
+      >"$tmp/late.out" 2>"$tmp/probe3.err" || fail "no rt/map after the move"
+    stop_daemon
+    /usr/bin/python3 "$src/tests/dds/check_navmap.py" "$src/tests/data/ros2_msgs" "$tmp/grid.out" \
+      "$tmp/updates.out" "$tmp/late.out" "$tmp/before/map_ground.pgm" "$tmp/after/map_ground.pgm" \
+      2>"$tmp/check.err" || fail "navmap"
+    grep -q "semapd: stopped: seq 1, 1 samples" "$tmp/semapd.err" || fail "the move was not applied"
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
