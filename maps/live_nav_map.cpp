@@ -20,6 +20,24 @@ namespace {
 constexpr const char* kLevelClass = "Level";
 constexpr const char* kDoorClass = "Door";
 constexpr const char* kRoomClass = "Room";
+// |R(2,2) - 1| below this: a rotation about z alone.
+constexpr double kYawOnlyTolerance = 1e-12;
+
+// True when X only turns about z (and translates): the band's footprint
+// then maps rigidly in the plane.
+bool TurnsAboutZOnly(const Transform& X) {
+  return std::abs(X.linear()(2, 2) - 1.0) < kYawOnlyTolerance;
+}
+
+std::vector<Vec2> MapInPlane(const std::vector<Vec2>& local,
+                             const Transform& X) {
+  const Eigen::Matrix2d R = X.linear().topLeftCorner<2, 2>();
+  const Vec2 t = X.translation().head<2>();
+  std::vector<Vec2> out;
+  out.reserve(local.size());
+  for (const Vec2& p : local) out.push_back(R * p + t);
+  return out;
+}
 
 MapRole RoleOf(const World& world, InstanceId id) {
   if (world.IsA(id, kLevelClass)) return MapRole::kLevel;
@@ -259,6 +277,20 @@ void LiveNavMap::Build(const World& world) {
   }
 }
 
+const std::vector<Vec2>& LiveNavMap::LocalBandFootprint(
+    const Model& model, ModelId id, int link, size_t level, double z0,
+    double z1, double tz) const {
+  const uint64_t key = (static_cast<uint64_t>(id.index()) << 32) |
+                       (static_cast<uint64_t>(link) << 16) | level;
+  LocalFootprint& f = local_footprints_[key];
+  if (!f.computed || f.tz != tz) {
+    f.computed = true;
+    f.tz = tz;
+    f.points = BandFootprint(*model.links[link].geometry, z0 - tz, z1 - tz);
+  }
+  return f.points;
+}
+
 std::vector<uint32_t> LiveNavMap::Cover(const World& world, InstanceId id,
                                         MapRole role, size_t level) const {
   std::vector<uint32_t> cells;
@@ -284,6 +316,13 @@ std::vector<uint32_t> LiveNavMap::Cover(const World& world, InstanceId id,
           CoverCells(strip, frame, &cells);
         }
       }
+      continue;
+    }
+    const Transform& X_WL = world.frame_tree().world_pose(inst.link_frame(l));
+    if (model.links[l].geometry && TurnsAboutZOnly(X_WL)) {
+      const std::vector<Vec2>& local = LocalBandFootprint(
+          model, inst.model(), l, level, z0, z1, X_WL.translation().z());
+      CoverCells(PadFootprint(MapInPlane(local, X_WL), pad), frame, &cells);
       continue;
     }
     CoverCells(PadFootprint(BandFootprint(*g, z0, z1), pad), frame, &cells);

@@ -129,7 +129,22 @@ class LiveNavMap {
   std::vector<uint32_t> Cover(const World& world, InstanceId id, MapRole role,
                               size_t level) const;
 
+  // A link's band footprint in its own frame, for the band's height in
+  // that frame (`tz`: the link frame's world height): a link that only
+  // turns about z and slides maps it instead of cutting its hull again.
+  struct LocalFootprint {
+    bool computed = false;
+    double tz = 0.0;
+    std::vector<Vec2> points;
+  };
+  const std::vector<Vec2>& LocalBandFootprint(const Model& model, ModelId id,
+                                              int link, size_t level,
+                                              double z0, double z1,
+                                              double tz) const;
+
   NavMapOptions options_;
+  // By (model, link, level); a cache: the same for every instance.
+  mutable std::unordered_map<uint64_t, LocalFootprint> local_footprints_;
   std::vector<LevelInfo> placement_;  // fixed grid places, by level name
   std::vector<LevelInfo> levels_;
   std::vector<OccupancyGrid> grids_;
