@@ -351,6 +351,10 @@ class Daemon::Impl {
     }
   }
 
+  std::optional<maps::OccupancyGrid> navmap_grid(size_t level) const {
+    return viz_ ? viz_->CopyGrid(level) : std::nullopt;
+  }
+
   DaemonCounters counters() const {
     DaemonCounters c = c_;
     c.seq = map_.engine().seq();
@@ -1020,5 +1024,9 @@ Daemon::~Daemon() = default;
 
 void Daemon::Run(const std::atomic<bool>& stop) { impl_->Run(stop); }
 DaemonCounters Daemon::counters() const { return impl_->counters(); }
+
+std::optional<maps::OccupancyGrid> Daemon::navmap_grid(size_t level) const {
+  return impl_->navmap_grid(level);
+}
 
 }  // namespace semap::dds

@@ -24,6 +24,7 @@
 #include "incremental/engine.h"
 #include "incremental/update_batch.h"
 #include "maps/nav_map_options.h"
+#include "maps/occupancy_grid.h"
 #include "store/store.h"
 #include "dds/topics.h"
 
@@ -127,6 +128,9 @@ class Daemon {
   void Run(const std::atomic<bool>& stop);
 
   DaemonCounters counters() const;
+  /** A copy of the live navigation map's grid of a level (0: the lowest),
+   * safe from any thread; none without --navmap or past its levels. */
+  std::optional<maps::OccupancyGrid> navmap_grid(size_t level = 0) const;
 
  private:
   class Impl;

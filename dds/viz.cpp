@@ -97,7 +97,11 @@ void VizPublisher::Start(const World& world,
     last_ns_ = last_full_ns_ = now;
   }
   if (!opt_.navmap) return;
-  nav_map_ = std::make_unique<maps::LiveNavMap>(world, *opt_.navmap);
+  {
+    auto map = std::make_unique<maps::LiveNavMap>(world, *opt_.navmap);
+    std::lock_guard<std::mutex> lock(map_mu_);
+    nav_map_ = std::move(map);
+  }
   // map_server's QoS: a late subscriber gets the map.
   Qos latched;
   SetTransientLocal(latched, 1);
@@ -132,7 +136,11 @@ void VizPublisher::Observe(const World& world,
     dirty_ = true;
   }
   if (!nav_map_) return;
-  const std::vector<maps::CellRect> changed = nav_map_->Update(world, batch);
+  std::vector<maps::CellRect> changed;
+  {
+    std::lock_guard<std::mutex> lock(map_mu_);
+    changed = nav_map_->Update(world, batch);
+  }
   // A level that appeared has no topics: the map keeps the levels it
   // started with on the wire (docs: restart semapd for a new level).
   for (size_t l = 0; l < changed.size() && l < map_topics_.size(); ++l) {
@@ -140,6 +148,12 @@ void VizPublisher::Observe(const World& world,
     map_topics_[l].pending = Union(map_topics_[l].pending, changed[l]);
     map_topics_[l].grid_stale = true;
   }
+}
+
+std::optional<maps::OccupancyGrid> VizPublisher::CopyGrid(size_t level) const {
+  std::lock_guard<std::mutex> lock(map_mu_);
+  if (!nav_map_ || level >= nav_map_->grids().size()) return std::nullopt;
+  return nav_map_->grids()[level];
 }
 
 void VizPublisher::Tick(const World& world) {

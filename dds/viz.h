@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,7 +43,7 @@ struct VizOptions {
   std::function<void(const std::string&)> log;
 };
 
-/** Not thread-safe: the update thread owns it. */
+/** The update thread owns it; only CopyGrid may be called from others. */
 class VizPublisher {
  public:
   VizPublisher(dds_entity_t participant, VizOptions options);
@@ -59,8 +60,9 @@ class VizPublisher {
 
   uint64_t markers_written() const { return markers_written_; }
   uint64_t map_cells_written() const { return map_cells_written_; }
-  /** The live map (null without one). */
-  const maps::LiveNavMap* nav_map() const { return nav_map_.get(); }
+  /** A copy of a level's current grid, from any thread; none without a
+   * map or past its levels. */
+  std::optional<maps::OccupancyGrid> CopyGrid(size_t level) const;
 
  private:
   struct MapTopics {
@@ -86,6 +88,7 @@ class VizPublisher {
   int64_t last_full_ns_ = 0;
   uint64_t markers_written_ = 0;
   std::unique_ptr<maps::LiveNavMap> nav_map_;
+  mutable std::mutex map_mu_;  // nav_map_'s Update against CopyGrid
   std::vector<MapTopics> map_topics_;  // parallel to nav_map_->grids()
   int64_t last_update_ns_ = 0;
   int64_t last_grid_ns_ = 0;
