@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # The programs: `semap` (command line: check, ground, query, replay, why,
-# export, history, facts). semapd (the DDS
+# export, render, history, facts). semapd (the DDS
 # daemon) joins here when SEMAP_BUILD_DDS is on.
 
 add_executable(semap
@@ -11,10 +11,11 @@ add_executable(semap
   semap/replay_command.cpp
   semap/why_command.cpp
   semap/export_command.cpp
-  semap/store_command.cpp)
+  semap/store_command.cpp
+  semap/render_command.cpp)
 target_include_directories(semap PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_features(semap PRIVATE cxx_std_20)
-target_link_libraries(semap PRIVATE semap::store semap::semantic_map semap::rdf semap::incremental semap::core CLI11::CLI11
+target_link_libraries(semap PRIVATE semap::web semap::store semap::semantic_map semap::rdf semap::incremental semap::core CLI11::CLI11
   nlohmann_json::nlohmann_json)
 semap_warnings(semap)
 
@@ -23,6 +24,7 @@ if(TARGET semap_dds)
   add_executable(semapd semapd/main.cpp)
   target_include_directories(semapd PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_features(semapd PRIVATE cxx_std_20)
-  target_link_libraries(semapd PRIVATE semap::dds semap::store CLI11::CLI11)
+  target_link_libraries(semapd PRIVATE semap::dds semap::web semap::store
+    CLI11::CLI11)
   semap_warnings(semapd)
 endif()

@@ -1,19 +1,21 @@
 # SPDX-License-Identifier: Apache-2.0
 # Fails when a module includes one to its right in
-# core <- incremental <- rules <- dds <- apps, when a folder of core includes
+# core <- incremental <- rules <- web <- dds <- apps, when a folder of core includes
 # one to its right in the order of docs/architecture.md
 # (common <- geometry <- model <- frames <- world <- qsr <- spatial <- query
 # <- scene), when core headers include a heavy third-party header, or when
 # anything outside dds/ includes Cyclone.
 cmake_policy(SET CMP0057 NEW)
-set(order core incremental rules dds apps)
+set(order core incremental rules web dds apps)
+list(LENGTH order n_order)
+math(EXPR last_order "${n_order} - 1")
 set(failures "")
-foreach(i RANGE 0 4)
+foreach(i RANGE 0 ${last_order})
   list(GET order ${i} module)
   math(EXPR next "${i} + 1")
   set(forbidden "")
-  if(next LESS 5)
-    foreach(j RANGE ${next} 4)
+  if(next LESS n_order)
+    foreach(j RANGE ${next} ${last_order})
       list(GET order ${j} m)
       list(APPEND forbidden ${m})
     endforeach()
@@ -30,7 +32,7 @@ foreach(i RANGE 0 4)
       if(NOT module STREQUAL "dds" AND line MATCHES "<dds/")
         string(APPEND failures "${f}: ${line} (only dds/ includes Cyclone)\n")
       endif()
-      if(f MATCHES "\\.h$" AND line MATCHES "<(CGAL|boost|urdf|yaml-cpp|fcl|nlohmann|sqlite3|assimp)")
+      if(f MATCHES "\\.h$" AND line MATCHES "<(CGAL|boost|urdf|yaml-cpp|fcl|nlohmann|sqlite3|assimp|httplib)")
         string(APPEND failures "${f}: ${line} (heavy headers stay in .cpp files)\n")
       endif()
     endforeach()

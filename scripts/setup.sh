@@ -19,6 +19,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev cyclonedds-dev cyclonedds-tools
   libassimp-dev
   libserd-dev python3-rdflib python3-yaml
+  libcpp-httplib-dev chromium
   iproute2 util-linux
   ${SEMAP_PACKAGES:-}
 )

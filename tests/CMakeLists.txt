@@ -133,3 +133,6 @@ endif()
 if(TARGET semapd)
   add_subdirectory(dds)
 endif()
+
+# The floor plan and the web view (tests/web/, label `web`).
+add_subdirectory(web)

@@ -544,6 +544,35 @@ void FlushStdout(const std::string& what) {
   }
 }
 
+Error FirstBatchError(const std::vector<ErrorInfo>& errors,
+                      const std::string& path) {
+  ErrorInfo info = errors.front();
+  info.location = path + ": " + info.location;
+  if (errors.size() > 1) {
+    info.message +=
+        " (and " + std::to_string(errors.size() - 1) + " more errors)";
+  }
+  return Error(std::move(info));
+}
+
+void WriteOutputFile(const std::string& text, const std::string& path) {
+  if (path.empty() || path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    FlushStdout("output");
+    return;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    throw Error(ErrorCode::kFileNotFound, path,
+                "cannot open the output file for writing");
+  }
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) {
+    throw Error(ErrorCode::kFileNotFound, path, "cannot write the output file");
+  }
+}
+
 int RunReportingErrors(const std::string& command, const std::string& file,
                        Progress* progress, const std::function<int()>& body) {
   std::string message;

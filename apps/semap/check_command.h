@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/error.h"
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
 #include "core/world/world.h"
@@ -125,6 +126,17 @@ LoadedInput LoadInput(const std::string& path, const InputOptions& options,
  * the <what>") when it fails (a closed pipe, a full disk).
  */
 void FlushStdout(const std::string& what);
+
+/** The first error of a rejected update stream or batch read from `path`,
+ * located in that file, with how many more followed. @pre !errors.empty() */
+Error FirstBatchError(const std::vector<ErrorInfo>& errors,
+                      const std::string& path);
+
+/**
+ * Writes `text` to the file `path`, or to standard output for "" or "-".
+ * @throws Error kFileNotFound when the file cannot be opened or written.
+ */
+void WriteOutputFile(const std::string& text, const std::string& path);
 
 /**
  * Runs `body` and returns its exit status; any exception it throws becomes

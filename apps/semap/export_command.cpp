@@ -42,36 +42,6 @@ rules::RdfFormat ParseFormat(const std::string& name) {
               "unknown RDF format \"" + name + "\" (turtle or ntriples)");
 }
 
-// The first error of a rejected stream or batch, with how many followed.
-Error FirstError(const std::vector<ErrorInfo>& errors,
-                 const std::string& path) {
-  ErrorInfo info = errors.front();
-  info.location = path + ": " + info.location;
-  if (errors.size() > 1) {
-    info.message +=
-        " (and " + std::to_string(errors.size() - 1) + " more errors)";
-  }
-  return Error(std::move(info));
-}
-
-void WriteOutput(const std::string& text, const std::string& path) {
-  if (path.empty() || path == "-") {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    FlushStdout("RDF document");
-    return;
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw Error(ErrorCode::kFileNotFound, path,
-                "cannot open the output file for writing");
-  }
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) {
-    throw Error(ErrorCode::kFileNotFound, path, "cannot write the output file");
-  }
-}
-
 int RunExport(const ExportArgs& args) {
   Progress progress("export");
   return RunReportingErrors("export", args.scene, &progress, [&] {
@@ -86,7 +56,7 @@ int RunExport(const ExportArgs& args) {
     std::vector<incremental::UpdateBatch> batches;
     if (!args.updates.empty()) {
       auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstError(parsed.errors(), args.updates);
+      if (!parsed) throw FirstBatchError(parsed.errors(), args.updates);
       batches = std::move(*parsed);
     }
     LoadedInput input = LoadInput(args.scene, args.input, &progress);
@@ -96,7 +66,7 @@ int RunExport(const ExportArgs& args) {
       progress.Phase("updates");
       progress.Count(i, batches.size());
       auto result = map.Apply(batches[i]);
-      if (!result) throw FirstError(result.errors(), args.updates);
+      if (!result) throw FirstBatchError(result.errors(), args.updates);
     }
     progress.Phase("writing RDF");
     std::vector<rules::DerivedFact> derived;
@@ -106,7 +76,7 @@ int RunExport(const ExportArgs& args) {
     std::ostringstream text;
     rules::WriteRdf(map.engine(), derived, format, text, options);
     progress.Clear();
-    WriteOutput(text.str(), args.out);
+    WriteOutputFile(text.str(), args.out);
     return kExitOk;
   });
 }

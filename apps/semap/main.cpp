@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The `semap` command line: subcommands check, ground, query, replay, why and
-// export. Exit status 0 on success, 2 for bad input or a usage error (one message on stderr).
+// The `semap` command line: subcommands check, ground, query, replay, why,
+// export and render. Exit status 0 on success, 2 for bad input or a usage error (one message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -11,6 +11,7 @@
 #include "apps/semap/export_command.h"
 #include "apps/semap/ground_command.h"
 #include "apps/semap/query_command.h"
+#include "apps/semap/render_command.h"
 #include "apps/semap/replay_command.h"
 #include "apps/semap/store_command.h"
 #include "apps/semap/why_command.h"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
     semap::apps::AddReplayCommand(app);
     semap::apps::AddWhyCommand(app);
     semap::apps::AddExportCommand(app);
+    semap::apps::AddRenderCommand(app);
     semap::apps::AddStoreCommands(app);
     try {
       app.parse(argc, argv);

@@ -7,12 +7,15 @@
 // and `semapd --store FILE` (no scene) comes back with the same world,
 // facts and seq. With --security DIR, its participant authenticates as
 // --identity (default semapd) and only participants whose permissions
-// allow writing the update topics are matched. Stops cleanly on SIGINT /
-// SIGTERM. Run it inside scripts/netns.sh.
+// allow writing the update topics are matched. With --http HOST:PORT it
+// also serves the live web view (web/web_server.h: the floor plan, the
+// facts and their changes as they happen), fed by the daemon's observer.
+// Stops cleanly on SIGINT / SIGTERM. Run it inside scripts/netns.sh.
 #include <atomic>
-#include <optional>
 #include <csignal>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +25,8 @@
 #include "apps/semap/store_flags.h"
 #include "dds/daemon.h"
 #include "store/store.h"
+#include "web/map_feed.h"
+#include "web/web_server.h"
 
 namespace {
 
@@ -69,11 +74,43 @@ int main(int argc, char** argv) {
                  "testing: the N-th pair evaluation after the initial "
                  "grounding throws")
       ->group("");
+  std::string http;
+  app.add_option("--http", http,
+                 "serve the live web view on HOST:PORT, or PORT on "
+                 "127.0.0.1 (0: any free port)")
+      ->type_name("ADDRESS");
   CLI11_PARSE(app, argc, argv);
   options.ros = !no_ros;
   if (scene_path.empty() && store_path.empty()) {
     std::fprintf(stderr, "semapd: give a SCENE, a --store, or both\n");
     return 2;
+  }
+
+  // The web view binds before the (slow) scene is loaded, so a bad or busy
+  // address fails at once; it serves once the map is grounded.
+  std::shared_ptr<semap::web::MapFeed> feed;
+  std::unique_ptr<semap::web::WebServer> web;
+  if (!http.empty()) {
+    const auto address = semap::web::ParseHttpAddress(http);
+    if (!address) {
+      std::fprintf(stderr, "semapd: %s\n",
+                   address.errors().front().ToString().c_str());
+      return 2;
+    }
+    feed = std::make_shared<semap::web::MapFeed>();
+    semap::web::WebOptions web_options;
+    web_options.address = *address;
+    try {
+      web = std::make_unique<semap::web::WebServer>(feed, web_options);
+    } catch (const semap::Error& e) {
+      std::fprintf(stderr, "semapd: %s\n", e.info().ToString().c_str());
+      return 2;
+    }
+    options.observe = [feed](const semap::World& world,
+                             const semap::incremental::UpdateBatch* batch,
+                             const semap::incremental::ChangeSet& changes) {
+      feed->Observe(world, batch, changes);
+    };
   }
 
   std::signal(SIGINT, OnSignal);
@@ -105,7 +142,12 @@ int main(int argc, char** argv) {
                  scene_path.empty() ? store_path.c_str() : scene_path.c_str(),
                  options.endpoint.domain,
                  options.endpoint.topic_prefix.c_str(), secure.c_str());
+    if (web) {
+      web->Start();
+      std::fprintf(stderr, "semapd: web view on %s\n", web->url().c_str());
+    }
     daemon->Run(g_stop);
+    if (web) web->Stop();
     const semap::dds::DaemonCounters c = daemon->counters();
     std::fprintf(stderr,
                  "semapd: stopped: seq %llu, %llu samples, %llu coalesced, "
