@@ -4,18 +4,22 @@
 #include "web/web_server.h"
 
 #include <arpa/inet.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cstdint>
-#include <httplib.h>
 #include <string>
 #include <thread>
 #include <utility>
 
 #include "web/floor_plan.h"
 #include "web/sse.h"
+
+// After Eigen (through the headers above): httplib.h brings <resolv.h>,
+// whose `_res` macro breaks Eigen's headers.
+#include <httplib.h>
 
 namespace semap::web {
 
@@ -82,6 +86,13 @@ class WebServer::Impl {
  public:
   Impl(std::shared_ptr<MapFeed> feed, WebOptions options)
       : feed_(std::move(feed)), options_(std::move(options)) {
+    // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, with which a
+    // second server on a port in use binds too and steals half its
+    // connections instead of being refused.
+    server_.set_socket_options([](httplib::socket_t sock) {
+      const int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
     const HttpAddress& a = options_.address;
     port_ = a.port == 0 ? server_.bind_to_any_port(a.host)
                         : (server_.bind_to_port(a.host, a.port) ? a.port : -1);
@@ -191,7 +202,8 @@ class WebServer::Impl {
       bool opened = false;
       std::chrono::steady_clock::time_point last_write;
     };
-    auto stream = std::make_shared<Stream>(Stream{*since});
+    auto stream = std::make_shared<Stream>();
+    stream->seq = *since;
     res.set_chunked_content_provider(
         "text/event-stream",
         [this, stream](size_t, httplib::DataSink& sink) {

@@ -5,7 +5,6 @@
 // server on 127.0.0.1 at an ephemeral port.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <httplib.h>
 
 #include <atomic>
 #include <chrono>
@@ -25,6 +24,10 @@
 #include "web/map_feed.h"
 #include "web/sse.h"
 #include "web/web_server.h"
+
+// After Eigen: httplib.h brings <resolv.h>, whose `_res` macro breaks
+// Eigen's headers.
+#include <httplib.h>
 
 namespace semap::web {
 namespace {
@@ -253,7 +256,9 @@ TEST_F(FeedTest, MovingAFrameMovesEveryInstanceBelowIt) {
             (std::vector<std::string>{"mug1", "table1"}));
   // The mug still stands on the table, 5 m further.
   for (const PlanItem& item : feed_->Current().plan.items) {
-    if (item.name == "mug1") EXPECT_NEAR(Centre(item.footprint).x(), 5.1, 1e-9);
+    if (item.name == "mug1") {
+      EXPECT_NEAR(Centre(item.footprint).x(), 5.1, 1e-9);
+    }
   }
 }
 
@@ -287,7 +292,9 @@ TEST_F(FeedTest, ReadersBehindTheKeptBatchesAreToldToReload) {
   const FeedState state = small.Current();
   EXPECT_EQ(state.seq, 4u);
   for (const PlanItem& item : state.plan.items) {
-    if (item.name == "mug1") EXPECT_NEAR(Centre(item.footprint).x(), 4, 1e-9);
+    if (item.name == "mug1") {
+      EXPECT_NEAR(Centre(item.footprint).x(), 4, 1e-9);
+    }
   }
 }
 
