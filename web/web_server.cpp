@@ -89,7 +89,7 @@ class WebServer::Impl {
     // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, with which a
     // second server on a port in use binds too and steals half its
     // connections instead of being refused.
-    server_.set_socket_options([](httplib::socket_t sock) {
+    server_.set_socket_options([](socket_t sock) {
       const int yes = 1;
       setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     });
@@ -109,9 +109,17 @@ class WebServer::Impl {
   int port() const { return port_; }
   const std::string& host() const { return options_.address.host; }
 
+  // Returns once the server accepts connections, so that a Stop right
+  // after it cannot come before the listener runs (and miss it).
   void Start() {
     if (thread_.joinable()) return;
-    thread_ = std::thread([this] { server_.listen_after_bind(); });
+    thread_ = std::thread([this] {
+      server_.listen_after_bind();
+      listen_done_ = true;
+    });
+    while (!server_.is_running() && !listen_done_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
 
   void Stop() {
@@ -257,6 +265,7 @@ class WebServer::Impl {
   int port_ = -1;
   std::thread thread_;
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> listen_done_{false};
   std::atomic<int> streams_{0};
 };
 

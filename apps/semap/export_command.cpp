@@ -52,22 +52,8 @@ int RunExport(const ExportArgs& args) {
     if (const auto why = rules::CheckRdfBase(options.base)) {
       throw Error(ErrorCode::kBadValue, "--base", *why);
     }
-    // Read the stream before the (slower) scene, so a bad stream fails fast.
-    std::vector<incremental::UpdateBatch> batches;
-    if (!args.updates.empty()) {
-      auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstBatchError(parsed.errors(), args.updates);
-      batches = std::move(*parsed);
-    }
-    LoadedInput input = LoadInput(args.scene, args.input, &progress);
-    progress.Phase("grounding");
-    rules::SemanticMap map(std::move(input.world), input.scene);
-    for (size_t i = 0; i < batches.size(); ++i) {
-      progress.Phase("updates");
-      progress.Count(i, batches.size());
-      auto result = map.Apply(batches[i]);
-      if (!result) throw FirstBatchError(result.errors(), args.updates);
-    }
+    rules::SemanticMap map =
+        LoadAndApply(args.scene, args.updates, args.input, progress);
     progress.Phase("writing RDF");
     std::vector<rules::DerivedFact> derived;
     for (const ChangeLine& l : map.DerivedFacts()) {

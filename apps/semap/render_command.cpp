@@ -9,13 +9,9 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <utility>
-#include <vector>
 
 #include "apps/semap/check_command.h"
 #include "apps/semap/replay_command.h"
-#include "core/common/error.h"
-#include "incremental/update_batch.h"
 #include "rules/semantic_map.h"
 #include "web/floor_plan.h"
 
@@ -32,22 +28,8 @@ struct RenderArgs {
 int RunRender(const RenderArgs& args) {
   Progress progress("render");
   return RunReportingErrors("render", args.scene, &progress, [&] {
-    // The stream before the (slower) scene, so a bad stream fails fast.
-    std::vector<incremental::UpdateBatch> batches;
-    if (!args.updates.empty()) {
-      auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstBatchError(parsed.errors(), args.updates);
-      batches = std::move(*parsed);
-    }
-    LoadedInput input = LoadInput(args.scene, args.input, &progress);
-    progress.Phase("grounding");
-    rules::SemanticMap map(std::move(input.world), input.scene);
-    for (size_t i = 0; i < batches.size(); ++i) {
-      progress.Phase("updates");
-      progress.Count(i, batches.size());
-      auto result = map.Apply(batches[i]);
-      if (!result) throw FirstBatchError(result.errors(), args.updates);
-    }
+    rules::SemanticMap map =
+        LoadAndApply(args.scene, args.updates, args.input, progress);
     progress.Phase("drawing");
     const std::string svg =
         web::RenderSvg(web::MakeFloorPlan(map.engine().world()));

@@ -142,6 +142,28 @@ Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
   return incremental::ParseUpdateStream(ReadFile(path));
 }
 
+rules::SemanticMap LoadAndApply(const std::string& scene,
+                                const std::string& updates,
+                                const InputOptions& input,
+                                Progress& progress) {
+  std::vector<incremental::UpdateBatch> batches;
+  if (!updates.empty()) {
+    auto parsed = ReadUpdateStream(updates);
+    if (!parsed) throw FirstBatchError(parsed.errors(), updates);
+    batches = std::move(*parsed);
+  }
+  LoadedInput loaded = LoadInput(scene, input, &progress);
+  progress.Phase("grounding");
+  rules::SemanticMap map(std::move(loaded.world), loaded.scene);
+  for (size_t i = 0; i < batches.size(); ++i) {
+    progress.Phase("updates");
+    progress.Count(i, batches.size());
+    auto result = map.Apply(batches[i]);
+    if (!result) throw FirstBatchError(result.errors(), updates);
+  }
+  return map;
+}
+
 void AddReplayCommand(CLI::App& app) {
   auto options = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand(

@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "apps/semap/check_command.h"
 #include "core/common/error.h"
 #include "incremental/update_batch.h"
+#include "rules/semantic_map.h"
 
 namespace CLI {
 class App;
@@ -19,6 +21,18 @@ namespace semap::apps {
  * it. @throws Error kFileNotFound when it cannot be read. */
 Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
     const std::string& path);
+
+/**
+ * Loads SCENE (LoadInput), grounds it with its rules and applies the
+ * update stream UPDATES when it is not empty, every batch of which must be
+ * accepted. The stream is read first, so a bad one fails before the scene
+ * is loaded.
+ * @throws Error for a bad scene, stream or batch (FirstBatchError).
+ */
+rules::SemanticMap LoadAndApply(const std::string& scene,
+                                const std::string& updates,
+                                const InputOptions& input,
+                                Progress& progress);
 
 /** Registers `semap replay`. */
 void AddReplayCommand(CLI::App& app);
