@@ -108,7 +108,8 @@ def main():
         procs.append(browser)
         page = DevTools(page_websocket(DEVTOOLS_PORT, url, 30 * FACTOR))
         wait_for("the page to load the map",
-                 lambda: page.evaluate("document.body.dataset.ready") == "true",
+                 lambda: page.evaluate(
+                     "document.body && document.body.dataset.ready") == "true",
                  30, [browser_err])
 
         # The office is drawn: one polygon per instance.
