@@ -86,7 +86,7 @@ semap_test(NAME semap_query_tests PARTS common geometry model world spatial qsr 
     Boost::boost fcl)
 
 # Headers of a module may not include a module to its right
-# (core <- incremental <- rules <- dds <- apps).
+# (core <- incremental <- rules <- web <- dds <- apps).
 add_test(NAME include_boundaries
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
           -P ${PROJECT_SOURCE_DIR}/scripts/check_includes.cmake)
