@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # The programs: `semap` (command line: check, ground, query, replay, why,
-# export, navmap, history, facts). semapd (the DDS
+# export, navmap, render, history, facts). semapd (the DDS
 # daemon) joins here when SEMAP_BUILD_DDS is on.
 
 add_executable(semap
@@ -12,10 +12,11 @@ add_executable(semap
   semap/why_command.cpp
   semap/export_command.cpp
   semap/navmap_command.cpp
-  semap/store_command.cpp)
+  semap/store_command.cpp
+  semap/render_command.cpp)
 target_include_directories(semap PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_features(semap PRIVATE cxx_std_20)
-target_link_libraries(semap PRIVATE semap::maps semap::store semap::semantic_map semap::rdf semap::incremental semap::core CLI11::CLI11
+target_link_libraries(semap PRIVATE semap::maps semap::web semap::store semap::semantic_map semap::rdf semap::incremental semap::core CLI11::CLI11
   nlohmann_json::nlohmann_json)
 semap_warnings(semap)
 
@@ -24,7 +25,7 @@ if(TARGET semap_dds)
   add_executable(semapd semapd/main.cpp)
   target_include_directories(semapd PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_features(semapd PRIVATE cxx_std_20)
-  target_link_libraries(semapd PRIVATE semap::dds semap::maps semap::store
+  target_link_libraries(semapd PRIVATE semap::dds semap::maps semap::web semap::store
     CLI11::CLI11)
   semap_warnings(semapd)
 endif()

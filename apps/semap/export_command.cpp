@@ -42,24 +42,6 @@ rules::RdfFormat ParseFormat(const std::string& name) {
               "unknown RDF format \"" + name + "\" (turtle or ntriples)");
 }
 
-void WriteOutput(const std::string& text, const std::string& path) {
-  if (path.empty() || path == "-") {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    FlushStdout("RDF document");
-    return;
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw Error(ErrorCode::kFileNotFound, path,
-                "cannot open the output file for writing");
-  }
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) {
-    throw Error(ErrorCode::kFileNotFound, path, "cannot write the output file");
-  }
-}
-
 int RunExport(const ExportArgs& args) {
   Progress progress("export");
   return RunReportingErrors("export", args.scene, &progress, [&] {
@@ -70,22 +52,8 @@ int RunExport(const ExportArgs& args) {
     if (const auto why = rules::CheckRdfBase(options.base)) {
       throw Error(ErrorCode::kBadValue, "--base", *why);
     }
-    // Read the stream before the (slower) scene, so a bad stream fails fast.
-    std::vector<incremental::UpdateBatch> batches;
-    if (!args.updates.empty()) {
-      auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstStreamError(parsed.errors(), args.updates);
-      batches = std::move(*parsed);
-    }
-    LoadedInput input = LoadInput(args.scene, args.input, &progress);
-    progress.Phase("grounding");
-    rules::SemanticMap map(std::move(input.world), input.scene);
-    for (size_t i = 0; i < batches.size(); ++i) {
-      progress.Phase("updates");
-      progress.Count(i, batches.size());
-      auto result = map.Apply(batches[i]);
-      if (!result) throw FirstStreamError(result.errors(), args.updates);
-    }
+    rules::SemanticMap map =
+        LoadAndApply(args.scene, args.updates, args.input, progress);
     progress.Phase("writing RDF");
     std::vector<rules::DerivedFact> derived;
     for (const ChangeLine& l : map.DerivedFacts()) {
@@ -94,7 +62,7 @@ int RunExport(const ExportArgs& args) {
     std::ostringstream text;
     rules::WriteRdf(map.engine(), derived, format, text, options);
     progress.Clear();
-    WriteOutput(text.str(), args.out);
+    WriteOutputFile(text.str(), args.out);
     return kExitOk;
   });
 }

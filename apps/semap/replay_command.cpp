@@ -27,17 +27,6 @@
 
 namespace semap::apps {
 
-Error FirstStreamError(const std::vector<ErrorInfo>& errors,
-                       const std::string& path) {
-  ErrorInfo info = errors.front();
-  info.location = path + ": " + info.location;
-  if (errors.size() > 1) {
-    info.message +=
-        " (and " + std::to_string(errors.size() - 1) + " more errors)";
-  }
-  return Error(std::move(info));
-}
-
 namespace {
 
 struct ReplayOptions {
@@ -152,6 +141,25 @@ int RunReplay(const ReplayOptions& options) {
 Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
     const std::string& path) {
   return incremental::ParseUpdateStream(ReadFile(path));
+}
+
+std::vector<incremental::UpdateBatch> ReadBatches(const std::string& updates) {
+  if (updates.empty()) return {};
+  auto parsed = ReadUpdateStream(updates);
+  if (!parsed) throw FirstBatchError(parsed.errors(), updates);
+  return std::move(*parsed);
+}
+
+rules::SemanticMap LoadAndApply(const std::string& scene,
+                                const std::string& updates,
+                                const InputOptions& input,
+                                Progress& progress) {
+  const std::vector<incremental::UpdateBatch> batches = ReadBatches(updates);
+  LoadedInput loaded = LoadInput(scene, input, &progress);
+  progress.Phase("grounding");
+  rules::SemanticMap map(std::move(loaded.world), loaded.scene);
+  ApplyBatches(map, batches, updates, progress);
+  return map;
 }
 
 void AddReplayCommand(CLI::App& app) {
