@@ -728,7 +728,7 @@ PY
     head -1 "$src/examples/navmap/walk.jsonl" >"$tmp/move.jsonl"
     "$cli" navmap "$scene" --pad Person=0.3 --out "$tmp/before" >/dev/null 2>"$tmp/nm.err" || fail "semap navmap"
     "$cli" navmap "$scene" "$tmp/move.jsonl" --pad Person=0.3 --out "$tmp/after" >/dev/null 2>"$tmp/nm2.err" || fail "semap navmap after"
-    start_daemon --no-ros --navmap --map-pad Person=0.3 --viz-period-ms 20 --map-period-ms 200
+    start_daemon --no-ros --navmap --map-pad Person=0.3 --viz-period-ms 20 --map-period-ms 200 --http 0
     "$probe" --topic rt/map --type OccupancyGrid --transient-local --count 1 --wait-ms $((20000 * factor)) \
       >"$tmp/grid.out" 2>"$tmp/probe1.err" || fail "no rt/map"
     "$probe" --topic rt/map_updates --type OccupancyGridUpdate --duration-ms $((4000 * factor)) \
@@ -739,6 +739,23 @@ PY
     wait "$probe_pid" || fail "no rt/map_updates"
     "$probe" --topic rt/map --type OccupancyGrid --transient-local --count 1 --wait-ms $((20000 * factor)) \
       >"$tmp/late.out" 2>"$tmp/probe3.err" || fail "no rt/map after the move"
+    # The web view's overlay is the same live grid.
+    url=$(grep -o 'web view on http://[^ ]*' "$tmp/semapd.err" | sed 's/web view on //')
+    [[ -n $url ]] || fail "no web view"
+    /usr/bin/python3 - "$url" "$tmp/after/map_ground.pgm" "$src/tests/maps" <<'PY' || fail "the web overlay"
+import json, sys, urllib.request
+sys.path.insert(0, sys.argv[3])
+import check_map_server
+grid = json.load(urllib.request.urlopen(sys.argv[1] + "navmap.json", timeout=10))
+cells = []
+for value, count in zip(grid["rle"][0::2], grid["rle"][1::2]):
+    cells += [value] * count
+width, height, _, body = check_map_server.read_pgm(sys.argv[2])
+pixel = {0: 100, 254: 0, 205: -1}
+want = [pixel[body[(height - 1 - r) * width + c]] for r in range(height) for c in range(width)]
+assert (grid["width"], grid["height"]) == (width, height), (grid["width"], grid["height"])
+assert cells == want, "the overlay differs from semap navmap after the move"
+PY
     stop_daemon
     /usr/bin/python3 "$src/tests/dds/check_navmap.py" "$src/tests/data/ros2_msgs" "$tmp/grid.out" \
       "$tmp/updates.out" "$tmp/late.out" "$tmp/before/map_ground.pgm" "$tmp/after/map_ground.pgm" \
