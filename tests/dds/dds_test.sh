@@ -527,7 +527,12 @@ PY
         # The first run creates the store the others reopen: kill it only
         # once the store is there (a slow start, as under the sanitizers,
         # would otherwise be killed before it).
-        for ((w = 0; i == 0 && w < 400 * factor && ! -f $store; ++w)); do sleep 0.05; done
+        if ((i == 0)); then
+          for ((w = 0; w < 400 * factor; ++w)); do
+            [[ -f $store ]] && break
+            sleep 0.05
+          done
+        fi
         sleep "$(awk -v r=$RANDOM 'BEGIN { printf "%.3f", 0.2 + (r / 32768) * 0.4 }')"
         kill -KILL "$daemon_pid" 2>/dev/null || true
       else
