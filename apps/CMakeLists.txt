@@ -11,6 +11,8 @@ add_executable(semap
   semap/replay_command.cpp
   semap/why_command.cpp
   semap/export_command.cpp
+  semap/footprint_format.cpp
+  semap/inventory_command.cpp
   semap/navmap_command.cpp
   semap/store_command.cpp)
 target_include_directories(semap PRIVATE ${PROJECT_SOURCE_DIR})

@@ -14,7 +14,10 @@ endfunction()
 
 semap_core_part(semap_core_common
   common/error.cpp
-  common/pose.cpp)
+  common/pose.cpp
+  common/geodetic.cpp)
+# GeographicLib (LocalCartesian) only inside geodetic.cpp.
+target_include_directories(semap_core_common SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 
 semap_core_part(semap_core_geometry
   geometry/mesh.cpp
@@ -69,7 +72,8 @@ semap_core_part(semap_core_query
   query/relation_spec.cpp
   query/spec_params.cpp
   query/query_options.cpp
-  query/query.cpp)
+  query/query.cpp
+  query/inventory.cpp)
 target_link_libraries(semap_core_query PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(semap_core STATIC
@@ -87,5 +91,5 @@ target_include_directories(semap_core PUBLIC
 target_link_libraries(semap_core
   PUBLIC Eigen3::Eigen
   PRIVATE CGAL::CGAL assimp::assimp urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
-          Boost::boost fcl)
+          Boost::boost fcl ${GeographicLib_LIBRARIES})
 target_compile_features(semap_core PUBLIC cxx_std_20)

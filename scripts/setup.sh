@@ -17,8 +17,8 @@ packages=(
   libeigen3-dev libcgal-dev libfcl-dev libccd-dev liburdfdom-dev libboost-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev cyclonedds-dev cyclonedds-tools
-  libassimp-dev
-  libserd-dev python3-rdflib python3-yaml python3-rosidl
+  libassimp-dev libgeographiclib-dev
+  libserd-dev python3-rdflib python3-yaml python3-rosidl python3-shapely
   iproute2 util-linux
   ${SEMAP_PACKAGES:-}
 )

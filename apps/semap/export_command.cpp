@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // `semap export`: loads the scene, grounds its relation specs in the
 // incremental engine, applies the update stream when one is given (every
-// batch must be accepted), and writes the RDF graph of rules/rdf_export.h to
-// stdout or to --out. Nothing is written unless the whole export succeeded;
+// batch must be accepted), and writes the RDF graph of rules/rdf_export.h
+// (--format turtle|ntriples) or the instances' footprints as a GeoJSON
+// FeatureCollection (--format geojson, footprint_format.h) to stdout or to
+// --out. Nothing is written unless the whole export succeeded;
 // every failure is one line on stderr and exit status 2.
 #include "apps/semap/export_command.h"
 
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "apps/semap/check_command.h"
+#include "apps/semap/footprint_format.h"
 #include "apps/semap/replay_command.h"
 #include "rules/semantic_map.h"
 #include "core/common/error.h"
@@ -35,17 +38,20 @@ struct ExportArgs {
   InputOptions input;
 };
 
+bool IsGeoJson(const std::string& name) { return name == "geojson"; }
+
 rules::RdfFormat ParseFormat(const std::string& name) {
   if (name == "turtle" || name == "ttl") return rules::RdfFormat::kTurtle;
   if (name == "ntriples" || name == "nt") return rules::RdfFormat::kNTriples;
   throw Error(ErrorCode::kBadValue, "--format",
-              "unknown RDF format \"" + name + "\" (turtle or ntriples)");
+              "unknown export format \"" + name +
+                  "\" (turtle, ntriples or geojson)");
 }
 
 void WriteOutput(const std::string& text, const std::string& path) {
   if (path.empty() || path == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
-    FlushStdout("RDF document");
+    FlushStdout("export");
     return;
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -63,28 +69,21 @@ void WriteOutput(const std::string& text, const std::string& path) {
 int RunExport(const ExportArgs& args) {
   Progress progress("export");
   return RunReportingErrors("export", args.scene, &progress, [&] {
-    const rules::RdfFormat format = ParseFormat(args.format);
+    const bool geojson = IsGeoJson(args.format);
+    const rules::RdfFormat format =
+        geojson ? rules::RdfFormat::kTurtle : ParseFormat(args.format);
     rules::RdfOptions options;
     options.base =
         args.base.empty() ? rules::DefaultRdfBase(args.scene) : args.base;
     if (const auto why = rules::CheckRdfBase(options.base)) {
       throw Error(ErrorCode::kBadValue, "--base", *why);
     }
-    // Read the stream before the (slower) scene, so a bad stream fails fast.
-    std::vector<incremental::UpdateBatch> batches;
-    if (!args.updates.empty()) {
-      auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstStreamError(parsed.errors(), args.updates);
-      batches = std::move(*parsed);
-    }
-    LoadedInput input = LoadInput(args.scene, args.input, &progress);
-    progress.Phase("grounding");
-    rules::SemanticMap map(std::move(input.world), input.scene);
-    for (size_t i = 0; i < batches.size(); ++i) {
-      progress.Phase("updates");
-      progress.Count(i, batches.size());
-      auto result = map.Apply(batches[i]);
-      if (!result) throw FirstStreamError(result.errors(), args.updates);
+    rules::SemanticMap map =
+        LoadMapAfter(args.scene, args.updates, args.input, &progress);
+    if (geojson) {
+      progress.Clear();
+      WriteOutput(WorldGeoJson(map.engine().world()), args.out);
+      return kExitOk;
     }
     progress.Phase("writing RDF");
     std::vector<rules::DerivedFact> derived;
@@ -110,7 +109,7 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("SCENE", args->scene, "Scene file (or URDF)")->required();
   cmd->add_option("UPDATES", args->updates,
                   "Update stream (JSON Lines) applied before the export");
-  cmd->add_option("--format", args->format, "turtle (default) or ntriples")
+  cmd->add_option("--format", args->format, "turtle (default), ntriples, or geojson (footprints in the map frame)")
       ->type_name("FORMAT");
   cmd->add_option("--out", args->out, "Output file (default: standard output)")
       ->type_name("FILE");

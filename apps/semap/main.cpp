@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The `semap` command line: subcommands check, ground, query, replay, why,
-// export and navmap. Exit status 0 on success, 2 for bad input or a usage error (one message on stderr).
+// export, navmap and inventory. Exit status 0 on success, 2 for bad input or a usage error (one message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -10,6 +10,7 @@
 #include "apps/semap/check_command.h"
 #include "apps/semap/export_command.h"
 #include "apps/semap/ground_command.h"
+#include "apps/semap/inventory_command.h"
 #include "apps/semap/navmap_command.h"
 #include "apps/semap/query_command.h"
 #include "apps/semap/replay_command.h"
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     semap::apps::AddWhyCommand(app);
     semap::apps::AddExportCommand(app);
     semap::apps::AddNavmapCommand(app);
+    semap::apps::AddInventoryCommand(app);
     semap::apps::AddStoreCommands(app);
     try {
       app.parse(argc, argv);

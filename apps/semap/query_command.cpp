@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/semap/check_command.h"
+#include "apps/semap/footprint_format.h"
 #include "core/common/error.h"
 #include "core/query/query.h"
 #include "core/query/query_options.h"
@@ -31,8 +32,60 @@ struct QueryArgs {
   QueryOptions query;
   bool json = false;
   bool stats = false;
+  bool with_pose = false;
+  std::string with_geometry;  // "", "wkt" or "geojson"
   InputOptions input;
 };
+
+// What --with-pose and --with-geometry add to each row.
+struct Extras {
+  bool pose = false;
+  std::optional<FootprintFormat> geometry;
+
+  bool any() const { return pose || geometry.has_value(); }
+};
+
+Extras ParseExtras(const QueryArgs& a) {
+  Extras e;
+  e.pose = a.with_pose;
+  if (!a.with_geometry.empty()) {
+    e.geometry = ParseFootprintFormat(a.with_geometry, "--with-geometry");
+  }
+  return e;
+}
+
+// `,"<role>_pose":{...},"<role>_geometry":...` for one party.
+std::string ExtraJson(const World& world, const Party& party,
+                      const std::string& role, const Extras& e) {
+  std::string out;
+  if (e.pose) out += ",\"" + role + "_pose\":" + PoseJson(PartyPose(world, party));
+  if (e.geometry) {
+    out += ",\"" + role + "_geometry\":" +
+           FootprintJson(PartyFootprint(world, party), *e.geometry);
+  }
+  return out;
+}
+
+// A JSON line with the extra members appended before its closing brace.
+std::string WithExtras(std::string line, const std::string& extra) {
+  if (extra.empty()) return line;
+  line.pop_back();
+  return line + extra + "}";
+}
+
+void AddExtraHeader(const std::string& role, const Extras& e,
+                    std::vector<std::string>* header) {
+  if (e.pose) header->push_back(role + "_pose");
+  if (e.geometry) header->push_back(role + "_geometry");
+}
+
+void AddExtraCells(const World& world, const Party& party, const Extras& e,
+                   std::vector<std::string>* row) {
+  if (e.pose) row->push_back(PoseJson(PartyPose(world, party)));
+  if (e.geometry) {
+    row->push_back(FootprintText(PartyFootprint(world, party), *e.geometry));
+  }
+}
 
 void PrintTable(const std::vector<std::vector<std::string>>& rows) {
   std::vector<size_t> width;
@@ -92,16 +145,24 @@ int RunNearest(const LoadedInput& input, const World& world,
   const auto start = std::chrono::steady_clock::now();
   const std::vector<Neighbor> found = RunNearest(world, q);
   const auto elapsed = std::chrono::steady_clock::now() - start;
+  const Extras extras = ParseExtras(a);
   if (a.json) {
     std::string out;
     for (const Neighbor& n : found) {
-      out += FormatNeighborLine(PartyName(world, n.party), n.distance) + "\n";
+      out += WithExtras(FormatNeighborLine(PartyName(world, n.party), n.distance),
+                        ExtraJson(world, n.party, "subject", extras)) +
+             "\n";
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
   } else {
-    std::vector<std::vector<std::string>> rows = {{"name", "distance"}};
+    std::vector<std::string> header = {"name", "distance"};
+    AddExtraHeader("subject", extras, &header);
+    std::vector<std::vector<std::string>> rows = {header};
     for (const Neighbor& n : found) {
-      rows.push_back({PartyName(world, n.party), FormatNumber(n.distance)});
+      std::vector<std::string> row = {PartyName(world, n.party),
+                                      FormatNumber(n.distance)};
+      AddExtraCells(world, n.party, extras, &row);
+      rows.push_back(std::move(row));
     }
     PrintTable(rows);
   }
@@ -126,11 +187,19 @@ int RunPairs(const LoadedInput& input, const World& world, const QueryArgs& a,
 
   const bool has_value = GetTestInfo(q.test).has_value;
   const bool has_label = GetTestInfo(q.test).has_label;
+  const Extras extras = ParseExtras(a);
   if (a.json) {
     std::string out;
     for (const PairFact& f : facts) {
-      out += FormatQueryLine(a.query.test, PartyName(world, f.subject),
-                             PartyName(world, f.object), f.value, f.label);
+      std::string extra;
+      if (extras.any()) {
+        extra = ExtraJson(world, f.subject, "subject", extras) +
+                ExtraJson(world, f.object, "object", extras);
+      }
+      out += WithExtras(FormatQueryLine(a.query.test, PartyName(world, f.subject),
+                                        PartyName(world, f.object), f.value,
+                                        f.label),
+                        extra);
       out += '\n';
       if (out.size() > (1u << 20)) {
         std::fwrite(out.data(), 1, out.size(), stdout);
@@ -143,12 +212,16 @@ int RunPairs(const LoadedInput& input, const World& world, const QueryArgs& a,
     std::vector<std::string> header = {"subject", "object"};
     if (has_value) header.push_back("value");
     if (has_label) header.push_back("label");
+    AddExtraHeader("subject", extras, &header);
+    AddExtraHeader("object", extras, &header);
     rows.push_back(header);
     for (const PairFact& f : facts) {
       std::vector<std::string> row = {PartyName(world, f.subject),
                                       PartyName(world, f.object)};
       if (has_value) row.push_back(f.value ? FormatNumber(*f.value) : "");
       if (has_label) row.push_back(f.label);
+      AddExtraCells(world, f.subject, extras, &row);
+      AddExtraCells(world, f.object, extras, &row);
       rows.push_back(std::move(row));
     }
     PrintTable(rows);
@@ -172,6 +245,7 @@ int RunPairs(const LoadedInput& input, const World& world, const QueryArgs& a,
 int RunQueryCommand(const QueryArgs& args) {
   Progress progress("query");
   return RunReportingErrors("query", args.file, &progress, [&] {
+    ParseExtras(args);  // a bad --with-geometry fails before the load
     LoadedInput input = LoadInput(args.file, args.input, &progress);
     const ParsedQuery q = ParseQueryOptions(input.world, args.query,
                                             OptionNames::kCommandLine);
@@ -246,6 +320,12 @@ void AddQueryCommand(CLI::App& app) {
       ->type_name("NAME|x,y,z");
   cmd->add_option("--k", a->query.k, "How many nearest (default 1)")->type_name("N");
   cmd->add_flag("--json", a->json, "JSON lines instead of a table");
+  cmd->add_flag("--with-pose", a->with_pose,
+                "Add each party's world pose (xyz, quat [x,y,z,w])");
+  cmd->add_option("--with-geometry", a->with_geometry,
+                  "Add each party's footprint (hull2d, map frame) as wkt or "
+                  "geojson")
+      ->type_name("FORMAT");
   cmd->add_flag("--stats", a->stats,
                 "Print pair counts (after culling, narrow phase) and time on "
                 "stderr");

@@ -154,6 +154,28 @@ Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
   return incremental::ParseUpdateStream(ReadFile(path));
 }
 
+rules::SemanticMap LoadMapAfter(const std::string& scene,
+                                const std::string& updates,
+                                const InputOptions& options,
+                                Progress* progress) {
+  std::vector<incremental::UpdateBatch> batches;
+  if (!updates.empty()) {
+    auto parsed = ReadUpdateStream(updates);
+    if (!parsed) throw FirstStreamError(parsed.errors(), updates);
+    batches = std::move(*parsed);
+  }
+  LoadedInput input = LoadInput(scene, options, progress);
+  progress->Phase("grounding");
+  rules::SemanticMap map(std::move(input.world), input.scene);
+  for (size_t i = 0; i < batches.size(); ++i) {
+    progress->Phase("updates");
+    progress->Count(i, batches.size());
+    auto result = map.Apply(batches[i]);
+    if (!result) throw FirstStreamError(result.errors(), updates);
+  }
+  return map;
+}
+
 void AddReplayCommand(CLI::App& app) {
   auto options = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand(

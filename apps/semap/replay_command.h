@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "incremental/update_batch.h"
+#include "rules/semantic_map.h"
 
 namespace CLI {
 class App;
@@ -24,6 +25,20 @@ Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
  * stream file `path`, with how many errors followed it. */
 Error FirstStreamError(const std::vector<ErrorInfo>& errors,
                        const std::string& path);
+
+struct InputOptions;
+class Progress;
+
+/**
+ * The semantic map of `scene` (grounded, rules evaluated) after every batch
+ * of the update stream `updates` (none when empty). The stream is read
+ * before the scene, so a bad stream fails fast.
+ * @throws Error for a bad scene or stream, or the first rejected batch.
+ */
+rules::SemanticMap LoadMapAfter(const std::string& scene,
+                                const std::string& updates,
+                                const InputOptions& options,
+                                Progress* progress);
 
 /** Registers `semap replay`. */
 void AddReplayCommand(CLI::App& app);

@@ -153,3 +153,13 @@ endforeach()
 # independent reader, and bad input.
 cli_test(NAME cli_navmap_files CASE navmap_files)
 cli_test(NAME cli_navmap_bad_input CASE navmap_bad_input)
+
+# `semap query --with-pose/--with-geometry` and `semap export --format
+# geojson` against independent readers (json plus an RFC 7946 shape check,
+# shapely for WKT); skipped (77) when the system interpreter has no shapely.
+set(footprint_work ${cli_work}/cli_footprint_export)
+add_test(NAME cli_footprint_export
+  COMMAND ${SEMAP_RDF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/footprint_export_test.py
+    $<TARGET_FILE:semap> ${PROJECT_SOURCE_DIR} ${footprint_work})
+set_tests_properties(cli_footprint_export PROPERTIES LABELS "cli;office"
+  SKIP_RETURN_CODE 77 TIMEOUT ${long_timeout})
