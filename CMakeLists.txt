@@ -59,6 +59,9 @@ find_package(CLI11 REQUIRED)
 find_package(Boost REQUIRED)
 find_package(fcl REQUIRED)
 find_package(assimp REQUIRED)
+# Debian installs FindGeographicLib.cmake under /usr/share/cmake/geographiclib.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -23,3 +23,11 @@ if(BUILD_TESTING)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/office/run_checks.cmake)
   endif()
 endif()
+
+# semap-farm-gen writes examples/agriculture/campaign.jsonl (GNSS fixes
+# through core/common/geodetic.h, so it links semap's core).
+add_executable(semap-farm-gen agriculture/generate_campaign.cpp)
+target_include_directories(semap-farm-gen PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_features(semap-farm-gen PRIVATE cxx_std_20)
+target_link_libraries(semap-farm-gen PRIVATE semap::core CLI11::CLI11)
+semap_warnings(semap-farm-gen)

@@ -858,6 +858,29 @@ class Engine::Impl {
       }
     }
 
+    // A GNSS fix: its map-frame pose (the scene's geodetic origin), then
+    // the checks of a pose line, and the frame's parent must be `map`.
+    void Check(const GnssUpdate& g, const std::string& at) {
+      const std::string loc = at + ", gnss frame " + Quote(g.frame);
+      const auto& origin = world().geodetic_origin();
+      Expected<Transform> X =
+          origin ? GnssPose(*origin, g.fix, loc)
+                 : Expected<Transform>(ErrorInfo{
+                       ErrorCode::kInvalidState, loc,
+                       "the scene has no geodetic_origin, so a GNSS fix "
+                       "cannot be placed in the map frame"});
+      if (!X) errors_->insert(errors_->end(), X.errors().begin(), X.errors().end());
+      e_.prepared_.poses.push_back(X ? *X : Transform::Identity());
+      const FrameFacts f = Lookup(g.frame);
+      if (!f.exists) {
+        Fail(ErrorCode::kUnknownFrame, loc, "no frame named " + Quote(g.frame));
+      } else if (f.is_root || f.is_link || !ParentIsRoot(g.frame)) {
+        Fail(ErrorCode::kInvalidState, loc,
+             "a GNSS fix places a frame whose parent is \"map\"; " +
+                 Quote(g.frame) + " is not one");
+      }
+    }
+
     void Check(const JointsUpdate& j, const std::string& at) {
       const std::string loc = at + ", instance " + Quote(j.instance);
       std::optional<ModelId> model;
@@ -1013,6 +1036,20 @@ class Engine::Impl {
       f.is_link = node.is_link;
       f.owner = node.owner;
       return f;
+    }
+
+    // Whether the (existing) frame's parent is the root, in the overlay
+    // when the batch changed the tree before this update.
+    bool ParentIsRoot(const std::string& name) {
+      const FrameTree& tree = world().frame_tree();
+      if (!structural_) {
+        const auto id = tree.Find(name);
+        return id && !tree.is_root(*id) && tree.is_root(tree.parent(*id));
+      }
+      const auto n = overlay_.Lookup(name);
+      if (!n) return false;
+      const int parent = overlay_.Parent(*n);
+      return parent >= 0 && overlay_.node(parent).is_root;
     }
 
     void PreparePose(const PoseValue& pose, const std::string& loc) {
@@ -1351,12 +1388,21 @@ class Engine::Impl {
     }
   }
 
-  void ApplyOne(const PoseUpdate& u, size_t& pose_i, size_t&) {
-    const FrameId f = *world_.frame_tree().Find(u.frame);
+  // The next validated pose of the batch becomes `frame`'s X_PF.
+  void ApplyPreparedPose(const std::string& frame, size_t& pose_i) {
+    const FrameId f = *world_.frame_tree().Find(frame);
     JournalPose(f);
     auto ok = world_.SetPose(f, prepared_.poses[pose_i++]);
     SEMAP_DEMAND(ok.has_value());
     Touch(f);
+  }
+
+  void ApplyOne(const PoseUpdate& u, size_t& pose_i, size_t&) {
+    ApplyPreparedPose(u.frame, pose_i);
+  }
+
+  void ApplyOne(const GnssUpdate& u, size_t& pose_i, size_t&) {
+    ApplyPreparedPose(u.frame, pose_i);
   }
 
   void ApplyOne(const JointsUpdate& u, size_t&, size_t&) {

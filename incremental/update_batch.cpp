@@ -338,6 +338,21 @@ class LineDecoder {
       u.pose = Pose(v, "pose", {"frame"});
       return u;
     }
+    if (key == "gnss") {
+      GnssUpdate u;
+      if (!ExpectObject(v, "gnss")) return std::nullopt;
+      CheckKeys(v, "gnss", {"frame", "lat", "lon", "alt", "heading"});
+      if (const json* f = Require(v, "gnss", "frame")) {
+        u.frame = String(*f, "gnss.frame");
+      }
+      if (const json* x = Require(v, "gnss", "lat")) u.fix.lat = Number(*x, "gnss.lat");
+      if (const json* x = Require(v, "gnss", "lon")) u.fix.lon = Number(*x, "gnss.lon");
+      if (const json* x = Get(v, "alt")) u.fix.alt = Number(*x, "gnss.alt");
+      if (const json* x = Require(v, "gnss", "heading")) {
+        u.fix.heading = Number(*x, "gnss.heading");
+      }
+      return u;
+    }
     if (key == "joints") {
       JointsUpdate u;
       if (!ExpectObject(v, "joints")) return std::nullopt;
@@ -401,7 +416,7 @@ class LineDecoder {
 
 constexpr const char* kUpdateKeys[] = {"pose",   "joints",       "add",
                                        "remove", "reparent",     "add_relation",
-                                       "remove_relation"};
+                                       "remove_relation", "gnss"};
 
 struct ParsedLine {
   std::optional<Update> update;
@@ -440,7 +455,7 @@ Expected<ParsedLine> ParseLine(std::string_view text, int line_number) {
       d.Fail(ErrorCode::kBadValue, k,
              "unknown key " + Quote(k) +
                  " (expected pose, joints, add, remove, reparent, "
-                 "add_relation, remove_relation, t, commit)");
+                 "add_relation, remove_relation, gnss, t, commit)");
     }
   }
   std::optional<double> t;
@@ -515,6 +530,10 @@ json UpdateJson(const UpdateOp& op) {
           line["add_relation"] = json::parse(RelationToJson(u.spec));
         } else if constexpr (std::is_same_v<T, RemoveRelationUpdate>) {
           line["remove_relation"] = u.name;
+        } else if constexpr (std::is_same_v<T, GnssUpdate>) {
+          line["gnss"] = {{"frame", u.frame},     {"lat", u.fix.lat},
+                          {"lon", u.fix.lon},     {"alt", u.fix.alt},
+                          {"heading", u.fix.heading}};
         }
       },
       op);
@@ -554,6 +573,11 @@ UpdateBatch& UpdateBatch::Pose(const std::string& frame,
 UpdateBatch& UpdateBatch::Pose(const std::string& frame,
                                const PoseValue& pose) {
   updates.push_back({PoseUpdate{frame, pose}, 0, std::nullopt});
+  return *this;
+}
+
+UpdateBatch& UpdateBatch::Gnss(const std::string& frame, const GnssFix& fix) {
+  updates.push_back({GnssUpdate{frame, fix}, 0, std::nullopt});
   return *this;
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/common/geodetic.h"
 #include "core/common/pose.h"
 #include "core/frames/frame_tree.h"
 #include "core/query/relation_spec.h"
@@ -42,6 +43,20 @@ struct PoseUpdate {
   PoseValue pose;
 
   friend bool operator==(const PoseUpdate&, const PoseUpdate&) = default;
+};
+
+/**
+ * `{"gnss": {"frame", "lat", "lon", "alt", "heading"}}`: a GNSS fix of a
+ * frame whose parent is `map`, in a scene with a `geodetic_origin`
+ * (core/common/geodetic.h: WGS84 degrees, metres above the ellipsoid,
+ * heading in degrees clockwise from true north; `alt` defaults to 0). The
+ * engine turns it into the frame's map-frame pose (GnssPose).
+ */
+struct GnssUpdate {
+  std::string frame;
+  GnssFix fix;
+
+  friend bool operator==(const GnssUpdate&, const GnssUpdate&) = default;
 };
 
 /** `{"joints": {"instance", "positions": {name: value}}}`. */
@@ -97,7 +112,8 @@ struct RemoveRelationUpdate {
 
 using UpdateOp =
     std::variant<PoseUpdate, JointsUpdate, AddUpdate, RemoveUpdate,
-                 ReparentUpdate, AddRelationUpdate, RemoveRelationUpdate>;
+                 ReparentUpdate, AddRelationUpdate, RemoveRelationUpdate,
+                 GnssUpdate>;
 
 /** One update with where it came from. */
 struct Update {
@@ -122,6 +138,7 @@ struct UpdateBatch {
   UpdateBatch& Pose(const std::string& frame, const Transform& X_PF);
   UpdateBatch& Pose(const std::string& frame, const PoseValue& pose);
   UpdateBatch& Joints(const std::string& instance, const JointValues& q);
+  UpdateBatch& Gnss(const std::string& frame, const GnssFix& fix);
   UpdateBatch& Add(const std::string& name, const std::string& model,
                    const std::string& parent, const Transform& X_PI,
                    const JointValues& joints = {});

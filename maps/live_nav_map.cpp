@@ -499,6 +499,7 @@ std::vector<CellRect> LiveNavMap::Update(
         [&](const auto& op) {
           using T = std::decay_t<decltype(op)>;
           if constexpr (std::is_same_v<T, incremental::PoseUpdate> ||
+                        std::is_same_v<T, incremental::GnssUpdate> ||
                         std::is_same_v<T, incremental::ReparentUpdate>) {
             below(frames.Find(op.frame));
           } else if constexpr (std::is_same_v<T, incremental::JointsUpdate>) {

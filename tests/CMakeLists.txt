@@ -26,6 +26,10 @@ function(semap_test)
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${T_NAME} PRIVATE semap_test_common Eigen3::Eigen
     GTest::gtest_main GTest::gmock ${T_LIBS})
+  # The common part's geodetic conversions use GeographicLib.
+  if("common" IN_LIST T_PARTS)
+    target_link_libraries(${T_NAME} PRIVATE ${GeographicLib_LIBRARIES})
+  endif()
   # The geometry part's mesh reader uses assimp (COLLADA).
   if("geometry" IN_LIST T_PARTS)
     target_link_libraries(${T_NAME} PRIVATE assimp::assimp)
@@ -139,3 +143,9 @@ endif()
 if(TARGET semapd)
   add_subdirectory(dds)
 endif()
+
+# The paper's applications (examples/office bind, examples/agriculture):
+# topological restructuring and inventories, GNSS fixes.
+semap_test(NAME semap_apps_tests PREFIX apps.
+  SOURCES apps/restructuring_test.cpp apps/gnss_test.cpp
+  LIBS semap_semantic_map)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/geodetic.h"
 #include "core/common/pose.h"
 #include "core/geometry/geometry_set.h"
 #include "core/geometry/mesh_io.h"
@@ -98,6 +99,10 @@ struct SceneDescription {
   std::vector<std::string> rules;
   /** The line of each rule in the file (0 when unknown), parallel to rules. */
   std::vector<int> rule_lines;
+  /** `geodetic_origin`: the WGS84 point of the map frame's origin, which
+   * makes the map frame a local east-north-up frame (core/common/geodetic.h)
+   * and lets `gnss` updates place frames. */
+  std::optional<GeodeticOrigin> geodetic_origin;
 
   /** Index into models, by name (linear search). */
   std::optional<size_t> FindModel(const std::string& name) const;

@@ -353,12 +353,14 @@ class SceneDecoder {
       if (v.kind != Node::Kind::kNull) DecodeRelations(v, p);
     } else if (m.key == "rules") {
       if (v.kind != Node::Kind::kNull) DecodeRules(v, p);
+    } else if (m.key == "geodetic_origin") {
+      DecodeGeodeticOrigin(v, p);
     } else {
       internal::Fail(ErrorCode::kBadValue, r_.ctx(),
                      m.line > 0 ? m.line : v.line, p,
                      "unknown key " + Quote(m.key) +
                          " (expected semap, taxonomy, models, instances, "
-                         "relations, rules)");
+                         "relations, rules, geodetic_origin)");
     }
   }
 
@@ -400,6 +402,20 @@ class SceneDecoder {
       inst->pose = MakeTransformRpy(xyz, a);
       inst->pose_form = PoseForm::kRpy;
     }
+  }
+
+  // `geodetic_origin: {lat, lon, alt}`: WGS84 degrees, metres (alt
+  // defaults to 0).
+  void DecodeGeodeticOrigin(const Node& n, const Path& p) {
+    r_.ExpectMap(n, p);
+    r_.CheckKeys(n, p, {"lat", "lon", "alt"});
+    GeodeticOrigin o;
+    o.lat = r_.Number(r_.Require(n, p, "lat"), p.Key("lat"));
+    o.lon = r_.Number(r_.Require(n, p, "lon"), p.Key("lon"));
+    if (const Node* v = Reader::Get(n, "alt")) o.alt = r_.Number(*v, p.Key("alt"));
+    Expected<void> ok = CheckGeodetic(o.lat, o.lon, o.alt, "");
+    if (!ok) r_.Fail(ok.errors().front().code, n, p, ok.errors().front().message);
+    out_.scene.geodetic_origin = o;
   }
 
   void DecodeTaxonomy(const Node& n, const Path& p) {

@@ -112,7 +112,26 @@ void LinkInstances(const Context& ctx, const Decoded& d,
   }
 }
 
-// Pass 3, parents: the map or another instance, and no loops.
+// The instance owning a link frame "instance/link" (a link of its model
+// other than the root link, whose frame is the instance's own), or end().
+std::unordered_map<std::string_view, uint32_t>::const_iterator FindLinkOwner(
+    const SceneDescription& s,
+    const std::unordered_map<std::string_view, uint32_t>& instances,
+    const std::string& frame) {
+  const size_t slash = frame.find('/');
+  if (slash == std::string::npos) return instances.end();
+  auto it = instances.find(std::string_view(frame).substr(0, slash));
+  if (it == instances.end()) return it;
+  const auto model = s.FindModel(s.instances[it->second].model);
+  if (!model) return instances.end();
+  const Model& m = s.models[*model];
+  const auto link = m.FindLink(frame.substr(slash + 1));
+  if (!link || *link == m.root_link) return instances.end();
+  return it;
+}
+
+// Pass 3, parents: the map, another instance or one of its link frames,
+// and no loops.
 void LinkParents(const Context& ctx, const Decoded& d,
                  const std::unordered_map<std::string_view, uint32_t>& instances) {
   const SceneDescription& s = d.scene;
@@ -126,10 +145,13 @@ void LinkParents(const Context& ctx, const Decoded& d,
     auto it = instances.find(inst.parent);
     const int line = d.instance_lines[i].parent > 0 ? d.instance_lines[i].parent
                                                     : d.instance_lines[i].entry;
+    if (it == instances.end()) it = FindLinkOwner(s, instances, inst.parent);
     if (it == instances.end()) {
       Fail(ErrorCode::kUnknownFrame, ctx, line, ip.Index(i).Key("parent"),
            "parent frame " + Quote(inst.parent) + " of instance " +
-               Quote(inst.name) + " is neither \"map\" nor an instance");
+               Quote(inst.name) +
+               " is neither \"map\", an instance nor an instance's link "
+               "frame (\"instance/link\")");
     }
     parent[i] = it->second;
   }

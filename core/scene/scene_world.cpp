@@ -70,6 +70,7 @@ std::vector<size_t> ParentFirstOrder(const SceneDescription& scene) {
 }  // namespace
 
 void PopulateWorld(const SceneDescription& scene, World& world) {
+  if (scene.geodetic_origin) world.set_geodetic_origin(scene.geodetic_origin);
   for (const TaxonomyEntry& entry : scene.taxonomy) {
     auto added = world.taxonomy().AddClass(entry.class_name, entry.parent);
     if (!added) Throw(scene, "taxonomy." + entry.class_name, added.errors());

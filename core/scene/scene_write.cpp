@@ -275,6 +275,13 @@ class SceneWriter {
   void Write(Out& out) const {
     out.Begin();
     out.Section("semap", Int(s_.version));
+    if (s_.geodetic_origin) {
+      Node o = Map(true);
+      Put(o, "lat", Num(s_.geodetic_origin->lat));
+      Put(o, "lon", Num(s_.geodetic_origin->lon));
+      Put(o, "alt", Num(s_.geodetic_origin->alt));
+      out.Section("geodetic_origin", std::move(o));
+    }
     Node tax = Map();
     for (const auto& e : s_.taxonomy) {
       Put(tax, e.class_name, e.parent.empty() ? Node{} : Str(e.parent));

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/common/geodetic.h"
 #include "core/common/id.h"
 #include "core/common/pose.h"
 #include "core/frames/frame_tree.h"
@@ -104,6 +105,15 @@ class World {
   void Reserve(size_t num_instances);
 
   // ---- Taxonomy --------------------------------------------------------
+
+  /** The WGS84 point of the map frame's origin, when the scene gives one
+   * (`gnss` updates need it). */
+  const std::optional<GeodeticOrigin>& geodetic_origin() const {
+    return geodetic_origin_;
+  }
+  void set_geodetic_origin(std::optional<GeodeticOrigin> origin) {
+    geodetic_origin_ = origin;
+  }
 
   Taxonomy& taxonomy() { return taxonomy_; }
   const Taxonomy& taxonomy() const { return taxonomy_; }
@@ -379,6 +389,7 @@ class World {
                                    GeometryCache& c) const;
 
   Taxonomy taxonomy_;
+  std::optional<GeodeticOrigin> geodetic_origin_;
   std::vector<ModelEntry> models_;
   std::unordered_map<std::string, uint32_t> model_index_;
   FrameTree frames_;

@@ -1931,7 +1931,7 @@ Node Spec(const char* name, const char* test, Node subject, Node object,
   return n;
 }
 
-Node Relations() {
+Node Relations(bool bind_specs) {
   Node r = List(false);
   auto cls = [](const char* c, const char* g) {
     return Selector("class", c, g);
@@ -1988,6 +1988,18 @@ Node Relations() {
   // The paper's Fig. 6 query (chairs and mugs on 3D hulls), kept as a range.
   r.Push(Spec("mug_near_office_chair", "within_range", cls("Mug", "hull3d"),
               cls("OfficeChair", "hull3d"), {{"range", Num(1.0)}}));
+  if (!bind_specs) return r;
+  // Topological restructuring (paper 4.2, Figs. 14-15): what stands on a
+  // table or on a cabinet or shelf rides with it, and what is inside a
+  // cabinet's or shelf's box (books and binders on the boards) moves with it.
+  r.Push(Spec("rides_on_table", "on", cls("Object", "aabb3d"),
+              cls("Table", "aabb3d"), {{"gap", Num(0.02)}, {"bind", Bool(true)}}));
+  r.Push(Spec("rides_on_storage", "on", cls("Object", "aabb3d"),
+              cls("Storage", "aabb3d"),
+              {{"gap", Num(0.02)}, {"bind", Bool(true)}}));
+  r.Push(Spec("stored_in_storage", "inside", cls("Object", "aabb3d"),
+              cls("Storage", "aabb3d"),
+              {{"mode", Str("strict")}, {"bind", Bool(true)}}));
   return r;
 }
 
@@ -2071,6 +2083,7 @@ struct Options {
   long long per_floor = 300;
   long long floors_per_building = 10;
   bool bind = false;
+  bool bind_specs = false;
   bool progress = true;
 };
 
@@ -2088,6 +2101,7 @@ class SceneWriter {
            "written by\n# semap-office-gen --seed " +
            std::to_string(opt_.seed) + " --objects " +
            std::to_string(opt_.objects) + (opt_.bind ? " --bind" : "") +
+           (opt_.bind_specs ? " --bind-specs" : "") +
            ". Named instances: see\n# examples/office/README.md "
            "(teapot_hover, conference_chair_away, chair_under_desk, "
            "...).\nsemap: 1\ntaxonomy:\n";
@@ -2106,7 +2120,7 @@ class SceneWriter {
     out_.MaybeFlush();
     WriteInstances();
     b += y ? "relations:\n" : "\n  ],\n  \"relations\": ";
-    tw.Block(Relations(), 2);
+    tw.Block(Relations(opt_.bind_specs), 2);
     WriteRules(y);
     out_.Flush();
   }
@@ -2294,6 +2308,10 @@ int Run(int argc, char** argv) {
   app.add_flag("--bind", opt.bind,
                "write objects that stand on a table or shelf with that as "
                "their parent frame (pose relative to it)");
+  app.add_flag("--bind-specs", opt.bind_specs,
+               "add relation specs with `bind: true` (rides_on_table, "
+               "rides_on_storage, stored_in_storage) that re-parent what "
+               "stands on or is stored in furniture under it");
   bool no_progress = false;
   app.add_flag("--no-progress", no_progress,
                "no progress on stderr (shown only when it is a terminal)");

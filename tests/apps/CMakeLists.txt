@@ -163,3 +163,13 @@ add_test(NAME cli_footprint_export
     $<TARGET_FILE:semap> ${PROJECT_SOURCE_DIR} ${footprint_work})
 set_tests_properties(cli_footprint_export PROPERTIES LABELS "cli;office"
   SKIP_RETURN_CODE 77 TIMEOUT ${long_timeout})
+
+# The harvest campaign of examples/agriculture (GNSS stream, the overloading
+# rule, the silo) and bad GNSS lines, through the program.
+set(farm_work ${cli_work}/cli_farm_campaign)
+add_test(NAME cli_farm_campaign
+  COMMAND ${SEMAP_RDF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm_campaign_test.py
+    $<TARGET_FILE:semap> $<TARGET_FILE:semap-farm-gen> ${PROJECT_SOURCE_DIR}
+    ${farm_work})
+set_tests_properties(cli_farm_campaign PROPERTIES LABELS "cli;agriculture"
+  TIMEOUT ${long_timeout})
