@@ -133,3 +133,16 @@ if(BUILD_TESTING)
     COMMAND semap_navmap_bench --benchmark_min_time=0.01
             --benchmark_filter=n:300$)
 endif()
+
+# What the office's furniture carries (paper 4.2): the frame-subtree
+# inventory beside the spatial query it replaces, on office_bind.yaml.
+add_executable(semap_inventory_bench inventory_bench.cpp)
+target_link_libraries(semap_inventory_bench PRIVATE semap::semantic_map
+  semap::core benchmark::benchmark)
+target_compile_definitions(semap_inventory_bench PRIVATE
+  SEMAP_OFFICE_BIND_YAML="${PROJECT_SOURCE_DIR}/examples/office/office_bind.yaml")
+semap_warnings(semap_inventory_bench)
+if(BUILD_TESTING)
+  add_test(NAME inventory_bench_smoke
+    COMMAND semap_inventory_bench --benchmark_min_time=0.01)
+endif()
