@@ -1410,7 +1410,34 @@ class Engine::Impl {
     JournalJoints(id, u.positions);
     auto ok = world_.SetJointPositions(id, u.positions);
     SEMAP_DEMAND(ok.has_value());
-    Touch(world_.instance(id).frame());
+    for (FrameId f : MovedLinkFrames(id, u.positions)) Touch(f);
+  }
+
+  // The child link frames of the joints in `positions` that no other of
+  // them is above: walking their subtrees visits exactly the frames (links,
+  // and instances attached to links) that the joints move, each once.
+  std::vector<FrameId> MovedLinkFrames(InstanceId id,
+                                       const JointValues& positions) const {
+    const Instance& inst = world_.instance(id);
+    const Model& model = world_.model(inst.model());
+    const FrameTree& tree = world_.frame_tree();
+    std::vector<FrameId> moved;
+    for (const auto& [name, q] : positions) {
+      const std::optional<int> j = model.FindJoint(name);
+      if (!j) continue;
+      moved.push_back(inst.link_frame(model.joints[*j].child_link));
+    }
+    std::vector<FrameId> tops;
+    for (FrameId f : moved) {
+      bool below_another = false;
+      for (FrameId g : moved) {
+        below_another = below_another || (g != f && tree.IsAncestor(g, f));
+      }
+      if (!below_another && std::find(tops.begin(), tops.end(), f) == tops.end()) {
+        tops.push_back(f);
+      }
+    }
+    return tops;
   }
 
   void ApplyOne(const AddUpdate& u, size_t& pose_i, size_t&) {

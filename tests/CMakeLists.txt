@@ -145,7 +145,8 @@ if(TARGET semapd)
 endif()
 
 # The paper's applications (examples/office bind, examples/agriculture):
-# topological restructuring and inventories, GNSS fixes.
+# topological restructuring and inventories, GNSS fixes, the arm's
+# per-link re-computation (examples/arm).
 semap_test(NAME semap_apps_tests PREFIX apps.
-  SOURCES apps/restructuring_test.cpp apps/gnss_test.cpp
+  SOURCES apps/restructuring_test.cpp apps/gnss_test.cpp apps/arm_test.cpp
   LIBS semap_semantic_map)

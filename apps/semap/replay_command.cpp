@@ -13,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/semap/check_command.h"
@@ -44,6 +45,7 @@ struct ReplayOptions {
   std::string scene;
   std::string updates;
   bool quiet = false;
+  bool counters = false;
   std::string store;
   StoreFlags store_flags;
 };
@@ -63,6 +65,29 @@ void PrintChanges(const incremental::ChangeSet& set, std::string& out) {
     out += FormatChangeLine(line);
     out += '\n';
   }
+}
+
+// One JSON line of the engine's counters of the batch that got `seq`
+// (incremental/engine.h, BatchCounters), for --counters.
+std::string CountersLine(uint64_t seq, const incremental::BatchCounters& c) {
+  const std::pair<const char*, int> fields[] = {
+      {"updates", c.updates},
+      {"frames_touched", c.frames_touched},
+      {"instances_touched", c.instances_touched},
+      {"parties_refreshed", c.parties_refreshed},
+      {"bvh_queries", c.bvh_queries},
+      {"candidate_pairs", c.candidate_pairs},
+      {"narrow_phase_tests", c.narrow_phase_tests},
+      {"parallel_tests", c.parallel_tests},
+      {"facts_added", c.facts_added},
+      {"facts_removed", c.facts_removed},
+      {"facts_changed", c.facts_changed},
+      {"rebinds", c.rebinds}};
+  std::string line = "{\"seq\":" + std::to_string(seq);
+  for (const auto& [name, value] : fields) {
+    line += ",\"" + std::string(name) + "\":" + std::to_string(value);
+  }
+  return line + "}\n";
 }
 
 double Percentile(std::vector<double> v, double q) {
@@ -132,6 +157,11 @@ int RunReplay(const ReplayOptions& options) {
       continue;
     }
     changes += result->changes.size();
+    if (options.counters) {
+      const std::string line =
+          CountersLine(result->seq, map.engine().last_counters());
+      std::fputs(line.c_str(), stderr);
+    }
     out.clear();
     PrintChanges(*result, out);
     std::fwrite(out.data(), 1, out.size(), stdout);
@@ -186,6 +216,10 @@ void AddReplayCommand(CLI::App& app) {
   cmd->add_option("updates", options->updates, "Update stream (JSON Lines)")
       ->required();
   cmd->add_flag("--quiet", options->quiet, "No summary on stderr");
+  cmd->add_flag("--counters", options->counters,
+                "After each accepted batch, the engine's counters (frames "
+                "and parties re-computed, broad- and narrow-phase work) as "
+                "one JSON line on stderr");
   cmd->add_option("--store", options->store,
                   "Create this store and record every accepted batch in it "
                   "before printing its changes");
