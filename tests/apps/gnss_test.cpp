@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <string>
 
@@ -87,6 +89,38 @@ TEST(Geodetic, BadFixesAreRefusedWithTheirCodes) {
     auto X = GnssPose(o, c.fix, "fix");
     ASSERT_FALSE(X.has_value()) << c.fix.lat << " " << c.fix.lon;
     EXPECT_EQ(X.errors().front().code, c.code) << X.errors().front().ToString();
+  }
+}
+
+TEST(GeodeticOrigin, IsReadCheckedAndWrittenBack) {
+  const std::string head = "semap: 1\ngeodetic_origin: ";
+  const SceneDescription s =
+      LoadSceneString(head + "{lat: 52.5, lon: -3.25, alt: 12}\n", ".", "o.yaml");
+  ASSERT_TRUE(s.geodetic_origin.has_value());
+  EXPECT_EQ(*s.geodetic_origin, (GeodeticOrigin{52.5, -3.25, 12.0}));
+  for (const std::string& text : {SceneToYaml(s), SceneToJson(s)}) {
+    EXPECT_EQ(LoadSceneString(text, ".", "back").geodetic_origin, s.geodetic_origin)
+        << text;
+  }
+  EXPECT_FALSE(LoadSceneString("semap: 1\n", ".", "none.yaml").geodetic_origin);
+  const struct {
+    std::string value;
+    ErrorCode code;
+    std::string needle;
+  } bad[] = {{"{lat: 95, lon: 0}", ErrorCode::kBadValue, "latitude 95"},
+             {"{lat: 0, lon: 200}", ErrorCode::kBadValue, "longitude 200"},
+             {"{lat: .nan, lon: 0}", ErrorCode::kNotANumber, "geodetic_origin.lat"},
+             {"{lon: 0}", ErrorCode::kMissingField, "lat"},
+             {"{lat: 1, lon: 2, height: 3}", ErrorCode::kBadValue, "height"}};
+  for (const auto& c : bad) {
+    try {
+      LoadSceneString(head + c.value + "\n", ".", "bad.yaml");
+      ADD_FAILURE() << c.value << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), c.code) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.yaml:2"), std::string::npos) << e.what();
+    }
   }
 }
 
@@ -173,6 +207,31 @@ TEST_F(FarmGnss, ASceneWithoutAnOriginRefusesFixes) {
   EXPECT_EQ(result.errors().front().code, ErrorCode::kInvalidState);
   EXPECT_NE(result.errors().front().message.find("geodetic_origin"),
             std::string::npos);
+}
+
+// The auger's parent is a link frame of the harvester; only non-root links
+// of the instance's model are frames an instance may hang from.
+TEST_F(FarmGnss, InstancesHangFromLinkFramesOnly) {
+  std::ifstream in(kFarm);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  const std::string dir = std::string(SEMAP_SOURCE_DIR) + "/examples/agriculture";
+  const std::string good = "parent: harvester/auger_mount";
+  ASSERT_NE(text.find(good), std::string::npos);
+  for (const std::string& parent : {"harvester/body", "harvester/wheel",
+                                    "combine/auger_mount", "harvester/"}) {
+    std::string bad = text;
+    bad.replace(bad.find(good), good.size(), "parent: " + parent);
+    try {
+      LoadSceneString(bad, dir, "farm.yaml");
+      ADD_FAILURE() << parent << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kUnknownFrame) << e.what();
+      EXPECT_NE(std::string(e.what()).find("instances[7].parent"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(GnssLine, ParsesAndRefusesLikeEveryUpdateLine) {
