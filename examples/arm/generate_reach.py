@@ -24,14 +24,6 @@ INTO_SHELF = [1.5708, 0.25, 0.0, -1.5, 0.0, 1.75, 0.785]
 STEPS = 20  # per segment
 
 
-def rpy_matrix(r, p, y):
-    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p),
-                              math.sin(p), math.cos(y), math.sin(y))
-    return [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr]]
-
-
 def compose(a, b):
     """4x4 homogeneous product a * b (lists of rows)."""
     return [[sum(a[i][k] * b[k][j] for k in range(4)) for j in range(4)]
@@ -48,6 +40,15 @@ def axis_angle(axis, angle):
     return [[c + x * x * v, x * y * v - z * s, x * z * v + y * s],
             [y * x * v + z * s, c + y * y * v, y * z * v - x * s],
             [z * x * v - y * s, z * y * v + x * s, c + z * z * v]]
+
+
+def rpy_matrix(r, p, y):
+    """URDF's fixed-axis roll, pitch, yaw: Rz(y) * Ry(p) * Rx(r)."""
+    def mul(a, b):
+        return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)]
+                for i in range(3)]
+    return mul(axis_angle([0, 0, 1], y),
+               mul(axis_angle([0, 1, 0], p), axis_angle([1, 0, 0], r)))
 
 
 def chain(urdf, tip):

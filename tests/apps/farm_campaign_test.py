@@ -14,25 +14,20 @@ Usage: farm_campaign_test.py SEMAP SEMAP_FARM_GEN SOURCE_DIR WORK_DIR.
 """
 import json
 import os
-import subprocess
 import sys
+
+from cli_checks import Checks, run_program
 
 SEMAP, GEN, SRC, WORK = sys.argv[1:5]
 os.makedirs(WORK, exist_ok=True)
 FARM = os.path.join(SRC, "examples/agriculture/farm.yaml")
 CAMPAIGN = os.path.join(SRC, "examples/agriculture/campaign.jsonl")
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
-    return condition
+checks = Checks("farm_campaign_test")
+check = checks.check
 
 
 def run(*args):
-    return subprocess.run(list(args), capture_output=True, text=True)
+    return run_program(*args, expect=None)
 
 
 def batches(lines):
@@ -155,7 +150,4 @@ for name, line, needles in [
     check(p.returncode == 2 and p.stdout in ("", initial),
           f"{name} after a good fix: exit {p.returncode}, changes {p.stdout[len(initial):]!r}")
 
-if failures:
-    print(f"farm_campaign_test: {len(failures)} failures")
-    sys.exit(1)
-print("farm_campaign_test: OK")
+checks.finish()

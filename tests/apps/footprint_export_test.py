@@ -16,8 +16,9 @@ this interpreter cannot import shapely (scripts/setup.sh installs it).
 import json
 import math
 import os
-import subprocess
 import sys
+
+from cli_checks import Checks, run_program
 
 try:
     from shapely import wkt as shapely_wkt
@@ -29,7 +30,8 @@ except ImportError as error:
 SEMAP, SRC, WORK = sys.argv[1:4]
 os.makedirs(WORK, exist_ok=True)
 TOL = 1e-9
-failures = []
+checks = Checks("footprint_export_test")
+check = checks.check
 
 # Boxes (size x, y, z) and their poses (parent, x, y, z, yaw): the scene
 # below and the truth the test computes footprints from.
@@ -45,19 +47,8 @@ INSTANCES = [
 ]
 
 
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
-    return condition
-
-
 def run(*args, expect=0):
-    p = subprocess.run([SEMAP, *args], capture_output=True, text=True)
-    if expect is not None and p.returncode != expect:
-        raise SystemExit(f"semap {' '.join(args)}: exit {p.returncode}, "
-                         f"expected {expect}\n{p.stderr}")
-    return p
+    return run_program(SEMAP, *args, expect=expect)
 
 
 def write_scene():
@@ -285,7 +276,4 @@ test_geojson_after_updates(scene_path)
 test_query_extras(scene_path)
 test_bad_input(scene_path)
 test_office()
-if failures:
-    print(f"footprint_export_test: {len(failures)} failures")
-    sys.exit(1)
-print("footprint_export_test: OK")
+checks.finish()

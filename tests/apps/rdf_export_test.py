@@ -15,7 +15,6 @@ this interpreter has no rdflib (scripts/setup.sh installs python3-rdflib).
 import json
 import os
 import shutil
-import subprocess
 import sys
 
 try:
@@ -26,6 +25,8 @@ except ImportError as error:
           f"({error}); scripts/setup.sh installs python3-rdflib")
     sys.exit(77)
 import yaml
+
+from cli_checks import Checks, run_program
 
 SEMAP, SRC, WORK = sys.argv[1:4]
 SCENE = os.path.join(SRC, "examples/office/office.yaml")
@@ -43,22 +44,13 @@ NS = {
 SEM = NS["semap"]
 GEO = NS["geo"]
 TOLERANCE = 1e-12
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
-    return condition
+checks = Checks("rdf_export_test")
+failures = checks.failures
+check = checks.check
 
 
 def run(*args, expect=0):
-    p = subprocess.run([SEMAP, *args], capture_output=True, text=True)
-    if expect is not None and p.returncode != expect:
-        raise SystemExit(f"semap {' '.join(args)}: exit {p.returncode}, "
-                         f"expected {expect}\n{p.stderr}")
-    return p
+    return run_program(SEMAP, *args, expect=expect)
 
 
 def export(*args):
