@@ -35,6 +35,7 @@ struct ExportArgs {
   std::string format = "turtle";
   std::string out;
   std::string base;
+  bool wgs84 = false;
   InputOptions input;
 };
 
@@ -70,6 +71,10 @@ int RunExport(const ExportArgs& args) {
   Progress progress("export");
   return RunReportingErrors("export", args.scene, &progress, [&] {
     const bool geojson = IsGeoJson(args.format);
+    if (args.wgs84 && !geojson) {
+      throw Error(ErrorCode::kBadValue, "--wgs84",
+                  "--wgs84 goes with --format geojson");
+    }
     const rules::RdfFormat format =
         geojson ? rules::RdfFormat::kTurtle : ParseFormat(args.format);
     rules::RdfOptions options;
@@ -82,7 +87,7 @@ int RunExport(const ExportArgs& args) {
         LoadMapAfter(args.scene, args.updates, args.input, &progress);
     if (geojson) {
       progress.Clear();
-      WriteOutput(WorldGeoJson(map.engine().world()), args.out);
+      WriteOutput(WorldGeoJson(map.engine().world(), args.wgs84), args.out);
       return kExitOk;
     }
     progress.Phase("writing RDF");
@@ -117,6 +122,9 @@ void AddExportCommand(CLI::App& app) {
                   "Base IRI of the scene's instances, classes and relations "
                   "(default https://semap.dev/scene/<scene file stem>)")
       ->type_name("IRI");
+  cmd->add_flag("--wgs84", args->wgs84,
+                "GeoJSON in WGS84 longitude and latitude (the scene's "
+                "geodetic_origin) instead of map-frame metres");
   AddInputOptions(*cmd, &args->input);
   cmd->callback([args] {
     const int status = RunExport(*args);

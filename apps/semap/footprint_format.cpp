@@ -25,17 +25,21 @@ std::string WktPoints(const std::vector<Vec2>& points, bool close) {
   return out;
 }
 
-std::string JsonPosition(const Vec2& p) {
-  return "[" + Coordinates(p, ",") + "]";
+// [x, y] in the map frame, or [longitude, latitude] (RFC 7946's order).
+std::string JsonPosition(const Vec2& p, const GeodeticOrigin* wgs84) {
+  if (wgs84 == nullptr) return "[" + Coordinates(p, ",") + "]";
+  const GeodeticPoint g = MapToGeodetic(*wgs84, Vec3(p.x(), p.y(), 0.0));
+  return "[" + FormatNumber(g.lon) + "," + FormatNumber(g.lat) + "]";
 }
 
-std::string JsonPositions(const std::vector<Vec2>& points, bool close) {
+std::string JsonPositions(const std::vector<Vec2>& points, bool close,
+                          const GeodeticOrigin* wgs84) {
   std::string out = "[";
   for (size_t i = 0; i < points.size(); ++i) {
     if (i > 0) out += ",";
-    out += JsonPosition(points[i]);
+    out += JsonPosition(points[i], wgs84);
   }
-  if (close) out += "," + JsonPosition(points.front());
+  if (close) out += "," + JsonPosition(points.front(), wgs84);
   return out + "]";
 }
 
@@ -66,18 +70,19 @@ std::string HullWkt(const ConvexHull2& hull) {
   return "POLYGON ((" + WktPoints(pts, true) + "))";
 }
 
-std::string HullGeoJson(const ConvexHull2& hull) {
+std::string HullGeoJson(const ConvexHull2& hull, const GeodeticOrigin* wgs84) {
   const std::vector<Vec2>& pts = hull.points;
   if (pts.empty()) return "null";
   if (pts.size() == 1) {
-    return "{\"type\":\"Point\",\"coordinates\":" + JsonPosition(pts[0]) + "}";
+    return "{\"type\":\"Point\",\"coordinates\":" + JsonPosition(pts[0], wgs84) +
+           "}";
   }
   if (pts.size() == 2) {
     return "{\"type\":\"LineString\",\"coordinates\":" +
-           JsonPositions(pts, false) + "}";
+           JsonPositions(pts, false, wgs84) + "}";
   }
-  return "{\"type\":\"Polygon\",\"coordinates\":[" + JsonPositions(pts, true) +
-         "]}";
+  return "{\"type\":\"Polygon\",\"coordinates\":[" +
+         JsonPositions(pts, true, wgs84) + "]}";
 }
 
 const Transform& PartyPose(const World& world, const Party& party) {
@@ -103,7 +108,16 @@ std::string FootprintText(const ConvexHull2& hull, FootprintFormat format) {
   return format == FootprintFormat::kWkt ? HullWkt(hull) : HullGeoJson(hull);
 }
 
-std::string WorldGeoJson(const World& world) {
+std::string WorldGeoJson(const World& world, bool wgs84) {
+  const GeodeticOrigin* origin = nullptr;
+  if (wgs84) {
+    if (!world.geodetic_origin()) {
+      throw Error(ErrorCode::kInvalidState, "--wgs84",
+                  "the scene has no geodetic_origin, so its map frame has no "
+                  "WGS84 coordinates");
+    }
+    origin = &*world.geodetic_origin();
+  }
   std::vector<InstanceId> ids(world.instances().begin(),
                               world.instances().end());
   std::sort(ids.begin(), ids.end(), [&](InstanceId a, InstanceId b) {
@@ -115,7 +129,8 @@ std::string WorldGeoJson(const World& world) {
     const Model& model = world.model(inst.model());
     if (i > 0) out += ",";
     out += "\n{\"type\":\"Feature\",\"id\":" + JsonQuote(inst.name()) +
-           ",\"geometry\":" + HullGeoJson(PartyFootprint(world, {ids[i], -1})) +
+           ",\"geometry\":" +
+           HullGeoJson(PartyFootprint(world, {ids[i], -1}), origin) +
            ",\"properties\":{\"name\":" + JsonQuote(inst.name()) +
            ",\"class\":" + JsonQuote(model.class_name) +
            ",\"model\":" + JsonQuote(model.name) + "}}";

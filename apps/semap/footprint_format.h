@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "core/common/geodetic.h"
 #include "core/common/pose.h"
 #include "core/geometry/geometry_set.h"
 #include "core/query/relation_spec.h"
@@ -38,9 +39,13 @@ std::string HullWkt(const ConvexHull2& hull);
 /**
  * The hull as a GeoJSON geometry object: a Polygon with one closed,
  * counter-clockwise ring, or a Point / LineString for a degenerate hull,
- * or null for an empty one.
+ * or null for an empty one. Positions are map-frame [x, y] metres, or
+ * WGS84 [longitude, latitude] degrees when `wgs84` gives the map frame's
+ * geodetic origin (the ring stays counter-clockwise: east and north keep
+ * their directions).
  */
-std::string HullGeoJson(const ConvexHull2& hull);
+std::string HullGeoJson(const ConvexHull2& hull,
+                        const GeodeticOrigin* wgs84 = nullptr);
 
 /** The world pose of a party: its instance frame, or its link's frame. */
 const Transform& PartyPose(const World& world, const Party& party);
@@ -57,8 +62,11 @@ std::string FootprintText(const ConvexHull2& hull, FootprintFormat format);
 /**
  * The world's instances as a GeoJSON FeatureCollection, one Feature per
  * instance (by name) with its footprint and the properties name, class
- * and model. Coordinates are the map frame's metres.
+ * and model. Coordinates are the map frame's metres, or WGS84 longitude
+ * and latitude when `wgs84`.
+ * @throws Error kInvalidState when `wgs84` and the world has no geodetic
+ *   origin.
  */
-std::string WorldGeoJson(const World& world);
+std::string WorldGeoJson(const World& world, bool wgs84 = false);
 
 }  // namespace semap::apps

@@ -8,7 +8,8 @@ properties), the WKT through shapely (python3-shapely); every footprint
 equals the convex hull of the scene's boxes as computed here from their
 poses, and every pose the composition of the scene's poses. On the office
 scene every instance is a feature and the default query output has no
-extra columns. Bad input exits 2 with one line.
+extra columns. With --wgs84 the farm's footprints are WGS84 longitude and
+latitude placed from its geodetic_origin. Bad input exits 2 with one line.
 
 Usage: footprint_export_test.py SEMAP SOURCE_DIR WORK_DIR. Exits 77 when
 this interpreter cannot import shapely (scripts/setup.sh installs it).
@@ -258,11 +259,40 @@ def test_office():
               f"default JSON line {line}")
 
 
+def test_wgs84():
+    """With the farm's geodetic_origin: [lon, lat] positions, rings still
+    closed and counter-clockwise, field_1's corner (0, 0) at the origin and
+    its (400, 300) corner where 400 m east and 300 m north of it lie."""
+    farm = os.path.join(SRC, "examples/agriculture/farm.yaml")
+    doc = json.loads(run("export", farm, "--format", "geojson", "--wgs84").stdout)
+    check_feature_collection(doc, "farm wgs84")
+    field = next(f for f in doc["features"] if f["properties"]["name"] == "field_1")
+    ring = field["geometry"]["coordinates"][0]
+    lon0, lat0 = 8.05, 52.2833
+    check(any(abs(lon - lon0) < 1e-12 and abs(lat - lat0) < 1e-12 for lon, lat in ring),
+          f"field_1: no corner at the origin in {ring}")
+    # Metres per degree on WGS84 at 52.2833 N (meridian and parallel radii
+    # of curvature), to 1e-4 relative: enough to place the far corner.
+    a, f = 6378137.0, 1 / 298.257223563
+    e2 = f * (2 - f)
+    s = math.sin(math.radians(lat0))
+    n = a / math.sqrt(1 - e2 * s * s)
+    m = a * (1 - e2) / (1 - e2 * s * s) ** 1.5
+    want = (lon0 + math.degrees(400 / (n * math.cos(math.radians(lat0)))),
+            lat0 + math.degrees(300 / m))
+    check(any(abs(lon - want[0]) < 1e-6 and abs(lat - want[1]) < 1e-6 for lon, lat in ring),
+          f"field_1: no corner near {want} in {ring}")
+    metres = json.loads(run("export", farm, "--format", "geojson").stdout)
+    check(len(metres["features"]) == len(doc["features"]), "wgs84 changed the features")
+
+
 def test_bad_input(scene):
     for args, needle in [
         (["query", scene, "--test", "max_distance", "--subject", "a",
           "--object", "b", "--with-geometry", "svg"], "wkt or geojson"),
         (["export", scene, "--format", "kml"], "turtle, ntriples or geojson"),
+        (["export", scene, "--format", "geojson", "--wgs84"], "no geodetic_origin"),
+        (["export", scene, "--format", "turtle", "--wgs84"], "goes with --format geojson"),
     ]:
         p = run(*args, expect=2)
         check(p.stdout == "", f"{args}: output on stdout")
@@ -275,5 +305,6 @@ test_geojson_boxes(scene_path)
 test_geojson_after_updates(scene_path)
 test_query_extras(scene_path)
 test_bad_input(scene_path)
+test_wgs84()
 test_office()
 checks.finish()
