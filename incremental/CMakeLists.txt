@@ -9,7 +9,9 @@ add_library(semap_incremental_bvh STATIC
   $<TARGET_OBJECTS:semap_core_common>)
 target_include_directories(semap_incremental_bvh PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(semap_incremental_bvh PUBLIC Eigen3::Eigen)
+# core/common's geodetic.cpp (in its objects) needs GeographicLib.
+target_link_libraries(semap_incremental_bvh PUBLIC Eigen3::Eigen
+  PRIVATE ${GeographicLib_LIBRARIES})
 target_compile_features(semap_incremental_bvh PUBLIC cxx_std_20)
 semap_warnings(semap_incremental_bvh)
 

@@ -11,7 +11,7 @@ add_library(semap::rules ALIAS semap_rules)
 target_include_directories(semap_rules PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(semap_rules
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES})
 target_compile_features(semap_rules PUBLIC cxx_std_20)
 semap_warnings(semap_rules)
 
