@@ -95,32 +95,31 @@ void CompareOnce(const Office& o) {
   }
 }
 
-void BM_SpatialQuery(benchmark::State& state) {
-  const Office& o = GetOffice();
+// Runs `answer` over every carrier per iteration; returns the CPU ns of one
+// iteration and sets the counters.
+template <class Answer>
+double Measure(benchmark::State& state, const Office& o, Answer answer) {
   CompareOnce(o);
   size_t carried = 0;
   const double start = bench::ThreadCpuNs();
-  for (auto _ : state) benchmark::DoNotOptimize(carried = SpatialAnswer(o, nullptr));
-  g_query_ns = (bench::ThreadCpuNs() - start) / static_cast<double>(state.iterations());
+  for (auto _ : state) benchmark::DoNotOptimize(carried = answer(o, nullptr));
   state.counters["carriers"] = static_cast<double>(o.carriers.size());
   state.counters["carried"] = static_cast<double>(carried);
+  return (bench::ThreadCpuNs() - start) / static_cast<double>(state.iterations());
+}
+
+void BM_SpatialQuery(benchmark::State& state) {
+  g_query_ns = Measure(state, GetOffice(), SpatialAnswer);
 }
 
 void BM_Inventory(benchmark::State& state) {
   const Office& o = GetOffice();
-  CompareOnce(o);
-  size_t carried = 0;
-  const double start = bench::ThreadCpuNs();
-  for (auto _ : state) benchmark::DoNotOptimize(carried = InventoryAnswer(o, nullptr));
-  const double ns =
-      (bench::ThreadCpuNs() - start) / static_cast<double>(state.iterations());
+  const double ns = Measure(state, o, InventoryAnswer);
   if (g_query_ns == 0.0) {  // the baseline was filtered out: time it once
     const double t0 = bench::ThreadCpuNs();
     SpatialAnswer(o, nullptr);
     g_query_ns = bench::ThreadCpuNs() - t0;
   }
-  state.counters["carriers"] = static_cast<double>(o.carriers.size());
-  state.counters["carried"] = static_cast<double>(carried);
   state.counters["x_vs_query"] = g_query_ns / ns;
 }
 
