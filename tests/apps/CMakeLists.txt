@@ -109,6 +109,7 @@ if(Python3_Interpreter_FOUND)
   foreach(case office_text office_json office_bounds_match_world_geometry
                office_ground office_ground_spec office_replay
                replay_bad_batch office_rules office_derived_classes
+               office_bind_move_table
                query_readme_tour)
     cli_test(NAME cli_${case} CASE ${case} LABELS office)
   endforeach()

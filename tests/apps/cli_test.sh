@@ -364,6 +364,36 @@ EOF
     expect_bad_input "office.yaml" "no_such_spec" "[unknown_relation]"
     ;;
 
+  office_bind_move_table)  # a stream moves desk_fig11; its bound mug rides
+    # along (pose and relations), and the inventory lists it.
+    scene="$SRC/examples/office/office_bind.yaml"
+    echo '{"pose": {"frame": "desk_fig11", "xyz": [1.6449, 2.302, 0], "rpy": [0, 0, 0.25]}}' \
+      >"$WORK/move.jsonl"
+    "$SEMAP" replay --quiet "$scene" "$WORK/move.jsonl" >"$WORK/out" 2>"$WORK/err" ||
+      fail "replay failed"
+    grep -q '"seq":1,.*"subject":"mug_fig11"' "$WORK/out" &&
+      fail "the mug's relations changed when its desk moved"
+    run inventory "$scene" desk_fig11 "$WORK/move.jsonl" --json
+    expect_ok
+    expect_line '^\{"frame":"mug_fig11","depth":1,"parent":"desk_fig11","instance":"mug_fig11","class":"Mug"\}$'
+    # The mug's footprint moved by the desk's (0.3, 0.2).
+    "$SEMAP" export "$scene" --format geojson >"$WORK/before.json" || fail "export failed"
+    "$SEMAP" export "$scene" "$WORK/move.jsonl" --format geojson >"$WORK/after.json" ||
+      fail "export after the move failed"
+    "$PYTHON" - "$WORK/before.json" "$WORK/after.json" <<'PY' || fail "the mug did not ride with its desk"
+import json, sys
+def ring(path, name):
+    doc = json.load(open(path))
+    f = next(f for f in doc["features"] if f["properties"]["name"] == name)
+    return f["geometry"]["coordinates"][0]
+for name in ("mug_fig11", "desk_fig11"):
+    before, after = ring(sys.argv[1], name), ring(sys.argv[2], name)
+    assert len(before) == len(after), name
+    for (x0, y0), (x1, y1) in zip(before, after):
+        assert abs(x1 - x0 - 0.3) < 1e-9 and abs(y1 - y0 - 0.2) < 1e-9, (name, x0, x1)
+PY
+    ;;
+
   office_replay)  # deterministic; seq 0 is the grounding; the carried mug
     scene="$SRC/examples/office/office.yaml"
     updates="$SRC/examples/office/carry_mug.jsonl"
