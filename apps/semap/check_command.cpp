@@ -245,6 +245,11 @@ void PrintText(const LoadedInput& input, const Summary& s) {
                                            FormatPoint(s.bounds.max));
   line("relations", std::to_string(s.relations));
   line("rules", std::to_string(s.rules));
+  if (const auto& o = input.world.geodetic_origin()) {
+    line("geodetic origin", "lat " + FormatNumber(o->lat) + ", lon " +
+                                FormatNumber(o->lon) + ", alt " +
+                                FormatNumber(o->alt) + " (map frame: east, north, up)");
+  }
   line("warnings", std::to_string(input.warnings.size()));
   for (const std::string& w : input.warnings) out += "  " + OneLine(w) + "\n";
   char times[160];
@@ -282,6 +287,9 @@ void PrintJson(const LoadedInput& input, const Summary& s) {
   }
   j["relations"] = s.relations;
   j["rules"] = s.rules;
+  if (const auto& o = input.world.geodetic_origin()) {
+    j["geodetic_origin"] = {{"lat", o->lat}, {"lon", o->lon}, {"alt", o->alt}};
+  }
   j["warnings"] = input.warnings;
   j["seconds"] = {{"load", input.load_seconds},
                   {"build", input.build_seconds},

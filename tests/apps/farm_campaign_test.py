@@ -63,6 +63,11 @@ def auger(batch):
     return None
 
 
+# The scene's origin, as semap check reads it.
+summary = json.loads(run(SEMAP, "check", FARM, "--json").stdout)
+check(summary.get("geodetic_origin") == {"lat": 52.2833, "lon": 8.05, "alt": 60.0},
+      f"check: geodetic_origin {summary.get('geodetic_origin')}")
+
 # The stream is the generator's.
 gen = run(GEN)
 with open(CAMPAIGN) as f:
