@@ -18,13 +18,14 @@ void Walk(const World& world, FrameId f, int depth, bool with_links,
   e.depth = depth;
   e.instance = world.instance_of(f);
   e.is_link = e.instance && world.instance(*e.instance).frame() != f;
-  if (e.is_link && !with_links && depth > 0) return;
-  out->push_back(e);
+  // A link frame left out still carries what hangs below it, one level up.
+  const bool listed = !e.is_link || with_links || depth == 0;
+  if (listed) out->push_back(e);
   std::vector<FrameId> kids = tree.children(f);
   std::sort(kids.begin(), kids.end(), [&](FrameId a, FrameId b) {
     return tree.name(a) < tree.name(b);
   });
-  for (FrameId k : kids) Walk(world, k, depth + 1, with_links, out);
+  for (FrameId k : kids) Walk(world, k, listed ? depth + 1 : depth, with_links, out);
 }
 
 bool ByName(const World& world, InstanceId a, InstanceId b) {

@@ -27,8 +27,10 @@ struct InventoryEntry {
 
 /**
  * The subtree of `frame`, depth-first, children by name; the frame itself
- * first at depth 0. Link frames (and what hangs below them) are listed only
- * when `with_links`; frames below a link are then listed too.
+ * first at depth 0. Link frames are listed only when `with_links`; without
+ * it what hangs below a link frame (the trailer on a tractor's hitch) is
+ * listed as if it hung from the link's parent, and depth counts listed
+ * frames only.
  * @throws Error kUnknownFrame for a stale or invalid id.
  */
 std::vector<InventoryEntry> Inventory(const World& world, FrameId frame,

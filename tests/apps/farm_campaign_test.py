@@ -68,6 +68,22 @@ summary = json.loads(run(SEMAP, "check", FARM, "--json").stdout)
 check(summary.get("geodetic_origin") == {"lat": 52.2833, "lon": 8.05, "alt": 60.0},
       f"check: geodetic_origin {summary.get('geodetic_origin')}")
 
+# What the machines carry: the auger and the trailer hang from link frames.
+def inventory(*args):
+    p = run(SEMAP, "inventory", FARM, *args, "--json")
+    check(p.returncode == 0, f"inventory {args}: {p.stderr}")
+    return [json.loads(line) for line in p.stdout.splitlines()]
+
+
+rows = inventory("tractor")
+check([(r["frame"], r["depth"]) for r in rows] == [("tractor", 0), ("trailer", 1)],
+      f"inventory tractor: {rows}")
+rows = inventory("harvester", "--links")
+check([(r["frame"], r["depth"], r.get("link", False)) for r in rows] ==
+      [("harvester", 0, False), ("harvester/auger_mount", 1, True), ("auger", 2, False)],
+      f"inventory harvester --links: {rows}")
+check(rows[2].get("parent") == "harvester/auger_mount", f"auger's parent: {rows[2]}")
+
 # The stream is the generator's.
 gen = run(GEN)
 with open(CAMPAIGN) as f:
