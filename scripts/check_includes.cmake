@@ -1,12 +1,12 @@
 # SPDX-License-Identifier: Apache-2.0
 # Fails when a module includes one to its right in
-# core <- incremental <- maps <- rules <- dds <- apps, when a folder of core includes
+# core <- incremental <- maps <- rules <- web <- dds <- apps, when a folder of core includes
 # one to its right in the order of docs/architecture.md
 # (common <- geometry <- model <- frames <- world <- qsr <- spatial <- query
 # <- scene), when core headers include a heavy third-party header, or when
 # anything outside dds/ includes Cyclone.
 cmake_policy(SET CMP0057 NEW)
-set(order core incremental maps rules dds apps)
+set(order core incremental maps rules web dds apps)
 list(LENGTH order n_modules)
 math(EXPR last_module "${n_modules} - 1")
 set(failures "")
@@ -32,7 +32,7 @@ foreach(i RANGE 0 ${last_module})
       if(NOT module STREQUAL "dds" AND line MATCHES "<dds/")
         string(APPEND failures "${f}: ${line} (only dds/ includes Cyclone)\n")
       endif()
-      if(f MATCHES "\\.h$" AND line MATCHES "<(CGAL|boost|urdf|yaml-cpp|fcl|nlohmann|sqlite3|assimp|GeographicLib)")
+      if(f MATCHES "\\.h$" AND line MATCHES "<(CGAL|boost|urdf|yaml-cpp|fcl|nlohmann|sqlite3|assimp|GeographicLib|httplib)")
         string(APPEND failures "${f}: ${line} (heavy headers stay in .cpp files)\n")
       endif()
     endforeach()

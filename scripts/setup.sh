@@ -19,6 +19,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev cyclonedds-dev cyclonedds-tools
   libassimp-dev libgeographiclib-dev
   libserd-dev python3-rdflib python3-yaml python3-rosidl python3-shapely
+  libcpp-httplib-dev chromium
   iproute2 util-linux
   ${SEMAP_PACKAGES:-}
 )

@@ -90,7 +90,7 @@ semap_test(NAME semap_query_tests PARTS common geometry model world spatial qsr 
     Boost::boost fcl)
 
 # Headers of a module may not include a module to its right
-# (core <- incremental <- rules <- dds <- apps).
+# (core <- incremental <- rules <- web <- dds <- apps).
 add_test(NAME include_boundaries
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
           -P ${PROJECT_SOURCE_DIR}/scripts/check_includes.cmake)
@@ -143,6 +143,9 @@ endif()
 if(TARGET semapd)
   add_subdirectory(dds)
 endif()
+
+# The floor plan and the web view (tests/web/, label `web`).
+add_subdirectory(web)
 
 # The paper's applications (examples/office bind, examples/agriculture):
 # topological restructuring and inventories, GNSS fixes, the arm's

@@ -49,24 +49,6 @@ rules::RdfFormat ParseFormat(const std::string& name) {
                   "\" (turtle, ntriples or geojson)");
 }
 
-void WriteOutput(const std::string& text, const std::string& path) {
-  if (path.empty() || path == "-") {
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    FlushStdout("export");
-    return;
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw Error(ErrorCode::kFileNotFound, path,
-                "cannot open the output file for writing");
-  }
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) {
-    throw Error(ErrorCode::kFileNotFound, path, "cannot write the output file");
-  }
-}
-
 int RunExport(const ExportArgs& args) {
   Progress progress("export");
   return RunReportingErrors("export", args.scene, &progress, [&] {
@@ -84,10 +66,10 @@ int RunExport(const ExportArgs& args) {
       throw Error(ErrorCode::kBadValue, "--base", *why);
     }
     rules::SemanticMap map =
-        LoadMapAfter(args.scene, args.updates, args.input, &progress);
+        LoadAndApply(args.scene, args.updates, args.input, progress);
     if (geojson) {
       progress.Clear();
-      WriteOutput(WorldGeoJson(map.engine().world(), args.wgs84), args.out);
+      WriteOutputFile(WorldGeoJson(map.engine().world(), args.wgs84), args.out);
       return kExitOk;
     }
     progress.Phase("writing RDF");
@@ -98,7 +80,7 @@ int RunExport(const ExportArgs& args) {
     std::ostringstream text;
     rules::WriteRdf(map.engine(), derived, format, text, options);
     progress.Clear();
-    WriteOutput(text.str(), args.out);
+    WriteOutputFile(text.str(), args.out);
     return kExitOk;
   });
 }

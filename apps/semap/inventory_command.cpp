@@ -62,7 +62,7 @@ int RunInventory(const InventoryArgs& args) {
   Progress progress("inventory");
   return RunReportingErrors("inventory", args.scene, &progress, [&] {
     rules::SemanticMap map =
-        LoadMapAfter(args.scene, args.updates, args.input, &progress);
+        LoadAndApply(args.scene, args.updates, args.input, progress);
     const World& world = map.engine().world();
     const std::optional<FrameId> frame = world.frame_tree().Find(args.frame);
     if (!frame) {

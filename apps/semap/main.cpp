@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The `semap` command line: subcommands check, ground, query, replay, why,
-// export, navmap and inventory. Exit status 0 on success, 2 for bad input or a usage error (one message on stderr).
+// export, navmap, render and inventory. Exit status 0 on success, 2 for bad input or a usage error (one message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -13,6 +13,7 @@
 #include "apps/semap/inventory_command.h"
 #include "apps/semap/navmap_command.h"
 #include "apps/semap/query_command.h"
+#include "apps/semap/render_command.h"
 #include "apps/semap/replay_command.h"
 #include "apps/semap/store_command.h"
 #include "apps/semap/why_command.h"
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
     semap::apps::AddExportCommand(app);
     semap::apps::AddNavmapCommand(app);
     semap::apps::AddInventoryCommand(app);
+    semap::apps::AddRenderCommand(app);
     semap::apps::AddStoreCommands(app);
     try {
       app.parse(argc, argv);

@@ -100,21 +100,12 @@ int RunNavmap(const NavmapArgs& args) {
   return RunReportingErrors("navmap", args.scene, &progress, [&] {
     const maps::NavMapOptions options = args.map.Get();
     CheckOutDir(args.out);
-    std::vector<incremental::UpdateBatch> batches;
-    if (!args.updates.empty()) {
-      auto parsed = ReadUpdateStream(args.updates);
-      if (!parsed) throw FirstStreamError(parsed.errors(), args.updates);
-      batches = std::move(*parsed);
-    }
+    const std::vector<incremental::UpdateBatch> batches =
+        ReadBatches(args.updates);
     LoadedInput input = LoadInput(args.scene, args.input, &progress);
     // No relation specs: the engine only validates and applies the batches.
     incremental::Engine engine(std::move(input.world), {});
-    for (size_t i = 0; i < batches.size(); ++i) {
-      progress.Phase("updates");
-      progress.Count(i, batches.size());
-      auto result = engine.Apply(batches[i]);
-      if (!result) throw FirstStreamError(result.errors(), args.updates);
-    }
+    ApplyBatches(engine, batches, args.updates, progress);
     progress.Phase("rasterising");
     const std::vector<maps::OccupancyGrid> grids =
         maps::RasteriseWorld(engine.world(), options);

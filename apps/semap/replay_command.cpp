@@ -28,17 +28,6 @@
 
 namespace semap::apps {
 
-Error FirstStreamError(const std::vector<ErrorInfo>& errors,
-                       const std::string& path) {
-  ErrorInfo info = errors.front();
-  info.location = path + ": " + info.location;
-  if (errors.size() > 1) {
-    info.message +=
-        " (and " + std::to_string(errors.size() - 1) + " more errors)";
-  }
-  return Error(std::move(info));
-}
-
 namespace {
 
 struct ReplayOptions {
@@ -184,25 +173,22 @@ Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
   return incremental::ParseUpdateStream(ReadFile(path));
 }
 
-rules::SemanticMap LoadMapAfter(const std::string& scene,
+std::vector<incremental::UpdateBatch> ReadBatches(const std::string& updates) {
+  if (updates.empty()) return {};
+  auto parsed = ReadUpdateStream(updates);
+  if (!parsed) throw FirstBatchError(parsed.errors(), updates);
+  return std::move(*parsed);
+}
+
+rules::SemanticMap LoadAndApply(const std::string& scene,
                                 const std::string& updates,
-                                const InputOptions& options,
-                                Progress* progress) {
-  std::vector<incremental::UpdateBatch> batches;
-  if (!updates.empty()) {
-    auto parsed = ReadUpdateStream(updates);
-    if (!parsed) throw FirstStreamError(parsed.errors(), updates);
-    batches = std::move(*parsed);
-  }
-  LoadedInput input = LoadInput(scene, options, progress);
-  progress->Phase("grounding");
-  rules::SemanticMap map(std::move(input.world), input.scene);
-  for (size_t i = 0; i < batches.size(); ++i) {
-    progress->Phase("updates");
-    progress->Count(i, batches.size());
-    auto result = map.Apply(batches[i]);
-    if (!result) throw FirstStreamError(result.errors(), updates);
-  }
+                                const InputOptions& input,
+                                Progress& progress) {
+  const std::vector<incremental::UpdateBatch> batches = ReadBatches(updates);
+  LoadedInput loaded = LoadInput(scene, input, &progress);
+  progress.Phase("grounding");
+  rules::SemanticMap map(std::move(loaded.world), loaded.scene);
+  ApplyBatches(map, batches, updates, progress);
   return map;
 }
 

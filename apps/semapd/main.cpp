@@ -7,12 +7,15 @@
 // and `semapd --store FILE` (no scene) comes back with the same world,
 // facts and seq. With --security DIR, its participant authenticates as
 // --identity (default semapd) and only participants whose permissions
-// allow writing the update topics are matched. Stops cleanly on SIGINT /
-// SIGTERM. Run it inside scripts/netns.sh.
+// allow writing the update topics are matched. With --http HOST:PORT it
+// also serves the live web view (web/web_server.h: the floor plan, the
+// facts and their changes as they happen), fed by the daemon's observer.
+// Stops cleanly on SIGINT / SIGTERM. Run it inside scripts/netns.sh.
 #include <atomic>
-#include <optional>
 #include <csignal>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -23,6 +26,8 @@
 #include "apps/semap/store_flags.h"
 #include "dds/daemon.h"
 #include "store/store.h"
+#include "web/map_feed.h"
+#include "web/web_server.h"
 
 namespace {
 
@@ -95,6 +100,11 @@ int main(int argc, char** argv) {
                  "testing: the N-th pair evaluation after the initial "
                  "grounding throws")
       ->group("");
+  std::string http;
+  app.add_option("--http", http,
+                 "serve the live web view on HOST:PORT, or PORT on "
+                 "127.0.0.1 (0: any free port)")
+      ->type_name("ADDRESS");
   CLI11_PARSE(app, argc, argv);
   options.ros = !no_ros;
   if (!options.marker_specs.empty()) options.markers = true;
@@ -112,10 +122,56 @@ int main(int argc, char** argv) {
     }
   }
 
+  // The web view binds before the (slow) scene is loaded, so a bad or busy
+  // address fails at once; it serves once the map is grounded.
+  auto live_daemon =
+      std::make_shared<std::atomic<const semap::dds::Daemon*>>(nullptr);
+  std::shared_ptr<semap::web::MapFeed> feed;
+  std::unique_ptr<semap::web::WebServer> web;
+  if (!http.empty()) {
+    const auto address = semap::web::ParseHttpAddress(http);
+    if (!address) {
+      std::fprintf(stderr, "semapd: %s\n",
+                   address.errors().front().ToString().c_str());
+      return 2;
+    }
+    feed = std::make_shared<semap::web::MapFeed>();
+    semap::web::WebOptions web_options;
+    web_options.address = *address;
+    if (options.navmap) {
+      // The overlay reads the daemon's live map once there is a daemon.
+      web_options.navmap =
+          [live = live_daemon]() -> std::optional<semap::maps::OccupancyGrid> {
+        const semap::dds::Daemon* d = live->load();
+        return d ? d->navmap_grid(0) : std::nullopt;
+      };
+    }
+    try {
+      web = std::make_unique<semap::web::WebServer>(feed, web_options);
+    } catch (const semap::Error& e) {
+      std::fprintf(stderr, "semapd: %s\n", e.info().ToString().c_str());
+      return 2;
+    }
+    options.observe = [feed](const semap::World& world,
+                             const semap::incremental::UpdateBatch* batch,
+                             const semap::incremental::ChangeSet& changes) {
+      feed->Observe(world, batch, changes);
+    };
+  }
+
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {
     std::optional<semap::dds::Daemon> daemon;
+    // Destroyed before the daemon: the web view stops reading it first.
+    struct StopWeb {
+      semap::web::WebServer* web;
+      std::shared_ptr<std::atomic<const semap::dds::Daemon*>> live;
+      ~StopWeb() {
+        if (web) web->Stop();
+        live->store(nullptr);
+      }
+    } stop_web{web.get(), live_daemon};
     if (store_path.empty()) {
       daemon.emplace(semap::LoadScene(scene_path), options);
     } else {
@@ -141,7 +197,14 @@ int main(int argc, char** argv) {
                  scene_path.empty() ? store_path.c_str() : scene_path.c_str(),
                  options.endpoint.domain,
                  options.endpoint.topic_prefix.c_str(), secure.c_str());
+    live_daemon->store(&*daemon);
+    if (web) {
+      web->Start();
+      std::fprintf(stderr, "semapd: web view on %s\n", web->url().c_str());
+    }
     daemon->Run(g_stop);
+    if (web) web->Stop();
+    live_daemon->store(nullptr);
     const semap::dds::DaemonCounters c = daemon->counters();
     std::fprintf(stderr,
                  "semapd: stopped: seq %llu, %llu samples, %llu coalesced, "
