@@ -20,7 +20,7 @@ demo_enter() {
 
 # demo_start SCENE PREFIX: sets demo_sub and demo_daemon.
 demo_start() {
-  local filter=(grep -v '"seq":0,')
+  local filter=(grep --line-buffered -v '"seq":0,')
   [[ -n "${SHOW_INITIAL:-}" ]] && filter=(cat)
   "$bin/examples/dds/semap-dds-sub" --topic-prefix "$2" --idle-ms 600000 \
     > >("${filter[@]}") &

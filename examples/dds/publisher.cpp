@@ -8,6 +8,9 @@
 //   add NAME MODEL x y z | remove NAME
 //   tf PARENT CHILD x y z qx qy qz qw [--static]   (ROS 2 rt/tf)
 //   joint-state NAME=POS...                        (ROS 2 rt/joint_states)
+//   joint-states FILE [--rate HZ]  every joints line of an update-stream
+//                                file as one JointState (names
+//                                instance/joint) on rt/joint_states
 // Waits for the daemon's readers first and for acknowledgements at the end.
 // With --security DIR --identity NAME it joins a secured domain as NAME
 // (dds/README.md, Security). Run it inside scripts/netns.sh.
@@ -18,6 +21,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -81,6 +85,41 @@ void Office(UpdatePublisher& pub, double rate) {
 
 }  // namespace
 
+// Publishes every joints line of the update-stream file `path` as one
+// JointState named instance/joint, paced by `rate`. False (with a message)
+// when the file cannot be read or parsed.
+bool PublishJointStates(semap::dds::RosPublisher& ros, const std::string& path,
+                        double rate) {
+  std::ifstream in(path);
+  if (!in) {
+    std::fprintf(stderr, "semap-dds-pub: cannot open %s\n", path.c_str());
+    return false;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  auto batches = semap::incremental::ParseUpdateStream(ss.str());
+  if (!batches) {
+    std::fprintf(stderr, "semap-dds-pub: %s\n",
+                 batches.errors().front().ToString().c_str());
+    return false;
+  }
+  for (const auto& batch : *batches) {
+    for (const auto& u : batch.updates) {
+      const auto* j = std::get_if<semap::incremental::JointsUpdate>(&u.op);
+      if (j == nullptr) continue;
+      std::vector<std::string> names;
+      std::vector<double> pos;
+      for (const auto& [name, q] : j->positions) {
+        names.push_back(j->instance + "/" + name);
+        pos.push_back(q);
+      }
+      ros.PublishJointState(names, pos);
+      Pace(rate);
+    }
+  }
+  return true;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"semap-dds-pub: publishes updates to semapd"};
   app.require_subcommand(1);
@@ -108,17 +147,26 @@ int main(int argc, char** argv) {
   tf->add_flag("--static", is_static, "publish on rt/tf_static");
   auto* js = app.add_subcommand("joint-state", "one ROS 2 JointState");
   js->add_option("NAME=POS", args)->required();
+  auto* jss = app.add_subcommand(
+      "joint-states", "the joints lines of an update-stream file as ROS 2 "
+                      "JointStates");
+  jss->add_option("FILE", file)->required();
   CLI11_PARSE(app, argc, argv);
 
   try {
     auto num = [&](size_t i) { return std::stod(args.at(i)); };
-    if (*tf || *js) {
+    if (*tf || *js || *jss) {
       semap::dds::RosPublisher ros(ep);
       if (!ros.WaitForSubscribers(wait_ms)) {
         std::fprintf(stderr, "semap-dds-pub: no subscriber on rt/ topics\n");
         return 1;
       }
-      if (*tf) {
+      if (*jss) {
+        // rt/joint_states is best-effort: give the daemon's reader time to
+        // match this writer too before the first sample.
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        if (!PublishJointStates(ros, file, rate)) return 1;
+      } else if (*tf) {
         ros.PublishTf({{args[0], args[1], {num(2), num(3), num(4)},
                         {num(5), num(6), num(7), num(8)}}},
                       is_static);
