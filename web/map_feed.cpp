@@ -31,6 +31,7 @@ std::set<std::string> TouchedInstances(const World& world,
         [&](const auto& u) {
           using T = std::decay_t<decltype(u)>;
           if constexpr (std::is_same_v<T, incremental::PoseUpdate> ||
+                        std::is_same_v<T, incremental::GnssUpdate> ||
                         std::is_same_v<T, incremental::ReparentUpdate>) {
             AddInstancesBelow(world, u.frame, names);
           } else if constexpr (std::is_same_v<T, incremental::JointsUpdate>) {

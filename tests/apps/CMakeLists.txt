@@ -109,6 +109,7 @@ if(Python3_Interpreter_FOUND)
   foreach(case office_text office_json office_bounds_match_world_geometry
                office_ground office_ground_spec office_replay
                replay_bad_batch office_rules office_derived_classes
+               office_bind_move_table
                query_readme_tour)
     cli_test(NAME cli_${case} CASE ${case} LABELS office)
   endforeach()
@@ -153,3 +154,23 @@ endforeach()
 # independent reader, and bad input.
 cli_test(NAME cli_navmap_files CASE navmap_files)
 cli_test(NAME cli_navmap_bad_input CASE navmap_bad_input)
+
+# `semap query --with-pose/--with-geometry` and `semap export --format
+# geojson` against independent readers (json plus an RFC 7946 shape check,
+# shapely for WKT); skipped (77) when the system interpreter has no shapely.
+set(footprint_work ${cli_work}/cli_footprint_export)
+add_test(NAME cli_footprint_export
+  COMMAND ${SEMAP_RDF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/footprint_export_test.py
+    $<TARGET_FILE:semap> ${PROJECT_SOURCE_DIR} ${footprint_work})
+set_tests_properties(cli_footprint_export PROPERTIES LABELS "cli;office"
+  SKIP_RETURN_CODE 77 TIMEOUT ${long_timeout})
+
+# The harvest campaign of examples/agriculture (GNSS stream, the overloading
+# rule, the silo) and bad GNSS lines, through the program.
+set(farm_work ${cli_work}/cli_farm_campaign)
+add_test(NAME cli_farm_campaign
+  COMMAND ${SEMAP_RDF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm_campaign_test.py
+    $<TARGET_FILE:semap> $<TARGET_FILE:semap-farm-gen> ${PROJECT_SOURCE_DIR}
+    ${farm_work})
+set_tests_properties(cli_farm_campaign PROPERTIES LABELS "cli;agriculture"
+  TIMEOUT ${long_timeout})
