@@ -219,10 +219,10 @@ TEST_F(FarmGnss, InstancesHangFromLinkFramesOnly) {
   const std::string dir = std::string(SEMAP_SOURCE_DIR) + "/examples/agriculture";
   const std::string good = "parent: harvester/auger_mount";
   ASSERT_NE(text.find(good), std::string::npos);
-  for (const std::string& parent : {"harvester/body", "harvester/wheel",
-                                    "combine/auger_mount", "harvester/"}) {
+  for (const char* parent : {"harvester/body", "harvester/wheel",
+                            "combine/auger_mount", "harvester/"}) {
     std::string bad = text;
-    bad.replace(bad.find(good), good.size(), "parent: " + parent);
+    bad.replace(bad.find(good), good.size(), std::string("parent: ") + parent);
     try {
       LoadSceneString(bad, dir, "farm.yaml");
       ADD_FAILURE() << parent << " was accepted";
