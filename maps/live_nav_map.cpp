@@ -217,9 +217,10 @@ void LiveNavMap::Build(const World& world) {
       extent.min.array() -= margin;
       extent.max.array() += margin;
     }
+    const std::string& level_name = level.name;  // clang 14: no capture
     const bool placed = std::any_of(
         placement_.begin(), placement_.end(),
-        [&](const LevelInfo& p) { return p.name == level.name; });
+        [&](const LevelInfo& p) { return p.name == level_name; });
     if (extent.is_empty() && !placed && !(options_.origin && options_.size)) {
       throw Error(ErrorCode::kBadValue,
                   level.name.empty() ? "map" : "level " + level.name,
@@ -231,7 +232,7 @@ void LiveNavMap::Build(const World& world) {
     if (extent.is_empty()) extent.min = extent.max = Vec2::Zero();
     const auto fixed =
         std::find_if(placement_.begin(), placement_.end(),
-                     [&](const LevelInfo& p) { return p.name == level.name; });
+                     [&](const LevelInfo& p) { return p.name == level_name; });
     if (fixed != placement_.end()) {
       level.origin_x = fixed->origin_x;
       level.origin_y = fixed->origin_y;
