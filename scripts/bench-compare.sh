@@ -49,7 +49,11 @@ mapfile -t programs < <(printf '%s\n' "${programs[@]}" | sort -u)
 build() {  # build SRC BUILD_DIR
   cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DSEMAP_BUILD_BENCH=ON \
     -DSEMAP_BUILD_DDS=OFF >/dev/null
-  cmake --build "$2" -j "$jobs" --target "${programs[@]}" >/dev/null
+  local prog
+  for prog in "${programs[@]}"; do  # a program the old revision lacks is skipped
+    cmake --build "$2" -j "$jobs" --target "$prog" >/dev/null 2>&1 ||
+      echo "bench-compare: no $prog in $2" >&2
+  done
 }
 if [[ ! -d "$old_src" ]]; then
   git worktree add --detach "$old_src" "$rev" >/dev/null
@@ -65,6 +69,11 @@ for p in "${pairs[@]}"; do
   for side in before after; do
     bin="$old_src/build/bench/$prog"
     [[ $side == after ]] && bin="$new_build/bench/$prog"
+    if [[ ! -x $bin ]]; then
+      echo '{"benchmarks": []}' >"$out/$i.$side.json"
+      continue
+    fi
+    bin=$(realpath "$bin")
     echo "bench-compare: $side $prog '$filter'" >&2
     (cd "$(dirname "$bin")" && "$bin" --benchmark_filter="$filter" \
       --benchmark_min_time="$min_time" --benchmark_format=json) \
