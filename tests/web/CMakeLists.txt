@@ -8,7 +8,7 @@ math(EXPR web_timeout "120 * ${SEMAP_TIMEOUT_FACTOR}")
 if(TARGET semap AND Python3_Interpreter_FOUND)
   add_test(NAME web_plan_svg
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plan_svg_test.py
-      $<TARGET_FILE:semap> ${CMAKE_CURRENT_BINARY_DIR}/work/plan_svg)
+      $<TARGET_FILE:semap> ${CMAKE_CURRENT_BINARY_DIR}/plan_svg_out)
   set_tests_properties(web_plan_svg PROPERTIES LABELS "web;cli"
     TIMEOUT ${web_timeout})
 endif()
