@@ -46,9 +46,9 @@ programs=()
 for p in "${pairs[@]}"; do programs+=("semap_${p%%:*}_bench"); done
 mapfile -t programs < <(printf '%s\n' "${programs[@]}" | sort -u)
 
-build() {  # build SRC BUILD_DIR
+build() {  # build SRC BUILD_DIR [cmake args...]
   cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DSEMAP_BUILD_BENCH=ON \
-    -DSEMAP_BUILD_DDS=OFF >/dev/null
+    "${@:3}" >/dev/null
   local prog
   for prog in "${programs[@]}"; do  # a program the old revision lacks is skipped
     cmake --build "$2" -j "$jobs" --target "$prog" >/dev/null 2>&1 ||
@@ -59,7 +59,7 @@ if [[ ! -d "$old_src" ]]; then
   git worktree add --detach "$old_src" "$rev" >/dev/null
 fi
 echo "bench-compare: building $rev in $old_src/build and this checkout in $new_build" >&2
-build "$old_src" "$old_src/build"
+build "$old_src" "$old_src/build" -DSEMAP_BUILD_DDS=OFF
 build "$root" "$new_build"
 
 i=0

@@ -724,6 +724,21 @@ PY
       "$tmp/markers.out" mug_fig11 1.5 1.25 0.75 0.5 "$spec" "$nfacts" 2>"$tmp/check.err" \
       || fail "markers"
     grep -q "semapd: stopped: seq 1, 1 samples" "$tmp/semapd.err" || fail "the pose was not applied"
+    # Bad viewing options: one clear line, and semapd does not serve.
+    bad_start() {  # bad_start WHAT ARGS...
+      local what=$1 rc=0
+      shift
+      "$semapd" "$scene" "${common[@]}" --no-ros "$@" >/dev/null 2>"$tmp/bad.err" || rc=$?
+      [[ $rc -ne 0 ]] || fail "semapd $* started"
+      [[ $(wc -l <"$tmp/bad.err") -eq 1 ]] && grep -q -- "$what" "$tmp/bad.err" \
+        || fail "semapd $*: $(cat "$tmp/bad.err")"
+      grep -q "serving" "$tmp/bad.err" && fail "semapd $* served"
+      return 0
+    }
+    bad_start "no relation spec named 'nosuch'" --marker-spec nosuch
+    bad_start "resolution" --navmap --map-resolution -1
+    bad_start "Person" --navmap --map-pad Person
+    bad_start "nonsense" --http nonsense
     ;;
   navmap)
     # The live navigation map as nav2 receives it: rt/map (a late
