@@ -140,9 +140,11 @@ class UpdatePublisher::Impl {
         node.Writer(node.Topic(&semap_JointUpdate_desc, ep.joints_topic()), q);
     command = node.Writer(
         node.Topic(&semap_ObjectCommand_desc, ep.command_topic()), q);
+    gnss = node.Writer(node.Topic(&semap_GnssFix_desc, ep.gnss_topic()), q);
+    batch = node.Writer(node.Topic(&semap_Batch_desc, ep.batch_topic()), q);
   }
   Node node;
-  dds_entity_t pose = 0, joints = 0, command = 0;
+  dds_entity_t pose = 0, joints = 0, command = 0, gnss = 0, batch = 0;
 };
 
 UpdatePublisher::UpdatePublisher(const Endpoint& endpoint)
@@ -155,8 +157,11 @@ UpdatePublisher::~UpdatePublisher() = default;
 bool UpdatePublisher::WaitForDaemon(int timeout_ms) {
   return WaitPublicationMatched(impl_->pose, 1, timeout_ms) &&
          WaitPublicationMatched(impl_->joints, 1, timeout_ms) &&
-         WaitPublicationMatched(impl_->command, 1, timeout_ms);
+         WaitPublicationMatched(impl_->command, 1, timeout_ms) &&
+         WaitPublicationMatched(impl_->gnss, 1, timeout_ms) &&
+         WaitPublicationMatched(impl_->batch, 1, timeout_ms);
 }
+
 
 void UpdatePublisher::PublishPose(const std::string& frame,
                                   const std::array<double, 3>& xyz,
@@ -169,73 +174,173 @@ void UpdatePublisher::PublishPose(const std::string& frame,
   Write(impl_->pose, &s, "dds_write(PoseUpdate)");
 }
 
-void UpdatePublisher::Publish(const incremental::UpdateBatch& batch) {
+namespace {
+
+// The samples of one batch, borrowing the batch's strings (dds_write
+// copies): each update becomes an element of its kind, in `order`.
+struct BatchSamples {
+  std::vector<semap_ObjectCommand> commands;
+  std::vector<semap_PoseUpdate> poses;
+  std::vector<semap_JointUpdate> joints;
+  std::vector<semap_GnssFix> fixes;
+  std::string order;
+  // The joint names and values each JointUpdate points into.
+  std::vector<std::vector<char*>> joint_names;
+  std::vector<std::vector<double>> joint_values;
+  bool has_command = false;
+};
+
+semap_PoseUpdate PoseSample(const incremental::PoseUpdate& p) {
+  semap_PoseUpdate s{};
+  s.frame = Borrow(p.frame);
+  std::copy(p.pose.xyz.begin(), p.pose.xyz.end(), s.position);
+  const auto q = QuatOf(p.pose);
+  std::copy(q.begin(), q.end(), s.orientation);
+  s.stamp = internal::MonotonicNs();
+  return s;
+}
+
+semap_GnssFix GnssSample(const std::string& frame, const GnssFix& fix) {
+  semap_GnssFix s{};
+  s.frame = Borrow(frame);
+  s.latitude = fix.lat;
+  s.longitude = fix.lon;
+  s.altitude = fix.alt;
+  s.heading = fix.heading;
+  s.stamp = internal::MonotonicNs();
+  return s;
+}
+
+// A JointUpdate pointing into the names and values appended to `out`.
+void AddJointSample(const incremental::JointsUpdate& j, BatchSamples& out) {
+  std::vector<char*>& names = out.joint_names.emplace_back();
+  std::vector<double>& values = out.joint_values.emplace_back();
+  for (const auto& [name, v] : j.positions) {
+    names.push_back(Borrow(name));
+    values.push_back(v);
+  }
+  semap_JointUpdate s{};
+  s.instance = Borrow(j.instance);
+  s.names._length = s.names._maximum = static_cast<uint32_t>(names.size());
+  s.names._buffer = names.data();
+  s.positions._length = s.positions._maximum =
+      static_cast<uint32_t>(values.size());
+  s.positions._buffer = values.data();
+  s.stamp = internal::MonotonicNs();
+  out.joints.push_back(s);
+}
+
+// An add / remove / reparent as an ObjectCommand.
+// @throws Error kUnsupported for what the topic cannot carry.
+semap_ObjectCommand CommandSample(const incremental::Update& u) {
+  static const std::string kEmpty;
+  static const std::string kAdd = "add", kRemove = "remove",
+                           kReparent = "reparent";
+  semap_ObjectCommand s{};
+  s.orientation[3] = 1.0;
+  s.model = s.parent = Borrow(kEmpty);
+  if (const auto* a = std::get_if<incremental::AddUpdate>(&u.op)) {
+    if (!a->joints.empty()) {
+      throw Error(ErrorCode::kUnsupported, "ObjectCommand",
+                  "add with joint positions (send a JointUpdate after)");
+    }
+    s.op = Borrow(kAdd);
+    s.name = Borrow(a->name);
+    s.model = Borrow(a->model);
+    s.parent = Borrow(a->parent);
+    std::copy(a->pose.xyz.begin(), a->pose.xyz.end(), s.position);
+    const auto q = QuatOf(a->pose);
+    std::copy(q.begin(), q.end(), s.orientation);
+  } else if (const auto* r = std::get_if<incremental::RemoveUpdate>(&u.op)) {
+    s.op = Borrow(kRemove);
+    s.name = Borrow(r->name);
+  } else if (const auto* rp = std::get_if<incremental::ReparentUpdate>(&u.op)) {
+    if (rp->keep != KeepPose::kWorld) {
+      throw Error(ErrorCode::kUnsupported, "ObjectCommand",
+                  "reparent keeps the world pose only");
+    }
+    s.op = Borrow(kReparent);
+    s.name = Borrow(rp->frame);
+    s.parent = Borrow(rp->parent);
+  } else {
+    throw Error(ErrorCode::kUnsupported, "UpdatePublisher",
+                "relation updates have no DDS topic yet");
+  }
+  return s;
+}
+
+BatchSamples SamplesOf(const incremental::UpdateBatch& batch) {
+  BatchSamples out;
+  // Pointers into these stay valid: no reallocation after this.
+  out.joint_names.reserve(batch.updates.size());
+  out.joint_values.reserve(batch.updates.size());
   for (const incremental::Update& u : batch.updates) {
     if (const auto* p = std::get_if<incremental::PoseUpdate>(&u.op)) {
-      PublishPose(p->frame, p->pose.xyz, QuatOf(p->pose));
+      out.poses.push_back(PoseSample(*p));
+      out.order += 'p';
+    } else if (const auto* g = std::get_if<incremental::GnssUpdate>(&u.op)) {
+      out.fixes.push_back(GnssSample(g->frame, g->fix));
+      out.order += 'g';
     } else if (const auto* j = std::get_if<incremental::JointsUpdate>(&u.op)) {
-      std::vector<char*> names;
-      std::vector<double> values;
-      for (const auto& [name, v] : j->positions) {
-        names.push_back(Borrow(name));
-        values.push_back(v);
-      }
-      semap_JointUpdate s{};
-      s.instance = Borrow(j->instance);
-      s.names._length = s.names._maximum = static_cast<uint32_t>(names.size());
-      s.names._buffer = names.data();
-      s.positions._length = s.positions._maximum =
-          static_cast<uint32_t>(values.size());
-      s.positions._buffer = values.data();
-      s.stamp = internal::MonotonicNs();
-      Write(impl_->joints, &s, "dds_write(JointUpdate)");
+      AddJointSample(*j, out);
+      out.order += 'j';
     } else {
-      static const std::string kEmpty;
-      static const std::string kAdd = "add", kRemove = "remove",
-                               kReparent = "reparent";
-      semap_ObjectCommand s{};
-      s.orientation[3] = 1.0;
-      s.model = s.parent = Borrow(kEmpty);
-      if (const auto* a = std::get_if<incremental::AddUpdate>(&u.op)) {
-        if (!a->joints.empty()) {
-          throw Error(ErrorCode::kUnsupported, "ObjectCommand",
-                      "add with joint positions (send a JointUpdate after)");
-        }
-        s.op = Borrow(kAdd);
-        s.name = Borrow(a->name);
-        s.model = Borrow(a->model);
-        s.parent = Borrow(a->parent);
-        std::copy(a->pose.xyz.begin(), a->pose.xyz.end(), s.position);
-        const auto q = QuatOf(a->pose);
-        std::copy(q.begin(), q.end(), s.orientation);
-      } else if (const auto* r = std::get_if<incremental::RemoveUpdate>(&u.op)) {
-        s.op = Borrow(kRemove);
-        s.name = Borrow(r->name);
-      } else if (const auto* rp =
-                     std::get_if<incremental::ReparentUpdate>(&u.op)) {
-        if (rp->keep != KeepPose::kWorld) {
-          throw Error(ErrorCode::kUnsupported, "ObjectCommand",
-                      "reparent keeps the world pose only");
-        }
-        s.op = Borrow(kReparent);
-        s.name = Borrow(rp->frame);
-        s.parent = Borrow(rp->parent);
-      } else {
-        throw Error(ErrorCode::kUnsupported, "UpdatePublisher",
-                    "relation updates have no DDS topic yet");
-      }
-      Write(impl_->command, &s, "dds_write(ObjectCommand)");
-      // Topics are not ordered among each other. Once the daemon's reader
-      // acknowledged the command, it takes it before any later pose or joint
-      // sample (semapd takes commands first on every wake).
-      const dds_return_t rc = dds_wait_for_acks(impl_->command, DDS_SECS(5));
-      if (rc != DDS_RETCODE_TIMEOUT) Check(rc, "dds_wait_for_acks");
+      out.commands.push_back(CommandSample(u));
+      out.order += 'c';
+      out.has_command = true;
     }
+  }
+  return out;
+}
+
+template <typename Seq, typename T>
+void Point(Seq& seq, std::vector<T>& v) {
+  seq._length = seq._maximum = static_cast<uint32_t>(v.size());
+  seq._buffer = v.data();
+}
+
+}  // namespace
+
+void UpdatePublisher::PublishGnss(const std::string& frame, const GnssFix& fix) {
+  const semap_GnssFix s = GnssSample(frame, fix);
+  Write(impl_->gnss, &s, "dds_write(GnssFix)");
+}
+
+void UpdatePublisher::Publish(const incremental::UpdateBatch& batch) {
+  BatchSamples samples = SamplesOf(batch);
+  dds_entity_t acked = 0;
+  if (samples.order.size() > 1) {
+    semap_Batch s{};
+    Point(s.commands, samples.commands);
+    Point(s.poses, samples.poses);
+    Point(s.joints, samples.joints);
+    Point(s.fixes, samples.fixes);
+    s.order = Borrow(samples.order);
+    s.stamp = internal::MonotonicNs();
+    Write(impl_->batch, &s, "dds_write(Batch)");
+    if (samples.has_command) acked = impl_->batch;
+  } else if (!samples.poses.empty()) {
+    Write(impl_->pose, &samples.poses[0], "dds_write(PoseUpdate)");
+  } else if (!samples.fixes.empty()) {
+    Write(impl_->gnss, &samples.fixes[0], "dds_write(GnssFix)");
+  } else if (!samples.joints.empty()) {
+    Write(impl_->joints, &samples.joints[0], "dds_write(JointUpdate)");
+  } else if (!samples.commands.empty()) {
+    Write(impl_->command, &samples.commands[0], "dds_write(ObjectCommand)");
+    acked = impl_->command;
+  }
+  if (acked != 0) {
+    // Topics are not ordered among each other. Once the daemon's reader
+    // acknowledged the command, it takes it before any later pose or joint
+    // sample (semapd takes commands and batches first on every wake).
+    const dds_return_t rc = dds_wait_for_acks(acked, DDS_SECS(5));
+    if (rc != DDS_RETCODE_TIMEOUT) Check(rc, "dds_wait_for_acks");
   }
 }
 
 bool UpdatePublisher::WaitForAcks(int timeout_ms) {
-  for (dds_entity_t w : {impl_->pose, impl_->joints, impl_->command}) {
+  for (dds_entity_t w :
+       {impl_->pose, impl_->joints, impl_->command, impl_->gnss, impl_->batch}) {
     const dds_return_t rc = dds_wait_for_acks(w, DDS_MSECS(timeout_ms));
     if (rc == DDS_RETCODE_TIMEOUT) return false;
     Check(rc, "dds_wait_for_acks");

@@ -23,7 +23,8 @@
 
 namespace semap::dds {
 
-/** Publishes updates on the pose / joints / command topics. Move-only. */
+/** Publishes updates on the pose / joints / gnss / command / batch topics.
+ * Move-only. */
 class UpdatePublisher {
  public:
   explicit UpdatePublisher(const Endpoint& endpoint);
@@ -33,20 +34,23 @@ class UpdatePublisher {
   UpdatePublisher& operator=(UpdatePublisher&&) noexcept;
   ~UpdatePublisher();
 
-  /** Waits until the daemon's readers of all three topics matched.
+  /** Waits until the daemon's readers of all five topics matched.
    * @returns false on timeout. */
   bool WaitForDaemon(int timeout_ms);
   /**
-   * Publishes every update of the batch as one sample on its topic (pose,
-   * joints, add / remove / reparent commands; an rpy pose is sent as a
-   * quaternion). The daemon applies each sample as its own batch unless it
-   * coalesces. Each command waits for its acknowledgement, so a later
-   * pose of an added instance is never taken before the add.
+   * Publishes the batch: one update as one sample on its topic (pose,
+   * joints, gnss fix, add / remove / reparent command; an rpy pose is sent
+   * as a quaternion), several as one Batch sample, which the daemon applies
+   * as one batch, all or nothing. A command, alone or in a batch, waits for
+   * its acknowledgement, so a later pose of an added instance is never
+   * taken before the add.
    * @throws Error kUnsupported for relation updates, kInvalidState for DDS.
    */
   void Publish(const incremental::UpdateBatch& batch);
   void PublishPose(const std::string& frame, const std::array<double, 3>& xyz,
                    const std::array<double, 4>& quat_xyzw);
+  /** One GnssFix sample (the `gnss` line of an update stream). */
+  void PublishGnss(const std::string& frame, const GnssFix& fix);
   /** Waits until every reader acknowledged what was written. */
   bool WaitForAcks(int timeout_ms);
 

@@ -43,6 +43,17 @@ Expected<UpdateBatch> ToBatch(const semap_PoseUpdate& s) {
   return b;
 }
 
+Expected<UpdateBatch> ToBatch(const semap_GnssFix& s) {
+  GnssFix fix;
+  fix.lat = s.latitude;
+  fix.lon = s.longitude;
+  fix.alt = s.altitude;
+  fix.heading = s.heading;
+  UpdateBatch b;
+  b.Gnss(Str(s.frame), fix);
+  return b;
+}
+
 Expected<UpdateBatch> ToBatch(const semap_JointUpdate& s) {
   const std::string inst = Str(s.instance);
   if (s.names._length != s.positions._length) {
@@ -78,6 +89,61 @@ Expected<UpdateBatch> ToBatch(const semap_ObjectCommand& s) {
                      "op \"" + op +
                          "\" is not one of \"add\", \"remove\", \"reparent\""};
   }
+  return b;
+}
+
+namespace {
+
+// Appends the one update of `one` (a converted element of a Batch) to `b`,
+// or returns its error located in the batch.
+Expected<void> Append(const Expected<UpdateBatch>& one, size_t index,
+                      UpdateBatch& b) {
+  if (!one) {
+    ErrorInfo e = one.errors().front();
+    e.location = "Batch update " + std::to_string(index + 1) + ", " + e.location;
+    return e;
+  }
+  for (const Update& u : one->updates) b.updates.push_back(u);
+  return {};
+}
+
+}  // namespace
+
+Expected<UpdateBatch> ToBatch(const semap_Batch& s) {
+  const std::string order = Str(s.order);
+  size_t next_c = 0, next_p = 0, next_j = 0, next_g = 0;
+  UpdateBatch b;
+  auto bad = [&](const std::string& why) {
+    return ErrorInfo{ErrorCode::kBadValue, "Batch", "order \"" + order + "\": " + why};
+  };
+  for (size_t i = 0; i < order.size(); ++i) {
+    Expected<UpdateBatch> one = UpdateBatch{};
+    const char k = order[i];
+    if (k == 'c' && next_c < s.commands._length) {
+      one = ToBatch(s.commands._buffer[next_c++]);
+    } else if (k == 'p' && next_p < s.poses._length) {
+      one = ToBatch(s.poses._buffer[next_p++]);
+    } else if (k == 'j' && next_j < s.joints._length) {
+      one = ToBatch(s.joints._buffer[next_j++]);
+    } else if (k == 'g' && next_g < s.fixes._length) {
+      one = ToBatch(s.fixes._buffer[next_g++]);
+    } else if (k == 'c' || k == 'p' || k == 'j' || k == 'g') {
+      return bad("letter " + std::to_string(i + 1) + " '" + std::string(1, k) +
+                 "' has no element left");
+    } else {
+      return bad("letter " + std::to_string(i + 1) +
+                 " is not one of 'c', 'p', 'j', 'g'");
+    }
+    if (auto r = Append(one, i, b); !r) return r.errors().front();
+  }
+  if (next_c != s.commands._length || next_p != s.poses._length ||
+      next_j != s.joints._length || next_g != s.fixes._length) {
+    return bad("names " + std::to_string(order.size()) + " updates but " +
+               std::to_string(s.commands._length + s.poses._length +
+                              s.joints._length + s.fixes._length) +
+               " are sent");
+  }
+  if (b.updates.empty()) return bad("an empty batch");
   return b;
 }
 

@@ -24,6 +24,11 @@ namespace semap::dds::internal {
 Expected<incremental::UpdateBatch> ToBatch(const semap_PoseUpdate& s);
 Expected<incremental::UpdateBatch> ToBatch(const semap_JointUpdate& s);
 Expected<incremental::UpdateBatch> ToBatch(const semap_ObjectCommand& s);
+Expected<incremental::UpdateBatch> ToBatch(const semap_GnssFix& s);
+/** A Batch sample's updates in its `order`; kBadValue when `order` does
+ * not take every element exactly once, or the first element's error,
+ * located `Batch update K, ...`. */
+Expected<incremental::UpdateBatch> ToBatch(const semap_Batch& s);
 
 /** Strips the leading '/' of a ROS frame id (tf2 does not allow it, old
  * publishers send it). */

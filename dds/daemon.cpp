@@ -230,6 +230,8 @@ class Daemon::Impl {
     r_cmd_ = reader(topic(&semap_ObjectCommand_desc, ep.command_topic()), stream);
     r_pose_ = reader(topic(&semap_PoseUpdate_desc, ep.pose_topic()), stream);
     r_joints_ = reader(topic(&semap_JointUpdate_desc, ep.joints_topic()), stream);
+    r_gnss_ = reader(topic(&semap_GnssFix_desc, ep.gnss_topic()), stream);
+    r_batch_ = reader(topic(&semap_Batch_desc, ep.batch_topic()), stream);
     r_ping_ =
         reader(topic(&semap_PoseUpdate_desc, ep.ping_topic()), stream, false);
     w_pong_ = writer(topic(&semap_PoseUpdate_desc, ep.pong_topic()), stream);
@@ -509,12 +511,20 @@ class Daemon::Impl {
                     internal::Str(s.name) + "\"",
                 t);
         });
+        TakeAll<semap_Batch>(r_batch_, [&](const semap_Batch& s, dds_time_t t) {
+          batch(internal::ToBatch(s),
+                "Batch of " + std::to_string(internal::Str(s.order).size()) + " updates",
+                t);
+        });
         TakeAll<semap_PoseUpdate>(r_pose_, [&](const semap_PoseUpdate& s, dds_time_t t) {
           batch(internal::ToBatch(s), "PoseUpdate \"" + internal::Str(s.frame) + "\"", t);
         });
         TakeAll<semap_JointUpdate>(r_joints_, [&](const semap_JointUpdate& s, dds_time_t t) {
           batch(internal::ToBatch(s),
                 "JointUpdate \"" + internal::Str(s.instance) + "\"", t);
+        });
+        TakeAll<semap_GnssFix>(r_gnss_, [&](const semap_GnssFix& s, dds_time_t t) {
+          batch(internal::ToBatch(s), "GnssFix \"" + internal::Str(s.frame) + "\"", t);
         });
       }
       auto tf = [&](const tf2_msgs_msg_dds__TFMessage_& m, dds_time_t t) {
@@ -1007,7 +1017,8 @@ class Daemon::Impl {
   std::vector<Entity> topics_;
   std::vector<Entity> readers_;
   std::vector<Entity> writers_;
-  dds_entity_t r_cmd_ = 0, r_pose_ = 0, r_joints_ = 0, r_ping_ = 0;
+  dds_entity_t r_cmd_ = 0, r_pose_ = 0, r_joints_ = 0, r_gnss_ = 0;
+  dds_entity_t r_batch_ = 0, r_ping_ = 0;
   dds_entity_t r_tf_ = 0, r_tfs_ = 0, r_js_ = 0;
   dds_entity_t w_pong_ = 0, w_changes_ = 0, w_facts_ = 0, w_status_ = 0;
   dds_entity_t r_query_ = 0, w_reply_ = 0;

@@ -28,6 +28,8 @@ struct Endpoint {
 
   std::string pose_topic() const { return topic_prefix + "pose"; }        // PoseUpdate
   std::string joints_topic() const { return topic_prefix + "joints"; }    // JointUpdate
+  std::string gnss_topic() const { return topic_prefix + "gnss"; }        // GnssFix
+  std::string batch_topic() const { return topic_prefix + "batch"; }      // Batch
   std::string command_topic() const { return topic_prefix + "command"; }  // ObjectCommand
   std::string changes_topic() const { return topic_prefix + "changes"; }  // RelationChange
   std::string facts_topic() const { return topic_prefix + "facts"; }      // RelationFact

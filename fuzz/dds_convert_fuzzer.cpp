@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer harness of DDS sample conversion (dds/convert.cpp): the input
 // drives up to 8 samples — semap PoseUpdate, JointUpdate, ObjectCommand,
-// ROS 2 TFMessage and JointState — with frame, joint and instance names
+// GnssFix, Batch (of those four, with an arbitrary order string), ROS 2
+// TFMessage and JointState — with frame, joint and instance names
 // from the world of fuzz/fuzz_world.yaml or arbitrary, and arbitrary doubles
 // (NaN, infinities, denormals included). Each converted batch is applied to
 // an engine; a refused one must change nothing (fuzz_util.h).
@@ -76,6 +77,80 @@ struct NamedPositions {
   }
 };
 
+semap_PoseUpdate Pose(FuzzedDataProvider& in, Strings& strings) {
+  semap_PoseUpdate s{};
+  s.frame = strings.Name(in);
+  for (double& v : s.position) v = Number(in);
+  for (double& v : s.orientation) v = Number(in);
+  return s;
+}
+
+semap_ObjectCommand Command(FuzzedDataProvider& in, Strings& strings) {
+  semap_ObjectCommand s{};
+  s.op = strings.Name(in);
+  s.name = strings.Name(in);
+  s.model = strings.Name(in);
+  s.parent = strings.Name(in);
+  for (double& v : s.position) v = Number(in);
+  for (double& v : s.orientation) v = Number(in);
+  return s;
+}
+
+// A fix near the fuzz world's geodetic origin, or arbitrary numbers.
+semap_GnssFix Fix(FuzzedDataProvider& in, Strings& strings) {
+  semap_GnssFix s{};
+  s.frame = strings.Name(in);
+  const bool near = in.ConsumeBool();
+  s.latitude = near ? 52.2833 + in.ConsumeFloatingPointInRange(-1e-4, 1e-4)
+                    : Number(in);
+  s.longitude = near ? 8.05 + in.ConsumeFloatingPointInRange(-1e-4, 1e-4)
+                     : Number(in);
+  s.altitude = Number(in);
+  s.heading = Number(in);
+  return s;
+}
+
+// The elements of a Batch sample and its order string (arbitrary letters).
+struct BatchParts {
+  std::vector<semap_ObjectCommand> commands;
+  std::vector<semap_PoseUpdate> poses;
+  std::vector<NamedPositions> positions;
+  std::vector<semap_JointUpdate> joints;
+  std::vector<semap_GnssFix> fixes;
+  std::string order;
+  BatchParts(FuzzedDataProvider& in, Strings& strings) {
+    commands.resize(in.ConsumeIntegralInRange(0, 2));
+    for (auto& c : commands) c = Command(in, strings);
+    poses.resize(in.ConsumeIntegralInRange(0, 3));
+    for (auto& p : poses) p = Pose(in, strings);
+    const int n = in.ConsumeIntegralInRange(0, 2);
+    positions.reserve(n);
+    for (int i = 0; i < n; ++i) {
+      semap_JointUpdate j{};
+      j.instance = strings.Name(in);
+      positions.emplace_back(in, strings).Fill(&j.names, &j.positions);
+      joints.push_back(j);
+    }
+    fixes.resize(in.ConsumeIntegralInRange(0, 3));
+    for (auto& f : fixes) f = Fix(in, strings);
+    order = in.ConsumeRandomLengthString(10);
+  }
+  template <typename Seq, typename T>
+  static void Point(Seq* seq, std::vector<T>& v) {
+    seq->_length = seq->_maximum = static_cast<uint32_t>(v.size());
+    seq->_buffer = v.data();
+  }
+  semap_Batch Sample() {
+    semap_Batch s{};
+    Point(&s.commands, commands);
+    Point(&s.poses, poses);
+    Point(&s.joints, joints);
+    Point(&s.fixes, fixes);
+    s.order = order.data();
+    return s;
+  }
+};
+
 void Apply(semap::incremental::Engine& engine,
            const semap::Expected<UpdateBatch>& batch) {
   if (!batch.has_value()) {
@@ -101,13 +176,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   joints.Rebuild(engine.world());
   for (int n = 0; n < 8 && in.remaining_bytes() > 0; ++n) {
     Strings strings;
-    switch (in.ConsumeIntegralInRange(0, 4)) {
+    switch (in.ConsumeIntegralInRange(0, 6)) {
       case 0: {
-        semap_PoseUpdate s{};
-        s.frame = strings.Name(in);
-        for (double& v : s.position) v = Number(in);
-        for (double& v : s.orientation) v = Number(in);
-        Apply(engine, internal::ToBatch(s));
+        Apply(engine, internal::ToBatch(Pose(in, strings)));
         break;
       }
       case 1: {
@@ -119,14 +190,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         break;
       }
       case 2: {
-        semap_ObjectCommand s{};
-        s.op = strings.Name(in);
-        s.name = strings.Name(in);
-        s.model = strings.Name(in);
-        s.parent = strings.Name(in);
-        for (double& v : s.position) v = Number(in);
-        for (double& v : s.orientation) v = Number(in);
-        Apply(engine, internal::ToBatch(s));
+        Apply(engine, internal::ToBatch(Command(in, strings)));
+        joints.Rebuild(engine.world());
+        break;
+      }
+      case 5: {
+        Apply(engine, internal::ToBatch(Fix(in, strings)));
+        break;
+      }
+      case 6: {
+        BatchParts parts(in, strings);
+        Apply(engine, internal::ToBatch(parts.Sample()));
         joints.Rebuild(engine.world());
         break;
       }

@@ -1,4 +1,6 @@
 semap: 1
+# A geodetic origin, so that gnss updates can place mug2 and cabinet1.
+geodetic_origin: {lat: 52.2833, lon: 8.05, alt: 60.0}
 taxonomy:
   Object: null
   Room: Object

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-# Sourced by scripts/run-office.sh and scripts/run-arm.sh: the parts of a
+# Sourced by scripts/run-office.sh, run-arm.sh and run-farm.sh: the parts of a
 # demo over DDS they share. demo_enter re-runs the script inside a private
 # network namespace (scripts/netns.sh) after installing what is missing and
 # building (scripts/setup.sh); demo_start starts a subscriber printing the
@@ -18,14 +18,14 @@ demo_enter() {
   fi
 }
 
-# demo_start SCENE PREFIX: sets demo_sub and demo_daemon.
+# demo_start SCENE PREFIX [SEMAPD ARGS...]: sets demo_sub and demo_daemon.
 demo_start() {
   local filter=(grep --line-buffered -v '"seq":0,')
   [[ -n "${SHOW_INITIAL:-}" ]] && filter=(cat)
   "$bin/examples/dds/semap-dds-sub" --topic-prefix "$2" --idle-ms 600000 \
     > >("${filter[@]}") &
   demo_sub=$!
-  "$bin/apps/semapd" "$1" --topic-prefix "$2" --wait-subscribers 1 &
+  "$bin/apps/semapd" "$1" --topic-prefix "$2" --wait-subscribers 1 "${@:3}" &
   demo_daemon=$!
   trap 'kill -TERM $demo_sub $demo_daemon 2>/dev/null || true' EXIT
 }

@@ -4,8 +4,9 @@
 # only: a test CA (identity CA and permissions CA in one), the signed
 # governance and, per identity, a certificate, a private key and a signed
 # permissions document:
-#   semapd     reads semap's update topics (pose, joints, command, ping,
-#              query/request) and rt/tf, rt/tf_static, rt/joint_states;
+#   semapd     reads semap's update topics (pose, joints, gnss, batch,
+#              command, ping, query/request) and rt/tf, rt/tf_static,
+#              rt/joint_states;
 #              writes the outputs (changes, facts, status, pong, query/reply)
 #   publisher  writes the update topics and the ROS 2 topics; reads the
 #              outputs
@@ -133,7 +134,7 @@ EOF
 }
 
 p=$prefix
-updates="${p}pose ${p}joints ${p}command ${p}ping ${p}query/request rt/tf rt/tf_static rt/joint_states"
+updates="${p}pose ${p}joints ${p}gnss ${p}batch ${p}command ${p}ping ${p}query/request rt/tf rt/tf_static rt/joint_states"
 outputs="${p}changes ${p}facts ${p}status ${p}pong ${p}query/reply"
 
 for name in semapd publisher intruder; do identity "$name"; done

@@ -258,6 +258,100 @@ TEST(ToBatch, JointUpdateCountMismatchIsBadValue) {
   EXPECT_THAT(JointsAt(*b, 0).positions, ElementsAre(Pair("slide", 0.1)));
 }
 
+TEST(ToBatch, GnssFixKeepsEveryField) {
+  std::string frame = "harvester";
+  semap_GnssFix s{};
+  s.frame = frame.data();
+  s.latitude = 52.2833449339;
+  s.longitude = 8.0502930652;
+  s.altitude = 60.5;
+  s.heading = 271.25;
+  const auto b = ToBatch(s);
+  ASSERT_TRUE(b.has_value());
+  ASSERT_EQ(b->size(), 1u);
+  const auto* g = std::get_if<incremental::GnssUpdate>(&b->updates[0].op);
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->frame, "harvester");
+  EXPECT_EQ(g->fix.lat, 52.2833449339);
+  EXPECT_EQ(g->fix.lon, 8.0502930652);
+  EXPECT_EQ(g->fix.alt, 60.5);
+  EXPECT_EQ(g->fix.heading, 271.25);
+}
+
+// A Batch of a fix, a joint update and a pose, in that order.
+class BatchSample : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    fix_.frame = harvester_.data();
+    fix_.latitude = 52.28;
+    fix_.longitude = 8.05;
+    fix_.heading = 90;
+    joints_.instance = harvester_.data();
+    joints_.names._length = joints_.names._maximum = 1;
+    joints_.names._buffer = names_;
+    joints_.positions._length = joints_.positions._maximum = 1;
+    joints_.positions._buffer = positions_;
+    pose_.frame = mug_.data();
+    pose_.orientation[3] = 1;
+    s_.fixes._length = s_.fixes._maximum = 1;
+    s_.fixes._buffer = &fix_;
+    s_.joints._length = s_.joints._maximum = 1;
+    s_.joints._buffer = &joints_;
+    s_.poses._length = s_.poses._maximum = 1;
+    s_.poses._buffer = &pose_;
+    s_.order = order_.data();
+  }
+  std::string harvester_ = "harvester", mug_ = "mug1", auger_ = "auger_swivel";
+  std::string order_ = "gjp";
+  char* names_[1] = {auger_.data()};
+  double positions_[1] = {1.5};
+  semap_GnssFix fix_{};
+  semap_JointUpdate joints_{};
+  semap_PoseUpdate pose_{};
+  semap_Batch s_{};
+};
+
+TEST_F(BatchSample, KeepsTheOrderOfItsLetters) {
+  const auto b = ToBatch(s_);
+  ASSERT_TRUE(b.has_value());
+  ASSERT_EQ(b->size(), 3u);
+  const auto* g = std::get_if<incremental::GnssUpdate>(&b->updates[0].op);
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->frame, "harvester");
+  EXPECT_EQ(g->fix.heading, 90);
+  EXPECT_EQ(JointsAt(*b, 1).instance, "harvester");
+  EXPECT_THAT(JointsAt(*b, 1).positions, ElementsAre(Pair("auger_swivel", 1.5)));
+  EXPECT_EQ(PoseAt(*b, 2).frame, "mug1");
+}
+
+TEST_F(BatchSample, OrderMustTakeEveryElementOnce) {
+  order_ = "gj";
+  s_.order = order_.data();
+  test::ExpectError(ToBatch(s_), ErrorCode::kBadValue, "Batch",
+                    "^order \"gj\": names 2 updates but 3 are sent$");
+  order_ = "gjpp";
+  s_.order = order_.data();
+  test::ExpectError(ToBatch(s_), ErrorCode::kBadValue, "Batch",
+                    "^order \"gjpp\": letter 4 'p' has no element left$");
+  order_ = "gjx";
+  s_.order = order_.data();
+  test::ExpectError(ToBatch(s_), ErrorCode::kBadValue, "Batch",
+                    "^order \"gjx\": letter 3 is not one of 'c', 'p', 'j', 'g'$");
+  order_ = "";
+  s_.order = order_.data();
+  s_.fixes._length = s_.joints._length = s_.poses._length = 0;
+  test::ExpectError(ToBatch(s_), ErrorCode::kBadValue, "Batch",
+                    "^order \"\": an empty batch$");
+}
+
+TEST_F(BatchSample, AnElementsErrorNamesItsPlace) {
+  positions_[0] = 0;
+  joints_.positions._length = 0;
+  test::ExpectError(ToBatch(s_), ErrorCode::kBadValue,
+                    "Batch update 2, JointUpdate \"harvester\"",
+                    "^1 names but 0 positions$");
+}
+
 TEST(ToBatch, PoseUpdateKeepsPositionAndQuaternion) {
   std::string frame = "mug1";
   semap_PoseUpdate s{};

@@ -57,6 +57,12 @@
 #               lines, and a published pose moving the mug's box
 #   navmap      semapd --navmap: rt/map and rt/map_updates as nav2 receives
 #               them, equal to `semap navmap`'s files before and after a move
+#   farm        the harvest (examples/agriculture), each step one Batch
+#               sample of GnssFix and JointUpdate elements: the change
+#               stream equals `semap replay` of the campaign
+#               (positionedForOverloading from seq 124 to 153, atSilo at
+#               189); bad fixes (latitude 95, an unknown frame, an altitude
+#               of 20000 km) are rejected, named, and change nothing
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -781,6 +787,47 @@ PY
       "$tmp/updates.out" "$tmp/late.out" "$tmp/before/map_ground.pgm" "$tmp/after/map_ground.pgm" \
       2>"$tmp/check.err" || fail "navmap"
     grep -q "semapd: stopped: seq 1, 1 samples" "$tmp/semapd.err" || fail "the move was not applied"
+    ;;
+  farm)
+    scene="$src/examples/agriculture/farm.yaml"
+    campaign="$src/examples/agriculture/campaign.jsonl"
+    "$cli" replay "$scene" "$campaign" >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "semap replay"
+    steps=$(grep -c '"commit": true' "$campaign")
+    [[ $steps -gt 150 ]] || fail "campaign too short ($steps steps)"
+    "$sub" "${common[@]}" --until-seq "$steps" --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
+      >"$tmp/sub.out" 2>"$tmp/sub.err" &
+    sub_pid=$!
+    start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$campaign" 2>"$tmp/pub.err" || fail "publisher"
+    wait "$sub_pid" || fail "subscriber"
+    diff "$tmp/ref.out" "$tmp/sub.out" >"$tmp/diff.err" || fail "change streams differ"
+    for want in '"seq":124,"op":"+","rel":"positionedForOverloading","subject":"trailer"' \
+                '"seq":153,"op":"-","rel":"positionedForOverloading","subject":"trailer"' \
+                '"seq":189,"op":"+","rel":"atSilo","subject":"trailer","object":"silo_1"'; do
+      grep -qF "$want" "$tmp/sub.out" || fail "no $want"
+    done
+    "$sub" "${common[@]}" --wait-ms $((10000 * factor)) --facts >"$tmp/facts1.out" 2>"$tmp/facts1.err" || fail "fact subscriber"
+    # Bad fixes, one batch each: refused, and the facts stay as they are.
+    {
+      echo '{"gnss": {"frame": "harvester", "lat": 95, "lon": 8.05, "alt": 60, "heading": 0}}'
+      echo '{"gnss": {"frame": "no_such_machine", "lat": 52.28, "lon": 8.05, "alt": 60, "heading": 0}}'
+      echo '{"gnss": {"frame": "tractor", "lat": 52.28, "lon": 8.05, "alt": 2e7, "heading": 0}}'
+    } >"$tmp/bad.jsonl"
+    "$sub" "${common[@]}" --until-seq "$steps" --until-rejected 3 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
+      >"$tmp/sub2.out" 2>"$tmp/sub2.err" &
+    sub_pid=$!
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) replay "$tmp/bad.jsonl" 2>"$tmp/pub2.err" || fail "bad publisher"
+    wait "$sub_pid" || fail "subscriber of the bad fixes"
+    grep -q '"rejected": 3' "$tmp/sub2.err" || fail "Status does not count 3 rejected"
+    for what in 'GnssFix "harvester".*lat' 'GnssFix "no_such_machine"' 'GnssFix "tractor".*alt'; do
+      grep -qi "$what" "$tmp/semapd.err" || fail "semapd stderr does not name $what"
+    done
+    "$sub" "${common[@]}" --wait-ms $((10000 * factor)) --facts >"$tmp/facts2.out" 2>"$tmp/facts2.err" || fail "fact subscriber after"
+    [[ $(wc -l <"$tmp/facts1.out") -gt 5 ]] || fail "too few facts"
+    diff "$tmp/facts1.out" "$tmp/facts2.out" >"$tmp/diff2.err" || fail "bad fixes changed facts"
+    stop_daemon
+    grep -q "semapd: stopped: seq $steps, $((steps + 3)) samples" "$tmp/semapd.err" || fail "samples not all taken"
+    echo "farm: $(wc -l <"$tmp/sub.out") change lines identical to semap replay; 3 bad fixes rejected"
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac

@@ -58,6 +58,12 @@ double U(Rng& r, double a, double b) {
 }
 int I(Rng& r, int a, int b) { return std::uniform_int_distribution<int>(a, b)(r); }
 bool P(Rng& r, double p) { return U(r, 0.0, 1.0) < p; }
+
+// The map's geodetic origin, and degrees of latitude / longitude a metre
+// there (close enough: fixes only need to land near the origin).
+const GeodeticOrigin kOrigin{47.0, 8.0, 400.0};
+constexpr double kDegreesPerMetreNorth = 1.0 / 111200.0;
+constexpr double kDegreesPerMetreEast = 1.0 / 75900.0;
 template <class T>
 const T& Pick(Rng& r, const std::vector<T>& v) {
   return v[I(r, 0, static_cast<int>(v.size()) - 1)];
@@ -440,6 +446,8 @@ class Differential {
                                   *world.frame_tree().Find(parent), X, q);
       ASSERT_TRUE(id.has_value()) << id.errors().front().ToString();
     };
+    // GNSS fixes place instances directly under map (AddGoodUpdate).
+    world.set_geodetic_origin(kOrigin);
     add("room1", "room", "map", Transform::Identity());
     const int tables = I(rng_, 1, 3);
     for (int i = 0; i < tables; ++i) {
@@ -504,6 +512,8 @@ class Differential {
 
   int accepted() const { return accepted_; }
   int rejected() const { return rejected_; }
+  /** GNSS fixes among the batches' good updates. */
+  int gnss() const { return gnss_; }
   int64_t changes() const { return changes_; }
   /** Change lines of the batches (not the initial grounding) by op. */
   int64_t lines(char op) const {
@@ -737,7 +747,22 @@ class Differential {
       if (!removed.count(s)) insts.push_back(s);
     }
     const double k = U(rng_, 0, 1);
-    if (k < 0.55 && !insts.empty()) {
+    std::vector<std::string> under_map;
+    for (const std::string& s : insts) {
+      if (sim.frames.at(s).parent == "map") under_map.push_back(s);
+    }
+    if (k < 0.07 && !under_map.empty()) {
+      // A GNSS fix within 2 m of the map's origin, any heading.
+      const std::string f = Pick(rng_, under_map);
+      used.insert(f);
+      GnssFix fix;
+      fix.lat = kOrigin.lat + U(rng_, -2, 2) * kDegreesPerMetreNorth;
+      fix.lon = kOrigin.lon + U(rng_, -2, 2) * kDegreesPerMetreEast;
+      fix.alt = kOrigin.alt + (P(rng_, 0.6) ? 0.0 : U(rng_, 0, 1));
+      fix.heading = U(rng_, -360, 360);
+      batch->Gnss(f, fix);
+      ++gnss_;
+    } else if (k < 0.55 && !insts.empty()) {
       // Pose: jitter, a jump, or the same pose again.
       const std::string f = Pick(rng_, insts);
       used.insert(f);
@@ -852,7 +877,13 @@ class Differential {
     const World& w = engine.world();
     const std::vector<std::string> insts = sim.instances();
     const std::string some = insts.empty() ? "map" : Pick(rng_, insts);
-    switch (I(rng_, 0, 11)) {
+    switch (I(rng_, 0, 12)) {
+      case 12: {
+        // A latitude off the Earth, whatever the frame.
+        GnssFix fix{P(rng_, 0.5) ? 90.5 : -91, kOrigin.lon, kOrigin.alt, 0};
+        batch->Gnss(some, fix);
+        return ErrorCode::kBadValue;
+      }
       case 0: {
         PoseValue p;
         p.xyz = {std::nan(""), 0, 0};
@@ -941,6 +972,7 @@ class Differential {
   int next_spec_ = 0;
   int accepted_ = 0;
   int rejected_ = 0;
+  int gnss_ = 0;
   int64_t changes_ = 0;
   std::map<char, int64_t> lines_;
   std::map<std::string, std::vector<PairFact>> oracle_prev_;
@@ -974,6 +1006,7 @@ int BatchesPerSeed() {
 struct RunTotals {
   int accepted = 0;
   int rejected = 0;
+  int gnss = 0;
 };
 
 // Runs one seed; with `require_every_op`, its batches must have added,
@@ -986,6 +1019,7 @@ void RunSeed(uint32_t seed, int slice, int num_slices, int batches,
   d.Run(batches);
   totals->accepted += d.accepted();
   totals->rejected += d.rejected();
+  totals->gnss += d.gnss();
   if (!require_every_op || ::testing::Test::HasFailure()) return;
   EXPECT_GT(d.lines('+'), 0) << "no fact was added";
   EXPECT_GT(d.lines('-'), 0) << "no fact was removed";
@@ -1041,10 +1075,12 @@ TEST_P(EngineDifferentialShard, FactsEqualBruteForceAfterEveryBatch) {
     if (HasFailure()) return;
   }
   EXPECT_EQ(totals.accepted + totals.rejected, seeds * BatchesPerSeed());
+  EXPECT_GT(totals.gnss, 0) << "no GNSS fix was drawn";
   std::printf("differential shard %d: %d seeds, %d batches accepted, %d "
-              "rejected, %zu (test, kind, kind) combinations in all\n",
+              "rejected (%d GNSS fixes), %zu (test, kind, kind) combinations "
+              "in all\n",
               GetParam(), seeds, totals.accepted, totals.rejected,
-              AllCombos().size());
+              totals.gnss, AllCombos().size());
 }
 
 INSTANTIATE_TEST_SUITE_P(Ci, EngineDifferentialShard,
