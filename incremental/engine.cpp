@@ -532,24 +532,48 @@ class Engine::Impl {
     return it == st.resume.end() ? nullptr : &it->second;
   }
 
-  // Every fact as a `+` line of batch `seq`, sorted, with its current value
-  // or (`reported`) the value last reported.
+  // Every fact as a `+` line of batch `seq`, sorted (ChangeLineLess: all
+  // are `+`, so by spec name, subject name, object name), with its current
+  // value or (`reported`) the value last reported. Sorted as light keys
+  // spec by spec, then built once in order: at 100 k objects there are
+  // over a million lines.
   std::vector<ChangeLine> FactLines(uint64_t seq, bool reported) const {
+    std::vector<const SpecState*> specs;
+    for (const auto& st : specs_) specs.push_back(st.get());
+    std::sort(specs.begin(), specs.end(), [](const SpecState* a, const SpecState* b) {
+      return a->spec.name < b->spec.name;
+    });
+    size_t total = 0;
+    for (const SpecState* st : specs) total += st->facts.size();
     std::vector<ChangeLine> out;
-    for (const auto& st : specs_) {
+    out.reserve(total);
+    struct Key {
+      const std::string* subject;
+      const std::string* object;
+      const FactData* data;
+    };
+    std::vector<Key> keys;
+    for (const SpecState* st : specs) {
+      keys.clear();
       st->facts.ForEach([&](uint32_t s, uint32_t o, const FactData& d) {
-        ChangeLine l;
+        keys.push_back(Key{&st->subject.parties[s].name,
+                           &st->object.parties[o].name, &d});
+      });
+      std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+        const int c = a.subject->compare(*b.subject);
+        return c != 0 ? c < 0 : *a.object < *b.object;
+      });
+      for (const Key& k : keys) {
+        ChangeLine& l = out.emplace_back();
         l.seq = seq;
         l.op = '+';
         l.rel = st->spec.name;
-        l.subject = st->subject.parties[s].name;
-        l.object = st->object.parties[o].name;
-        l.value = reported ? d.reported : d.value;
-        l.label = d.label;
-        out.push_back(std::move(l));
-      });
+        l.subject = *k.subject;
+        l.object = *k.object;
+        l.value = reported ? k.data->reported : k.data->value;
+        l.label = k.data->label;
+      }
     }
-    std::sort(out.begin(), out.end(), ChangeLineLess);
     return out;
   }
 
