@@ -206,7 +206,8 @@ semap_GnssFix GnssSample(const std::string& frame, const GnssFix& fix) {
   s.latitude = fix.lat;
   s.longitude = fix.lon;
   s.altitude = fix.alt;
-  s.heading = fix.heading;
+  s.has_heading = fix.heading.has_value();
+  s.heading = fix.heading.value_or(0.0);
   s.stamp = internal::MonotonicNs();
   return s;
 }

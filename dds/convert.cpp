@@ -48,7 +48,8 @@ Expected<UpdateBatch> ToBatch(const semap_GnssFix& s) {
   fix.lat = s.latitude;
   fix.lon = s.longitude;
   fix.alt = s.altitude;
-  fix.heading = s.heading;
+  fix.heading.reset();
+  if (s.has_heading) fix.heading = s.heading;
   UpdateBatch b;
   b.Gnss(Str(s.frame), fix);
   return b;

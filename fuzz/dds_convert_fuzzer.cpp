@@ -106,6 +106,7 @@ semap_GnssFix Fix(FuzzedDataProvider& in, Strings& strings) {
   s.longitude = near ? 8.05 + in.ConsumeFloatingPointInRange(-1e-4, 1e-4)
                      : Number(in);
   s.altitude = Number(in);
+  s.has_heading = in.ConsumeBool();
   s.heading = Number(in);
   return s;
 }

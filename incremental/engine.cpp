@@ -1425,7 +1425,14 @@ class Engine::Impl {
     ApplyPreparedPose(u.frame, pose_i);
   }
 
+  // A fix without heading moves the frame's origin and keeps its
+  // orientation as it is at this point of the batch.
   void ApplyOne(const GnssUpdate& u, size_t& pose_i, size_t&) {
+    if (!u.fix.heading) {
+      const FrameId f = *world_.frame_tree().Find(u.frame);
+      prepared_.poses[pose_i].linear() =
+          world_.frame_tree().relative_pose(f).linear();
+    }
     ApplyPreparedPose(u.frame, pose_i);
   }
 

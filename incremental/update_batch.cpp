@@ -348,7 +348,8 @@ class LineDecoder {
       if (const json* x = Require(v, "gnss", "lat")) u.fix.lat = Number(*x, "gnss.lat");
       if (const json* x = Require(v, "gnss", "lon")) u.fix.lon = Number(*x, "gnss.lon");
       if (const json* x = Get(v, "alt")) u.fix.alt = Number(*x, "gnss.alt");
-      if (const json* x = Require(v, "gnss", "heading")) {
+      u.fix.heading.reset();
+      if (const json* x = Get(v, "heading")) {
         u.fix.heading = Number(*x, "gnss.heading");
       }
       return u;
@@ -531,9 +532,11 @@ json UpdateJson(const UpdateOp& op) {
         } else if constexpr (std::is_same_v<T, RemoveRelationUpdate>) {
           line["remove_relation"] = u.name;
         } else if constexpr (std::is_same_v<T, GnssUpdate>) {
-          line["gnss"] = {{"frame", u.frame},     {"lat", u.fix.lat},
-                          {"lon", u.fix.lon},     {"alt", u.fix.alt},
-                          {"heading", u.fix.heading}};
+          line["gnss"] = {{"frame", u.frame},
+                          {"lat", u.fix.lat},
+                          {"lon", u.fix.lon},
+                          {"alt", u.fix.alt}};
+          if (u.fix.heading) line["gnss"]["heading"] = *u.fix.heading;
         }
       },
       op);

@@ -49,8 +49,9 @@ struct PoseUpdate {
  * `{"gnss": {"frame", "lat", "lon", "alt", "heading"}}`: a GNSS fix of a
  * frame whose parent is `map`, in a scene with a `geodetic_origin`
  * (core/common/geodetic.h: WGS84 degrees, metres above the ellipsoid,
- * heading in degrees clockwise from true north; `alt` defaults to 0). The
- * engine turns it into the frame's map-frame pose (GnssPose).
+ * heading in degrees clockwise from true north; `alt` defaults to 0; without
+ * `heading` the frame keeps its orientation). The engine turns it into the
+ * frame's map-frame pose (GnssPose).
  */
 struct GnssUpdate {
   std::string frame;

@@ -75,15 +75,18 @@ Expected<Transform> GnssPose(const GeodeticOrigin& origin, const GnssFix& fix,
                              const std::string& loc) {
   Expected<void> ok = CheckGeodetic(fix.lat, fix.lon, fix.alt, loc);
   if (!ok) return ok.errors();
-  if (!std::isfinite(fix.heading)) {
+  if (fix.heading && !std::isfinite(*fix.heading)) {
     return ErrorInfo{ErrorCode::kNotANumber, loc + ", heading",
                      "heading must be a finite number of degrees (got " +
-                         Number(fix.heading) + ")"};
+                         Number(*fix.heading) + ")"};
   }
   const GeographicLib::LocalCartesian frame = Frame(origin);
   double x = 0, y = 0, z = 0;
   frame.Forward(fix.lat, fix.lon, fix.alt, x, y, z);
   const Vec3 p(x, y, z);
+  Transform X = Transform::Identity();
+  X.translation() = p;
+  if (!fix.heading) return X;
   // Local north and east at the fix, as map-frame directions (a step
   // towards the pole is taken the other way at the poles themselves).
   const double dlat = fix.lat > 89.0 ? -kStepDeg : kStepDeg;
@@ -94,12 +97,10 @@ Expected<Transform> GnssPose(const GeodeticOrigin& origin, const GnssFix& fix,
   Vec3 east = Vec3(ex, ey, ez) - p;
   north.z() = 0.0;
   east.z() = 0.0;
-  const double h = fix.heading * kDegree;
+  const double h = *fix.heading * kDegree;
   Vec3 dir = std::cos(h) * north.normalized() + std::sin(h) * east.normalized();
   const double yaw = std::atan2(dir.y(), dir.x());
-  Transform X = Transform::Identity();
   X.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-  X.translation() = p;
   return X;
 }
 

@@ -7,6 +7,7 @@
 // north) become map-frame poses here. GeographicLib stays in the .cpp.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "core/common/error.h"
@@ -25,10 +26,13 @@ struct GeodeticOrigin {
 
 /** A GNSS fix of a frame. */
 struct GnssFix {
-  double lat = 0.0;      // degrees, [-90, 90]
-  double lon = 0.0;      // degrees, [-180, 180]
-  double alt = 0.0;      // metres above the WGS84 ellipsoid
-  double heading = 0.0;  // degrees clockwise from true north, any finite value
+  double lat = 0.0;  // degrees, [-90, 90]
+  double lon = 0.0;  // degrees, [-180, 180]
+  double alt = 0.0;  // metres above the WGS84 ellipsoid
+  /** Degrees clockwise from true north, any finite value; none: the fix
+   * places the frame's origin only, and the frame keeps its orientation
+   * (a receiver without a heading, e.g. ROS's NavSatFix). */
+  std::optional<double> heading = 0.0;
 
   friend bool operator==(const GnssFix&, const GnssFix&) = default;
 };
@@ -56,7 +60,9 @@ Vec3 GeodeticToMap(const GeodeticOrigin& origin, double lat, double lon,
 GeodeticPoint MapToGeodetic(const GeodeticOrigin& origin, const Vec3& p_M);
 
 /**
- * The map-frame pose of a fix: the position of GeodeticToMap, and a
+ * The map-frame pose of a fix: the position of GeodeticToMap, and (for a
+ * fix without heading, the identity rotation: the caller keeps the frame's
+ * own) a
  * rotation about the map's z only (roll and pitch zero: the machine stands
  * level in the map's horizontal plane) that turns the frame's x (front,
  * REP-103) towards the heading: the direction at the fix that is

@@ -130,7 +130,7 @@ class FarmGnss : public ::testing::Test {
     static const SceneDescription kScene = LoadScene(kFarm);
     return kScene;
   }
-  static GnssFix FixAt(double x, double y, double heading) {
+  static GnssFix FixAt(double x, double y, std::optional<double> heading) {
     const GeodeticPoint g = MapToGeodetic(*Farm().geodetic_origin, Vec3(x, y, 0));
     return {g.lat, g.lon, g.alt, heading};
   }
@@ -153,6 +153,35 @@ TEST_F(FarmGnss, AFixPlacesTheHarvesterAndItsAuger) {
   const Transform& A = world.world_pose(*world.FindInstance("auger"));
   EXPECT_NEAR(A.translation().x(), 99.0, 1e-3);
   EXPECT_NEAR(A.translation().y(), 151.2, 1e-3);
+}
+
+TEST_F(FarmGnss, AFixWithoutHeadingKeepsTheOrientation) {
+  rules::SemanticMap map(Farm());
+  const World& world = map.engine().world();
+  incremental::UpdateBatch batch;
+  batch.Gnss("harvester", FixAt(100.0, 150.0, 90.0));
+  // Later in the same batch: a fix without heading, then one more.
+  batch.Gnss("harvester", FixAt(110.0, 140.0, std::nullopt));
+  ASSERT_TRUE(map.Apply(batch).has_value());
+  const InstanceId harvester = *world.FindInstance("harvester");
+  const Transform X = world.world_pose(harvester);
+  EXPECT_NEAR(X.translation().x(), 110.0, 1e-6);
+  EXPECT_NEAR(X.translation().y(), 140.0, 1e-6);
+  EXPECT_NEAR(YawOf(X), 0.0, 1e-4);  // still east
+  incremental::UpdateBatch again;
+  again.Gnss("harvester", FixAt(120.0, 130.0, std::nullopt));
+  ASSERT_TRUE(map.Apply(again).has_value());
+  const Transform Y = world.world_pose(harvester);
+  EXPECT_NEAR(Y.translation().x(), 120.0, 1e-6);
+  EXPECT_TRUE(Y.linear().isApprox(X.linear(), 1e-12));
+  // The line form: no "heading" key.
+  auto line = incremental::ParseUpdateStream(
+      "{\"gnss\": {\"frame\": \"harvester\", \"lat\": 52.1, \"lon\": 8.2}}\n");
+  ASSERT_TRUE(line.has_value());
+  const auto& g = std::get<incremental::GnssUpdate>(line->front().updates[0].op);
+  EXPECT_FALSE(g.fix.heading.has_value());
+  EXPECT_EQ(incremental::WriteUpdateLines(line->front()).find("heading"),
+            std::string::npos);
 }
 
 TEST_F(FarmGnss, ABadFixChangesNothing) {

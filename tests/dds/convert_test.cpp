@@ -265,6 +265,7 @@ TEST(ToBatch, GnssFixKeepsEveryField) {
   s.latitude = 52.2833449339;
   s.longitude = 8.0502930652;
   s.altitude = 60.5;
+  s.has_heading = true;
   s.heading = 271.25;
   const auto b = ToBatch(s);
   ASSERT_TRUE(b.has_value());
@@ -276,6 +277,11 @@ TEST(ToBatch, GnssFixKeepsEveryField) {
   EXPECT_EQ(g->fix.lon, 8.0502930652);
   EXPECT_EQ(g->fix.alt, 60.5);
   EXPECT_EQ(g->fix.heading, 271.25);
+  s.has_heading = false;
+  const auto keep = ToBatch(s);
+  ASSERT_TRUE(keep.has_value());
+  EXPECT_FALSE(std::get<incremental::GnssUpdate>(keep->updates[0].op)
+                   .fix.heading.has_value());
 }
 
 // A Batch of a fix, a joint update and a pose, in that order.
@@ -285,6 +291,7 @@ class BatchSample : public ::testing::Test {
     fix_.frame = harvester_.data();
     fix_.latitude = 52.28;
     fix_.longitude = 8.05;
+    fix_.has_heading = true;
     fix_.heading = 90;
     joints_.instance = harvester_.data();
     joints_.names._length = joints_.names._maximum = 1;

@@ -760,6 +760,7 @@ class Differential {
       fix.lon = kOrigin.lon + U(rng_, -2, 2) * kDegreesPerMetreEast;
       fix.alt = kOrigin.alt + (P(rng_, 0.6) ? 0.0 : U(rng_, 0, 1));
       fix.heading = U(rng_, -360, 360);
+      if (P(rng_, 0.3)) fix.heading.reset();  // keeps its orientation
       batch->Gnss(f, fix);
       ++gnss_;
     } else if (k < 0.55 && !insts.empty()) {
