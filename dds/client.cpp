@@ -582,9 +582,12 @@ class RosPublisher::Impl {
     joints = node.Writer(node.Topic(&sensor_msgs_msg_dds__JointState__desc,
                                     kRosJointStatesTopic),
                          jq);
+    navsat = node.Writer(node.Topic(&sensor_msgs_msg_dds__NavSatFix__desc,
+                                    std::string("rt/") + kRosNavSatFixName),
+                         jq);
   }
   Node node;
-  dds_entity_t tf = 0, tf_static = 0, joints = 0;
+  dds_entity_t tf = 0, tf_static = 0, joints = 0, navsat = 0;
 };
 
 RosPublisher::RosPublisher(const Endpoint& endpoint)
@@ -624,6 +627,28 @@ void RosPublisher::PublishTf(const std::vector<RosTransform>& transforms,
         "dds_write(TFMessage)");
 }
 
+bool RosPublisher::WaitForNavSatSubscribers(int timeout_ms, int count) {
+  return WaitPublicationMatched(impl_->navsat, count, timeout_ms);
+}
+
+void RosPublisher::PublishNavSatFix(const std::string& frame, double lat,
+                                    double lon, double alt, int status) {
+  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+  sensor_msgs_msg_dds__NavSatFix_ m{};
+  m.header_.stamp_.sec_ = static_cast<int32_t>(now / 1000000000);
+  m.header_.stamp_.nanosec_ = static_cast<uint32_t>(now % 1000000000);
+  m.header_.frame_id_ = Borrow(frame);
+  m.status_.status_ = static_cast<int8_t>(status);
+  m.status_.service_ = 1;  // SERVICE_GPS
+  m.latitude_ = lat;
+  m.longitude_ = lon;
+  m.altitude_ = alt;
+  m.position_covariance_type_ = 0;  // COVARIANCE_TYPE_UNKNOWN
+  Write(impl_->navsat, &m, "dds_write(NavSatFix)");
+}
+
 void RosPublisher::PublishJointState(const std::vector<std::string>& names,
                                      const std::vector<double>& positions) {
   std::vector<char*> n;
@@ -640,7 +665,8 @@ void RosPublisher::PublishJointState(const std::vector<std::string>& names,
 }
 
 bool RosPublisher::WaitForAcks(int timeout_ms) {
-  for (dds_entity_t w : {impl_->tf, impl_->tf_static, impl_->joints}) {
+  for (dds_entity_t w :
+       {impl_->tf, impl_->tf_static, impl_->joints, impl_->navsat}) {
     const dds_return_t rc = dds_wait_for_acks(w, DDS_MSECS(timeout_ms));
     if (rc == DDS_RETCODE_TIMEOUT) return false;
     Check(rc, "dds_wait_for_acks");

@@ -144,6 +144,14 @@ class RosPublisher {
   /** One sensor_msgs/JointState (positions only). */
   void PublishJointState(const std::vector<std::string>& names,
                          const std::vector<double>& positions);
+  /** Waits until `count` readers of rt/fix (semapd's default GNSS topic)
+   * matched. @returns false on timeout. */
+  bool WaitForNavSatSubscribers(int timeout_ms, int count = 1);
+  /** One sensor_msgs/NavSatFix on rt/fix: header.frame_id `frame`, the
+   * fix (latitude, longitude, altitude; NaN altitude: none), `status`
+   * (NavSatStatus: -1 no fix, 0 fix, 1 SBAS, 2 GBAS), covariance unknown. */
+  void PublishNavSatFix(const std::string& frame, double lat, double lon,
+                        double alt, int status);
   bool WaitForAcks(int timeout_ms);
 
  private:

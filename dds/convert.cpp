@@ -154,6 +154,32 @@ std::string RosFrameName(const char* frame_id) {
   return s;
 }
 
+NavSatFixValues DecodeNavSatFix(const sensor_msgs_msg_dds__NavSatFix_& m) {
+  NavSatFixValues v;
+  v.frame = RosFrameName(m.header_.frame_id_);
+  v.fix.lat = m.latitude_;
+  v.fix.lon = m.longitude_;
+  v.fix.alt = m.altitude_;
+  v.fix.heading.reset();
+  v.status = m.status_.status_;
+  return v;
+}
+
+UpdateBatch NavSatFixToBatch(const NavSatFixValues& m, const World& world,
+                             uint64_t* ignored) {
+  UpdateBatch b;
+  if (m.status < 0 || !world.frame_tree().Find(m.frame)) {
+    ++*ignored;
+    return b;
+  }
+  GnssFix fix = m.fix;
+  if (std::isnan(fix.alt) && world.geodetic_origin()) {
+    fix.alt = world.geodetic_origin()->alt;
+  }
+  b.Gnss(m.frame, fix);
+  return b;
+}
+
 std::vector<TfTransform> DecodeTf(const tf2_msgs_msg_dds__TFMessage_& m) {
   std::vector<TfTransform> out;
   out.reserve(m.transforms_._length);

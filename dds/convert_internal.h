@@ -62,6 +62,25 @@ struct JointStateValues {
 };
 JointStateValues DecodeJointState(const sensor_msgs_msg_dds__JointState_& m);
 
+/** A NavSatFix as received: the frame (leading '/' stripped), the fix
+ * without heading, and NavSatStatus.status. */
+struct NavSatFixValues {
+  std::string frame;
+  GnssFix fix;
+  int status = 0;
+};
+NavSatFixValues DecodeNavSatFix(const sensor_msgs_msg_dds__NavSatFix_& m);
+
+/**
+ * A NavSatFix as a batch of one `gnss` update without heading (the frame
+ * keeps its orientation), or an empty batch, counted in `ignored`, when
+ * the receiver has no fix (status < 0, STATUS_FIX) or frame_id names no
+ * semap frame. A NaN altitude (none) is the map origin's altitude.
+ */
+incremental::UpdateBatch NavSatFixToBatch(const NavSatFixValues& m,
+                                          const World& world,
+                                          uint64_t* ignored);
+
 /**
  * Maps ROS joint names to (instance, joint): "instance/joint" names that
  * joint of that instance; a bare name maps to the one instance whose model

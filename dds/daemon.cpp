@@ -131,11 +131,12 @@ bool TouchesInstances(const UpdateBatch& b) {
 // reason it is none), or a TFMessage's transforms or a JointState's values
 // (converted against the world when applied).
 struct Intake {
-  enum class Kind { kBatch, kTf, kJointState };
+  enum class Kind { kBatch, kTf, kJointState, kNavSatFix };
   Kind kind = Kind::kBatch;
   Expected<UpdateBatch> batch = UpdateBatch();
   std::vector<internal::TfTransform> tf;  // a superseded one has no child
   internal::JointStateValues joints;
+  internal::NavSatFixValues fix;
   std::string what;
   dds_time_t stamp = 0;
 };
@@ -277,6 +278,11 @@ class Daemon::Impl {
       dds_qset_history(js.get(), DDS_HISTORY_KEEP_LAST, 10);
       r_js_ = reader(
           topic(&sensor_msgs_msg_dds__JointState__desc, kRosJointStatesTopic), js);
+      // The NavSatFix topic: as rt/joint_states (GNSS drivers publish with
+      // the default or the sensor-data QoS).
+      r_navsat_ = reader(topic(&sensor_msgs_msg_dds__NavSatFix__desc,
+                               "rt/" + opt_.navsat_topic),
+                         js);
     }
     joint_index_.Rebuild(map_.engine().world());
 
@@ -466,6 +472,11 @@ class Daemon::Impl {
               joint_index_.ToBatch(in.joints, map_.engine().world(), &c_.ignored),
               std::move(in.what));
           break;
+        case Intake::Kind::kNavSatFix:
+          Add(out,
+              internal::NavSatFixToBatch(in.fix, map_.engine().world(), &c_.ignored),
+              std::move(in.what));
+          break;
       }
     }
   }
@@ -543,6 +554,15 @@ class Daemon::Impl {
             in.kind = Intake::Kind::kJointState;
             in.joints = internal::DecodeJointState(m);
             in.what = "JointState";
+            in.stamp = t;
+            got.push_back(std::move(in));
+          });
+      TakeAll<sensor_msgs_msg_dds__NavSatFix_>(
+          r_navsat_, [&](const sensor_msgs_msg_dds__NavSatFix_& m, dds_time_t t) {
+            Intake in;
+            in.kind = Intake::Kind::kNavSatFix;
+            in.fix = internal::DecodeNavSatFix(m);
+            in.what = "NavSatFix \"" + in.fix.frame + "\"";
             in.stamp = t;
             got.push_back(std::move(in));
           });
@@ -1019,7 +1039,7 @@ class Daemon::Impl {
   std::vector<Entity> writers_;
   dds_entity_t r_cmd_ = 0, r_pose_ = 0, r_joints_ = 0, r_gnss_ = 0;
   dds_entity_t r_batch_ = 0, r_ping_ = 0;
-  dds_entity_t r_tf_ = 0, r_tfs_ = 0, r_js_ = 0;
+  dds_entity_t r_tf_ = 0, r_tfs_ = 0, r_js_ = 0, r_navsat_ = 0;
   dds_entity_t w_pong_ = 0, w_changes_ = 0, w_facts_ = 0, w_status_ = 0;
   dds_entity_t r_query_ = 0, w_reply_ = 0;
 };

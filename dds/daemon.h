@@ -35,8 +35,13 @@ struct DaemonOptions {
   /** Samples arriving within this many microseconds of the first one of a
    * window are applied as one batch (0: every sample is its own batch). */
   int64_t coalesce_us = 0;
-  /** Subscribe rt/tf, rt/tf_static and rt/joint_states. */
+  /** Subscribe rt/tf, rt/tf_static, rt/joint_states and the NavSatFix
+   * topic. */
   bool ros = true;
+  /** The ROS name of the sensor_msgs/NavSatFix topic (DDS "rt/" + name):
+   * a fix whose header.frame_id names a semap frame moves it as a `gnss`
+   * update without heading. */
+  std::string navsat_topic = kRosNavSatFixName;
   /** Before publishing the initial grounding (seq 0), wait up to this many
    * ms for `wait_subscribers` change-stream readers to match. */
   int wait_subscribers = 0;

@@ -46,5 +46,7 @@ struct Endpoint {
 inline constexpr const char* kRosTfTopic = "rt/tf";
 inline constexpr const char* kRosTfStaticTopic = "rt/tf_static";
 inline constexpr const char* kRosJointStatesTopic = "rt/joint_states";
+/** sensor_msgs/NavSatFix: GNSS drivers publish `fix` by default. */
+inline constexpr const char* kRosNavSatFixName = "fix";
 
 }  // namespace semap::dds

@@ -6,7 +6,7 @@
 # permissions document:
 #   semapd     reads semap's update topics (pose, joints, gnss, batch,
 #              command, ping, query/request) and rt/tf, rt/tf_static,
-#              rt/joint_states;
+#              rt/joint_states, rt/fix;
 #              writes the outputs (changes, facts, status, pong, query/reply)
 #   publisher  writes the update topics and the ROS 2 topics; reads the
 #              outputs
@@ -134,7 +134,7 @@ EOF
 }
 
 p=$prefix
-updates="${p}pose ${p}joints ${p}gnss ${p}batch ${p}command ${p}ping ${p}query/request rt/tf rt/tf_static rt/joint_states"
+updates="${p}pose ${p}joints ${p}gnss ${p}batch ${p}command ${p}ping ${p}query/request rt/tf rt/tf_static rt/joint_states rt/fix"
 outputs="${p}changes ${p}facts ${p}status ${p}pong ${p}query/reply"
 
 for name in semapd publisher intruder; do identity "$name"; done

@@ -66,7 +66,12 @@ int main(int argc, char** argv) {
   app.add_option("--wait-subscribers", options.wait_subscribers,
                  "wait for N change subscribers before publishing seq 0");
   app.add_option("--wait-ms", options.wait_ms, "how long to wait for them");
-  app.add_flag("--no-ros", no_ros, "do not subscribe rt/tf, rt/joint_states");
+  app.add_flag("--no-ros", no_ros,
+               "do not subscribe rt/tf, rt/joint_states, the NavSatFix topic");
+  app.add_option("--navsat-topic", options.navsat_topic,
+                 "ROS name of the sensor_msgs/NavSatFix topic (frame_id: the "
+                 "semap frame it moves)")
+      ->capture_default_str();
   app.add_option("--query-max-pairs", options.query_max_pairs,
                  "refuse pair queries with more subject x object pairs "
                  "(0: no limit)")

@@ -11,6 +11,10 @@
 //   joint-states FILE [--rate HZ]  every joints line of an update-stream
 //                                file as one JointState (names
 //                                instance/joint) on rt/joint_states
+//   navsat-fix FRAME LAT LON ALT [--status S] [--subscribers N]
+//                                one ROS 2 NavSatFix on rt/fix (ALT may be
+//                                "nan": no altitude), once N readers
+//                                (default 1) matched
 // Waits for the daemon's readers first and for acknowledgements at the end.
 // With --security DIR --identity NAME it joins a secured domain as NAME
 // (dds/README.md, Security). Run it inside scripts/netns.sh.
@@ -151,20 +155,34 @@ int main(int argc, char** argv) {
       "joint-states", "the joints lines of an update-stream file as ROS 2 "
                       "JointStates");
   jss->add_option("FILE", file)->required();
+  int fix_status = 0;
+  auto* nsf = app.add_subcommand("navsat-fix", "one ROS 2 NavSatFix on rt/fix");
+  nsf->add_option("ARGS", args)->expected(4)->required();
+  nsf->add_option("--status", fix_status,
+                  "NavSatStatus.status (-1 no fix, 0 fix, 1 SBAS, 2 GBAS)");
+  int fix_readers = 1;
+  nsf->add_option("--subscribers", fix_readers,
+                  "wait for this many readers of rt/fix (semapd and others)");
   CLI11_PARSE(app, argc, argv);
 
   try {
     auto num = [&](size_t i) { return std::stod(args.at(i)); };
-    if (*tf || *js || *jss) {
+    if (*tf || *js || *jss || *nsf) {
       semap::dds::RosPublisher ros(ep);
-      if (!ros.WaitForSubscribers(wait_ms)) {
+      if (!(*nsf ? ros.WaitForNavSatSubscribers(wait_ms, fix_readers)
+                 : ros.WaitForSubscribers(wait_ms))) {
         std::fprintf(stderr, "semap-dds-pub: no subscriber on rt/ topics\n");
         return 1;
       }
-      if (*jss) {
-        // rt/joint_states is best-effort: give the daemon's reader time to
-        // match this writer too before the first sample.
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      if (*nsf || *js || *jss) {
+        // semapd reads rt/joint_states and rt/fix best-effort: a sample
+        // sent before its reader matched this writer (discovery runs both
+        // ways) is lost, so give the reader time to match too.
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      }
+      if (*nsf) {
+        ros.PublishNavSatFix(args[0], num(1), num(2), num(3), fix_status);
+      } else if (*jss) {
         if (!PublishJointStates(ros, file, rate)) return 1;
       } else if (*tf) {
         ros.PublishTf({{args[0], args[1], {num(2), num(3), num(4)},

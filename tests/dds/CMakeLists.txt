@@ -56,7 +56,7 @@ gtest_discover_tests(semap_dds_security_tests DISCOVERY_TIMEOUT 60)
 foreach(mode stream late_facts bad_sample coalesce ros query kill_pub two_pubs
         query_concurrent query_limit kernel_failure store_crash flood history
         disk_full
-        security rviz navmap farm)
+        security rviz navmap farm navsat)
   add_test(NAME dds_${mode}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_test.sh ${mode}

@@ -63,6 +63,12 @@
 #               (positionedForOverloading from seq 124 to 153, atSilo at
 #               189); bad fixes (latitude 95, an unknown frame, an altitude
 #               of 20000 km) are rejected, named, and change nothing
+#   navsat      ROS 2 sensor_msgs/NavSatFix on rt/fix (as a GNSS driver
+#               sends it; its bytes decoded from ROS's .msg files): a fix
+#               moves the tractor into the field keeping its heading, as a
+#               `gnss` line without heading does in semap-dds-reference; a
+#               fix with status NO_FIX and one of an unknown frame are
+#               ignored and counted
 set -euo pipefail
 mode=$1 bin=$2 src=$3
 scene="$src/examples/office/office.yaml"
@@ -828,6 +834,59 @@ PY
     stop_daemon
     grep -q "semapd: stopped: seq $steps, $((steps + 3)) samples" "$tmp/semapd.err" || fail "samples not all taken"
     echo "farm: $(wc -l <"$tmp/sub.out") change lines identical to semap replay; 3 bad fixes rejected"
+    ;;
+  navsat)
+    scene="$src/examples/agriculture/farm.yaml"
+    lat=52.2838356150 lon=8.0504513253  # in field_1 (the campaign at t 130)
+    echo "{\"gnss\": {\"frame\": \"tractor\", \"lat\": $lat, \"lon\": $lon, \"alt\": 60.0}}" >"$tmp/fix.jsonl"
+    "$ref" "$scene" "$tmp/fix.jsonl" --facts >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "reference"
+    grep -q '"rel":"inField","subject":"tractor","object":"field_1"' "$tmp/ref.out" || fail "the reference fix is not in the field"
+    "$probe" --topic rt/fix --type NavSatFix --count 3 --wait-ms $((20000 * factor)) \
+      >"$tmp/fix.out" 2>"$tmp/probe.err" &
+    probe_pid=$!
+    "$sub" "${common[@]}" --until-seq 1 --wait-ms $((20000 * factor)) --idle-ms $((15000 * factor)) \
+      >"$tmp/sub.out" 2>"$tmp/sub.err" &
+    sub_pid=$!
+    start_daemon --wait-subscribers 1 --wait-ms $((20000 * factor))
+    # Once semapd serves (its best-effort rt/fix reader then knows a new
+    # writer within the publisher's pause), to both readers of rt/fix:
+    # semapd's and the probe's.
+    for _ in $(seq 200); do grep -q "semapd: serving" "$tmp/semapd.err" && break; sleep 0.1; done
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) navsat-fix tractor 52.2836 8.0503 60 --status -1 --subscribers 2 \
+      2>"$tmp/pub1.err" || fail "publisher (no fix)"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) navsat-fix /no_such_machine "$lat" "$lon" 60 --subscribers 2 \
+      2>"$tmp/pub2.err" || fail "publisher (unknown frame)"
+    "$pub" "${common[@]}" --wait-ms $((10000 * factor)) navsat-fix /tractor "$lat" "$lon" nan --status 2 --subscribers 2 \
+      2>"$tmp/pub3.err" || fail "publisher"
+    wait "$sub_pid" || fail "subscriber"
+    wait "$probe_pid" || fail "no NavSatFix on rt/fix"
+    "$sub" "${common[@]}" --wait-ms $((10000 * factor)) --facts >"$tmp/facts.out" 2>"$tmp/facts.err" || fail "fact subscriber"
+    diff "$tmp/ref.out" "$tmp/facts.out" >"$tmp/diff.err" || fail "facts differ from the gnss line's"
+    grep -q '"seq":1,"op":"+","rel":"inField","subject":"tractor","object":"field_1"' "$tmp/sub.out" \
+      || fail "the tractor did not enter the field"
+    stop_daemon
+    grep -q "semapd: stopped: seq 1, 3 samples, 0 coalesced, 1 applied, 0 rejected, 2 ignored" "$tmp/semapd.err" \
+      || fail "not 1 applied and 2 ignored: $(grep stopped "$tmp/semapd.err")"
+    /usr/bin/python3 - "$src/tests/dds" "$src/tests/data/ros2_msgs" "$tmp/fix.out" "$lat" "$lon" <<'PY' \
+      2>"$tmp/check.err" || fail "rt/fix as ROS decodes it"
+import math, sys
+sys.path.insert(0, sys.argv[1])
+import ros_cdr
+defs = ros_cdr.Definitions(sys.argv[2])
+lines = [l.strip() for l in open(sys.argv[3]) if l.strip()]
+header = dict(kv.split('=', 1) for kv in lines[0][2:].split())
+assert header['type'] == 'sensor_msgs::msg::dds_::NavSatFix_', header
+fixes = [ros_cdr.decode(defs, 'sensor_msgs/NavSatFix', bytes.fromhex(l)) for l in lines[1:]]
+assert len(fixes) == 3, len(fixes)
+assert [f['header']['frame_id'] for f in fixes] == ['tractor', '/no_such_machine', '/tractor']
+assert [f['status']['status'] for f in fixes] == [-1, 0, 2]
+last = fixes[2]
+assert last['latitude'] == float(sys.argv[4]) and last['longitude'] == float(sys.argv[5]), last
+assert math.isnan(last['altitude']) and fixes[1]['altitude'] == 60.0
+assert last['status']['service'] == 1 and last['position_covariance_type'] == 0
+assert last['position_covariance'] == [0.0] * 9
+PY
+    echo "navsat: a NavSatFix moved the tractor as the gnss line does; 2 ignored"
     ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // semap-dds-ros-probe: subscribes to one of the ROS 2 topics semapd
-// publishes for rviz2 and nav2 and prints, without decoding anything, what a
+// publishes for rviz2 and nav2 (or that semap-dds-pub publishes for semapd,
+// rt/fix) and prints, without decoding anything, what a
 // ROS 2 node would receive: first the matched writer's type name and QoS as
 // discovery announced them, then each sample's serialized bytes (plain CDR,
 // with its 4-byte encapsulation header) as one hex line. tests/dds/ros_cdr.py
@@ -34,6 +35,7 @@ const std::map<std::string, const dds_topic_descriptor_t*>& Types() {
       {"MarkerArray", &visualization_msgs_msg_dds__MarkerArray__desc},
       {"OccupancyGrid", &nav_msgs_msg_dds__OccupancyGrid__desc},
       {"OccupancyGridUpdate", &map_msgs_msg_dds__OccupancyGridUpdate__desc},
+      {"NavSatFix", &sensor_msgs_msg_dds__NavSatFix__desc},
   };
   return types;
 }
@@ -100,7 +102,8 @@ int main(int argc, char** argv) {
   int domain = 0;
   int duration_ms = 0;
   app.add_option("--topic", topic_name, "DDS topic (rt/...)")->required();
-  app.add_option("--type", type, "MarkerArray, OccupancyGrid or OccupancyGridUpdate")
+  app.add_option("--type", type,
+                 "MarkerArray, OccupancyGrid, OccupancyGridUpdate or NavSatFix")
       ->required();
   app.add_flag("--transient-local", transient_local,
                "subscribe transient-local (a late joiner of a latched topic)");
