@@ -2,13 +2,14 @@
 // libFuzzer harness of DDS sample conversion (dds/convert.cpp): the input
 // drives up to 8 samples — semap PoseUpdate, JointUpdate, ObjectCommand,
 // GnssFix, Batch (of those four, with an arbitrary order string), ROS 2
-// TFMessage and JointState — with frame, joint and instance names
+// TFMessage, JointState and NavSatFix — with frame, joint and instance names
 // from the world of fuzz/fuzz_world.yaml or arbitrary, and arbitrary doubles
 // (NaN, infinities, denormals included). Each converted batch is applied to
 // an engine; a refused one must change nothing (fuzz_util.h).
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -177,7 +178,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   joints.Rebuild(engine.world());
   for (int n = 0; n < 8 && in.remaining_bytes() > 0; ++n) {
     Strings strings;
-    switch (in.ConsumeIntegralInRange(0, 6)) {
+    switch (in.ConsumeIntegralInRange(0, 7)) {
       case 0: {
         Apply(engine, internal::ToBatch(Pose(in, strings)));
         break;
@@ -197,6 +198,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
       case 5: {
         Apply(engine, internal::ToBatch(Fix(in, strings)));
+        break;
+      }
+      case 7: {
+        const semap_GnssFix f = Fix(in, strings);
+        sensor_msgs_msg_dds__NavSatFix_ m{};
+        m.header_.frame_id_ = f.frame;
+        m.status_.status_ = in.ConsumeIntegralInRange<int8_t>(-2, 2);
+        m.latitude_ = f.latitude;
+        m.longitude_ = f.longitude;
+        m.altitude_ = in.ConsumeBool() ? f.altitude : std::nan("");
+        uint64_t ignored = 0;
+        const UpdateBatch batch = internal::NavSatFixToBatch(
+            internal::DecodeNavSatFix(m), engine.world(), &ignored);
+        if (ignored + batch.size() != 1) semap::fuzz::Die("fix neither ignored nor sent");
+        semap::fuzz::ApplyAndCheck(engine, batch);
         break;
       }
       case 6: {
