@@ -17,9 +17,13 @@ idlc_generate(TARGET semap_dds_idl FILES idl/semap.idl idl/ros2.idl
 # The generated C compiles once, here, without our C++ warning flags (the
 # INTERFACE target would add its sources to every target linking it).
 add_library(semap_dds_types STATIC)
-target_link_libraries(semap_dds_types PRIVATE semap_dds_idl
+# Build-interface only: the generated sources are compiled in, so the
+# installed package (packaging/) does not name the idlc target or the build
+# folder.
+target_link_libraries(semap_dds_types PRIVATE $<BUILD_INTERFACE:semap_dds_idl>
   PUBLIC CycloneDDS::ddsc)
-target_include_directories(semap_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(semap_dds_types PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 set_target_properties(semap_dds_types PROPERTIES LINKER_LANGUAGE C)
 
 add_library(semap_dds STATIC

@@ -13,6 +13,9 @@ target_include_directories(semap_incremental_bvh PUBLIC
 target_link_libraries(semap_incremental_bvh PUBLIC Eigen3::Eigen
   PRIVATE ${GeographicLib_LIBRARIES})
 target_compile_features(semap_incremental_bvh PUBLIC cxx_std_20)
+# Position-independent, as core's parts are, so that the Python module
+# (python/, a shared object) can link the static libraries.
+set_target_properties(semap_incremental_bvh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 semap_warnings(semap_incremental_bvh)
 
 add_library(semap_incremental STATIC
@@ -28,4 +31,5 @@ target_link_libraries(semap_incremental
   PUBLIC semap::core semap_incremental_bvh
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(semap_incremental PUBLIC cxx_std_20)
+set_target_properties(semap_incremental PROPERTIES POSITION_INDEPENDENT_CODE ON)
 semap_warnings(semap_incremental)

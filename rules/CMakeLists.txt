@@ -13,6 +13,8 @@ target_include_directories(semap_rules PUBLIC
 target_link_libraries(semap_rules
   PRIVATE nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES})
 target_compile_features(semap_rules PUBLIC cxx_std_20)
+# Position-independent for the Python module (python/), as core's parts are.
+set_target_properties(semap_rules PROPERTIES POSITION_INDEPENDENT_CODE ON)
 semap_warnings(semap_rules)
 
 # semap_semantic_map: the spatial engine and the rules maintained together
@@ -23,6 +25,7 @@ target_include_directories(semap_semantic_map PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(semap_semantic_map PUBLIC semap_rules semap::incremental)
 target_compile_features(semap_semantic_map PUBLIC cxx_std_20)
+set_target_properties(semap_semantic_map PROPERTIES POSITION_INDEPENDENT_CODE ON)
 semap_warnings(semap_semantic_map)
 
 # semap_rdf: the RDF export (rules/rdf_export.h). serd writes the Turtle and

@@ -140,6 +140,18 @@ bool HasDerivedMembers(const Program& program, const std::string& cls) {
   return !cls.empty() && !program.MemberSources(cls).empty();
 }
 
+bool SelectsDerivedClass(const SceneDescription& scene,
+                         const ParsedQuery& query) {
+  const std::optional<Program> program = CompileSceneRules(scene);
+  if (!program) return false;
+  if (const auto* pairs = std::get_if<Query>(&query)) {
+    return HasDerivedMembers(*program, pairs->subject.class_name) ||
+           HasDerivedMembers(*program, pairs->object.class_name);
+  }
+  return HasDerivedMembers(*program,
+                           std::get<NearestQuery>(query).subject.class_name);
+}
+
 void CheckSpecCycles(const Program& program,
                      const std::vector<SpecClasses>& specs) {
   const std::vector<std::vector<SpecEdge>> edges = SpecGraph(program, specs);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/query/query_options.h"
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
 #include "core/world/world.h"
@@ -56,6 +57,15 @@ void CheckSpecCycles(const Program& program,
 
 /** Whether the rules can change which instances are a `cls`. */
 bool HasDerivedMembers(const Program& program, const std::string& cls);
+
+/**
+ * Whether a side of the query selects a class the scene's rules give
+ * members to (`Office`): such a query runs on a SemanticMap's world, where
+ * the rules have been evaluated over the grounded specs.
+ * @throws Error as CompileSceneRules.
+ */
+bool SelectsDerivedClass(const SceneDescription& scene,
+                         const ParsedQuery& query);
 
 /** Every instance of the world with its model's class. */
 void AddInstances(const World& world, Evaluator& evaluator);

@@ -5,7 +5,39 @@
 # (common <- geometry <- model <- frames <- world <- qsr <- spatial <- query
 # <- scene), when core headers include a heavy third-party header, or when
 # anything outside dds/ includes Cyclone.
+#
+# With -DINSTALLED=<prefix>/include/semap it checks an installed tree
+# instead (tests/install/): only headers, none including a third-party
+# header beyond the standard library and Eigen (CGAL, Boost, FCL, Cyclone,
+# ...), and every quoted include installed too.
 cmake_policy(SET CMP0057 NEW)
+if(DEFINED INSTALLED)
+  file(GLOB_RECURSE installed RELATIVE "${INSTALLED}" "${INSTALLED}/*")
+  set(failures "")
+  if(NOT installed)
+    string(APPEND failures "no headers under ${INSTALLED}\n")
+  endif()
+  foreach(rel IN LISTS installed)
+    if(NOT rel MATCHES "\\.h$")
+      string(APPEND failures "${rel}: not a header\n")
+      continue()
+    endif()
+    file(STRINGS "${INSTALLED}/${rel}" lines REGEX "^[ \t]*#[ \t]*include")
+    foreach(line IN LISTS lines)
+      if(line MATCHES "<(CGAL|boost|fcl|ccd|dds/|ddsc|ddsrt|idl/|urdf|yaml-cpp|nlohmann|sqlite3|assimp|GeographicLib|httplib|serd|CLI)")
+        string(APPEND failures "${rel}: ${line} (installed headers include only the standard library and Eigen)\n")
+      elseif(line MATCHES "\"([^\"]+)\"" AND NOT EXISTS "${INSTALLED}/${CMAKE_MATCH_1}")
+        string(APPEND failures "${rel}: ${line} (not installed)\n")
+      endif()
+    endforeach()
+  endforeach()
+  if(failures)
+    message(FATAL_ERROR "installed headers:\n${failures}")
+  endif()
+  list(LENGTH installed n_installed)
+  message(STATUS "${n_installed} installed headers, free of third-party headers and complete")
+  return()
+endif()
 set(order core incremental maps rules web dds apps)
 list(LENGTH order n_modules)
 math(EXPR last_module "${n_modules} - 1")

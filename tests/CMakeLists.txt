@@ -147,6 +147,10 @@ endif()
 # The floor plan and the web view (tests/web/, label `web`).
 add_subdirectory(web)
 
+# The installed CMake package and the Debian packages (tests/install/,
+# label `install`).
+add_subdirectory(install)
+
 # The paper's applications (examples/office bind, examples/agriculture):
 # topological restructuring and inventories, GNSS fixes, the arm's
 # per-link re-computation (examples/arm).

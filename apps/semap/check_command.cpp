@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,6 +21,7 @@
 #include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -552,6 +554,17 @@ void FlushStdout(const std::string& what) {
   }
 }
 
+Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
+    const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw Error(ErrorCode::kFileNotFound, path, "cannot open the update file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return incremental::ParseUpdateStream(text.str());
+}
+
 Error FirstBatchError(const std::vector<ErrorInfo>& errors,
                       const std::string& path) {
   ErrorInfo info = errors.front();
@@ -581,11 +594,11 @@ void WriteOutputFile(const std::string& text, const std::string& path) {
   }
 }
 
-int RunReportingErrors(const std::string& command, const std::string& file,
-                       Progress* progress, const std::function<int()>& body) {
+std::string DescribeFailure(std::exception_ptr failure,
+                            const std::string& file) {
   std::string message;
   try {
-    return body();
+    std::rethrow_exception(failure);
   } catch (const Error& e) {
     message = e.info().ToString() + " [" + ToString(e.code()) + "]";
   } catch (const std::bad_alloc&) {
@@ -595,9 +608,20 @@ int RunReportingErrors(const std::string& command, const std::string& file,
   } catch (...) {
     message = "unknown failure while reading " + file;
   }
-  if (progress) progress->Clear();
   message = OneLine(message);
   if (message.find(file) == std::string::npos) message = file + ": " + message;
+  return message;
+}
+
+int RunReportingErrors(const std::string& command, const std::string& file,
+                       Progress* progress, const std::function<int()>& body) {
+  std::string message;
+  try {
+    return body();
+  } catch (...) {
+    message = DescribeFailure(std::current_exception(), file);
+  }
+  if (progress) progress->Clear();
   std::fprintf(stderr, "semap %s: error: %s\n", command.c_str(),
                message.c_str());
   std::fflush(stderr);

@@ -2,11 +2,13 @@
 // `semap check FILE`: loads a scene or a URDF, builds the world, compiles the
 // relation specs and prints a summary (text or JSON). Also the input path the
 // other commands share: telling a URDF from a scene, the import options of
-// the command line, loading with progress on a terminal, and turning every
-// failure into one line on stderr with exit status 2.
+// the command line, loading with progress on a terminal, reading update
+// stream files, and turning every failure into one line on stderr with exit
+// status 2.
 #pragma once
 
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "core/query/relation_spec.h"
 #include "core/scene/scene.h"
 #include "core/world/world.h"
+#include "incremental/update_batch.h"
 
 namespace CLI {
 class App;
@@ -127,6 +130,11 @@ LoadedInput LoadInput(const std::string& path, const InputOptions& options,
  */
 void FlushStdout(const std::string& what);
 
+/** The batches of an update stream file (JSON Lines), or every error in
+ * it. @throws Error kFileNotFound when it cannot be read. */
+Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
+    const std::string& path);
+
 /** The first error of a rejected update stream or batch read from `path`,
  * located in that file, with how many more followed. @pre !errors.empty() */
 Error FirstBatchError(const std::vector<ErrorInfo>& errors,
@@ -137,6 +145,15 @@ Error FirstBatchError(const std::vector<ErrorInfo>& errors,
  * @throws Error kFileNotFound when the file cannot be opened or written.
  */
 void WriteOutputFile(const std::string& text, const std::string& path);
+
+/**
+ * The one line RunReportingErrors prints after `semap COMMAND: error: ` for
+ * `failure`: `FILE...: what [code]` (the file put in front when the message
+ * does not name it; new lines and tabs folded into spaces). std::bad_alloc
+ * reads "out of memory while reading FILE". The Python module raises its
+ * errors with this text, so they read as the program's.
+ */
+std::string DescribeFailure(std::exception_ptr failure, const std::string& file);
 
 /**
  * Runs `body` and returns its exit status; any exception it throws becomes

@@ -128,17 +128,6 @@ double WarmGeometry(const World& world, bool per_link) {
       .count();
 }
 
-bool SelectsDerivedClass(const SceneDescription& scene, const ParsedQuery& q) {
-  const std::optional<rules::Program> program = rules::CompileSceneRules(scene);
-  if (!program) return false;
-  if (const auto* pairs = std::get_if<Query>(&q)) {
-    return rules::HasDerivedMembers(*program, pairs->subject.class_name) ||
-           rules::HasDerivedMembers(*program, pairs->object.class_name);
-  }
-  return rules::HasDerivedMembers(*program,
-                                  std::get<NearestQuery>(q).subject.class_name);
-}
-
 int RunNearest(const LoadedInput& input, const World& world,
                const QueryArgs& a, const NearestQuery& q) {
   const double geometry_seconds = WarmGeometry(world, q.subject.per_link);
@@ -252,7 +241,7 @@ int RunQueryCommand(const QueryArgs& args) {
     // A side over a class the rules give members to (`Office`) needs the
     // rules evaluated over the grounded specs first.
     std::optional<rules::SemanticMap> map;
-    if (SelectsDerivedClass(input.scene, q)) {
+    if (rules::SelectsDerivedClass(input.scene, q)) {
       progress.Phase("evaluating the rules");
       map.emplace(std::move(input.world), input.scene);
     }

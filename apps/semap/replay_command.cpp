@@ -9,9 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,16 +36,6 @@ struct ReplayOptions {
   std::string store;
   StoreFlags store_flags;
 };
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw Error(ErrorCode::kFileNotFound, path, "cannot open the update file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void PrintChanges(const incremental::ChangeSet& set, std::string& out) {
   for (const ChangeLine& line : set.changes) {
@@ -167,11 +155,6 @@ int RunReplay(const ReplayOptions& options) {
 }
 
 }  // namespace
-
-Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
-    const std::string& path) {
-  return incremental::ParseUpdateStream(ReadFile(path));
-}
 
 std::vector<incremental::UpdateBatch> ReadBatches(const std::string& updates) {
   if (updates.empty()) return {};

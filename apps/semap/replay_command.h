@@ -17,11 +17,6 @@ class App;
 
 namespace semap::apps {
 
-/** The batches of an update stream file (JSON Lines), or every error in
- * it. @throws Error kFileNotFound when it cannot be read. */
-Expected<std::vector<incremental::UpdateBatch>> ReadUpdateStream(
-    const std::string& path);
-
 /** The batches of the update stream file UPDATES (none when it is
  * empty). @throws Error for a bad stream (FirstBatchError). */
 std::vector<incremental::UpdateBatch> ReadBatches(const std::string& updates);
