@@ -146,3 +146,13 @@ if(BUILD_TESTING)
   add_test(NAME inventory_bench_smoke
     COMMAND semap_inventory_bench --benchmark_min_time=0.01)
 endif()
+
+# The Python module's overhead over the C++ calls (bench/python_bench.py,
+# run by bench/run_python_bench.sh); the smoke run checks that it runs.
+if(BUILD_TESTING AND TARGET semap_python)
+  add_test(NAME python_bench_smoke
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=$<TARGET_FILE_DIR:semap_python>
+      ${SEMAP_PYTHON_TEST_ENV} ${SEMAP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_bench.py
+      ${PROJECT_SOURCE_DIR}/examples/office/office.yaml --quick)
+  set_tests_properties(python_bench_smoke PROPERTIES LABELS python)
+endif()

@@ -16,7 +16,9 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(semap_python MODULE semap_module.cpp)
+# NO_EXTRAS: no link-time optimisation (it doubled the link time) and no
+# stripping; symbols stay hidden.
+pybind11_add_module(semap_python MODULE NO_EXTRAS semap_module.cpp)
 set_target_properties(semap_python PROPERTIES
   OUTPUT_NAME semap
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -31,6 +33,21 @@ set(SEMAP_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
   "Where `cmake --install` puts the Python module (relative to the prefix)")
 install(TARGETS semap_python LIBRARY DESTINATION ${SEMAP_PYTHON_INSTALL_DIR}
   COMPONENT python)
+
+# In the sanitizer build the module is instrumented but the interpreter is
+# not: its tests preload clang's shared ASan runtime (which carries UBSan's
+# handlers too) and leave leak checking off (the interpreter does not free
+# everything at exit). Programs the tests start drop the preload (they carry
+# their own runtime).
+set(SEMAP_PYTHON_TEST_ENV "")
+if(SEMAP_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER}
+    -print-file-name=libclang_rt.asan-x86_64.so
+    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(SEMAP_PYTHON_TEST_ENV LD_PRELOAD=${asan_runtime}
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
+endif()
+set(SEMAP_PYTHON_TEST_ENV "${SEMAP_PYTHON_TEST_ENV}" PARENT_SCOPE)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -169,7 +169,7 @@ ChangeLine ToChangeLine(py::handle change) {
 // ---- Errors -----------------------------------------------------------------
 
 // Raises semap.Error(message) with .code (the program's exit status),
-// .kind (`kUnknownFrame`, ...; "" for failures without a code), .location
+// .kind (`unknown_frame`, ...; "" for failures without a code), .location
 // and .errors (every message, the first being `message`).
 [[noreturn]] void Raise(const std::string& message, const std::string& kind,
                         const std::string& location,
@@ -684,9 +684,9 @@ holding str, float and None.
 
 Bad input raises semap.Error: str(error) is the line the program prints after
 `error: ` (for rejected updates, after `rejected: `), error.code its exit
-status (2), error.kind the error code (`kUnknownClass`, ...), error.errors
-every message. The GIL is released while the library loads, queries and
-applies.)doc";
+status (2), error.kind the error code the program prints in brackets
+(`unknown_class`, ...), error.errors every message. The GIL is released
+while the library loads, queries and applies.)doc";
 
 }  // namespace
 }  // namespace semap::python
@@ -703,7 +703,7 @@ PYBIND11_MODULE(semap, m) {
       "semap.Error",
       "Bad input: a scene, an option, an update or a fact the library "
       "refused.\n\nstr(error) is the message `semap` prints; attributes: "
-      "code (the program's exit status, 2), kind (`kUnknownFrame`, ...; '' "
+      "code (the program's exit status, 2), kind (`unknown_frame`, ...; '' "
       "when the failure has no code), location (where, as the library names "
       "it), errors (every message of a rejected batch; the first is "
       "str(error)).",

@@ -21,9 +21,15 @@ OFFICE = os.path.join(SRC, "examples", "office", "office.yaml")
 CARRY_MUG = os.path.join(SRC, "examples", "office", "carry_mug.jsonl")
 
 
+# The program carries its own sanitizer runtime in the sanitizer build, where
+# this interpreter runs with clang's shared one preloaded.
+PROGRAM_ENV = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+
+
 def run(*args):
     """The program's (status, stdout, stderr) for args."""
-    p = subprocess.run([SEMAP, *args], capture_output=True, text=True)
+    p = subprocess.run([SEMAP, *args], capture_output=True, text=True,
+                       env=PROGRAM_ENV)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -212,7 +218,7 @@ class EngineTest(unittest.TestCase):
         self.assertEqual(caught.exception.code, status)
         self.assertEqual(lines[0], f"semap replay: {bad}: rejected: "
                                    f"{caught.exception}")
-        self.assertEqual(caught.exception.kind, "kUnknownFrame")
+        self.assertEqual(caught.exception.kind, "unknown_frame")
         self.assertEqual(engine.seq, 0)
         self.assertEqual(engine.facts(), before)
 
@@ -225,7 +231,7 @@ class EngineTest(unittest.TestCase):
         self.assertEqual(caught.exception.code, status)
         with self.assertRaises(semap.Error) as caught:
             engine.facts("no_such")
-        self.assertEqual(caught.exception.kind, "kUnknownRelation")
+        self.assertEqual(caught.exception.kind, "unknown_relation")
 
 
 class BadInputTest(unittest.TestCase):
@@ -248,7 +254,7 @@ class BadInputTest(unittest.TestCase):
         e = self.assert_query_error(
             ["--test", "on", "--subject", "Unicorn", "--object", "Table"],
             test="on", subject="Unicorn", object="Table")
-        self.assertEqual(e.kind, "kUnknownClass")
+        self.assertEqual(e.kind, "unknown_class")
         self.assertIn("Unicorn", str(e))
 
     def test_bad_number(self):
@@ -256,7 +262,7 @@ class BadInputTest(unittest.TestCase):
             ["--test", "within_range", "--subject", "Chair", "--object",
              "Table", "--range", "far"],
             test="within_range", subject="Chair", object="Table", range="far")
-        self.assertEqual(e.kind, "kBadValue")
+        self.assertEqual(e.kind, "bad_value")
 
     def test_unknown_test(self):
         self.assert_query_error(
@@ -270,7 +276,7 @@ class BadInputTest(unittest.TestCase):
         with self.assertRaises(semap.Error) as caught:
             semap.load(missing)
         self.assertEqual(lines, [f"semap query: error: {caught.exception}"])
-        self.assertEqual(caught.exception.kind, "kFileNotFound")
+        self.assertEqual(caught.exception.kind, "file_not_found")
         with self.assertRaises(semap.Error):
             semap.Engine(missing)
 
@@ -285,7 +291,7 @@ class BadInputTest(unittest.TestCase):
                 semap.read_updates(bad)
         self.assertEqual(lines[0], f"semap replay: {caught.exception}")
         self.assertEqual(caught.exception.code, status)
-        self.assertEqual(caught.exception.kind, "kParse")
+        self.assertEqual(caught.exception.kind, "parse")
         with self.assertRaises(semap.Error):
             semap.parse_updates('{"teleport": "mug_2"}')
 
@@ -297,6 +303,29 @@ class BadInputTest(unittest.TestCase):
 
 
 class DocsTest(unittest.TestCase):
+
+    def test_readme_python_section(self):
+        # The README's Python examples, run as doctests from the source tree.
+        import doctest
+        with open(os.path.join(SRC, "README.md")) as f:
+            text = f.read()
+        section = text[text.index("## From Python"):]
+        section = section[:section.index("\n## ", 1)]
+        self.assertIn(">>> ", section)
+        # A code fence ends an example's expected output.
+        section = "\n".join("" if line.startswith("```") else line
+                             for line in section.splitlines())
+        parser = doctest.DocTestParser()
+        test = parser.get_doctest(section, {}, "README.md", "README.md", 0)
+        self.assertGreater(len(test.examples), 8)
+        runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+        cwd = os.getcwd()
+        os.chdir(SRC)
+        try:
+            result = runner.run(test)
+        finally:
+            os.chdir(cwd)
+        self.assertEqual(result.failed, 0)
 
     def test_help_reads_well(self):
         text = pydoc.render_doc(semap, renderer=pydoc.plaintext)
