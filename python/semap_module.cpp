@@ -69,7 +69,7 @@ PyStructSequence_Field kChangeFields[] = {
     {nullptr, nullptr}};
 PyStructSequence_Desc kChangeDesc = {
     "semap.Change",
-    "One line of the change stream (DESIGN section 5): (seq, op, rel, "
+    "One line of the change stream: (seq, op, rel, "
     "subject, object, value, label). json() gives the line as `semap replay` "
     "prints it.",
     kChangeFields, 7};
@@ -428,14 +428,13 @@ class Scene {
   }
 
   // The C++ side of Ask alone, `repeats` times, for bench/: seconds and
-  // the rows of one answer.
+  // the rows of one answer (warm the geometry cache with Ask first).
   std::pair<double, size_t> TimeAsk(int repeats, const py::kwargs& kw) {
     const QueryOptions options = ToQueryOptions(kw);
     return Reporting(input_.path, [&] {
       py::gil_scoped_release nogil;
       std::lock_guard lock(mutex_);
       size_t rows = 0;
-      AskLocked(options);  // warm the geometry cache as Ask's first call does
       const auto start = std::chrono::steady_clock::now();
       for (int i = 0; i < repeats; ++i) {
         const Answer a = AskLocked(options);
@@ -678,9 +677,8 @@ The same library as the `semap` program, from Python:
 Query options are those of `semap query`, as keywords (`--subject-geometry`
 is subject_geometry=); numbers may be given as int or float. Error messages
 name the options as the program does (`--subject-geometry`), so that they
-read the same. Results are
-lists of tuples with field names (Row, Neighbor, Change, Fact, Explanation)
-holding str, float and None.
+read the same. Results are lists of tuples with field names (Row, Neighbor,
+Change, Fact, Explanation) holding str, float and None.
 
 Bad input raises semap.Error: str(error) is the line the program prints after
 `error: ` (for rejected updates, after `rejected: `), error.code its exit
@@ -738,7 +736,7 @@ PYBIND11_MODULE(semap, m) {
 
   py::class_<inc::UpdateBatch>(m, "Batch", R"doc(An update batch, applied all-or-nothing by Engine.apply().
 
-Each method appends one update (the lines of DESIGN section 5) and returns the
+Each method appends one update (a line of the update stream) and returns the
 batch, so calls chain:
 
     semap.Batch().pose("mug_2", [1.0, 2.0, 0.75], quat=[0, 0, 0, 1]).remove("mug_9")

@@ -20,6 +20,7 @@ packages=(
   libassimp-dev libgeographiclib-dev
   libserd-dev python3-rdflib python3-yaml python3-rosidl python3-shapely
   libcpp-httplib-dev chromium
+  pybind11-dev python3-dev
   iproute2 util-linux
   ${SEMAP_PACKAGES:-}
 )
