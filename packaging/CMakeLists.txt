@@ -89,8 +89,7 @@ set(CPACK_PACKAGE_NAME semap)
 set(CPACK_PACKAGE_VENDOR "semap")
 set(CPACK_PACKAGE_CONTACT "semap maintainers <semap@localhost>")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-  "qualitative spatial relations of a semantic map, kept true while the world moves")
+# Each component's description starts with its summary line.
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
@@ -116,15 +115,15 @@ if(SEMAP_EXPORT_DDS)
 endif()
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
   "semap: run-time part (example scenes, library dependencies)
- semap keeps the qualitative spatial relations of a robot's semantic map
- (is-on, is-in, near, left-of, RCC8, ...) true while the world moves.
- .
- semap's libraries are static archives, shipped in libsemap-dev: the C++20
- API has no stable ABI yet, so no program loads a shared libsemap. This
- package is what semap's code needs at run time wherever it is linked (the
- semap programs, python3-semap, your own programs): the Debian libraries it
- calls (FCL, yaml-cpp, urdfdom, assimp, GeographicLib, SQLite, Cyclone
- DDS), and the example scenes under /usr/share/semap/examples.")
+semap keeps the qualitative spatial relations of a robot's semantic map
+(is-on, is-in, near, left-of, RCC8, ...) true while the world moves.
+
+semap's libraries are static archives, shipped in libsemap-dev: the C++20
+API has no stable ABI yet, so no program loads a shared libsemap. This
+package is what semap's code needs at run time wherever it is linked (the
+semap programs, python3-semap, your own programs): the Debian libraries it
+calls (FCL, yaml-cpp, urdfdom, assimp, GeographicLib, SQLite, Cyclone
+DDS), and the example scenes under /usr/share/semap/examples.")
 
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libsemap-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
@@ -136,18 +135,18 @@ if(SEMAP_EXPORT_DDS)
 endif()
 set(CPACK_COMPONENT_DEV_DESCRIPTION
   "semap: C++ headers, static libraries and CMake package
- The public headers (include/semap), the static libraries and
- semapConfig.cmake: find_package(semap) gives the targets semap::core,
- semap::incremental, semap::rules, semap::semantic_map, semap::store,
- semap::maps and semap::dds. The libraries' private dependencies are found
- by the config file, so this package depends on their -dev packages.")
+The public headers (include/semap), the static libraries and
+semapConfig.cmake: find_package(semap) gives the targets semap::core,
+semap::incremental, semap::rules, semap::semantic_map, semap::store,
+semap::maps and semap::dds. The libraries' private dependencies are found
+by the config file, so this package depends on their -dev packages.")
 
 set(CPACK_DEBIAN_PROGRAMS_PACKAGE_NAME semap)
 set(CPACK_DEBIAN_PROGRAMS_PACKAGE_DEPENDS "libsemap (= ${semap_deb_version})")
 set(CPACK_COMPONENT_PROGRAMS_DESCRIPTION
   "semap: the semap and semapd programs
- semap (check, ground, query, replay, why, export, render, inventory,
- navmap, history, facts) and semapd, the DDS daemon.")
+semap (check, ground, query, replay, why, export, render, inventory,
+navmap, history, facts) and semapd, the DDS daemon.")
 
 set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-semap)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
@@ -155,8 +154,8 @@ set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
   "libsemap (= ${semap_deb_version}), python3 (>= 3.11), python3 (<< 3.12)")
 set(CPACK_COMPONENT_PYTHON_DESCRIPTION
   "semap: Python 3 module
- import semap: load a scene, one-shot queries with the options of
- `semap query`, and the maintained map (apply update batches, read the
- change stream, the facts and `why`), in plain Python types.")
+import semap: load a scene, one-shot queries with the options of
+`semap query`, and the maintained map (apply update batches, read the
+change stream, the facts and `why`), in plain Python types.")
 
 include(CPack)

@@ -31,16 +31,17 @@ for name in libsemap libsemap-dev semap python3-semap; do
   for d in "${deps[@]}"; do
     d=$(sed -E 's/\(.*\)//; s/:any//; s/ //g' <<< "$d")
     [[ -z $d || $own == *" $d "* ]] && continue
-    dpkg-query -W -f='${Status}' "$d" 2>/dev/null | grep -q "install ok installed" \
+    [[ $(dpkg-query -W -f='${Status}' "$d" 2>/dev/null) == *"install ok installed"* ]] \
       || fail "$name depends on $d, which is not an installed Debian package"
   done
-  dpkg-deb -f "$deb" Description | grep -q . || fail "$name has no description"
+  description=$(dpkg-deb -f "$deb" Description)
+  [[ $(wc -l <<< "$description") -gt 2 ]] || fail "$name has no long description"
   dpkg -x "$deb" "$root"
   echo "$name: $(dpkg-deb -f "$deb" Version), depends: $depends"
 done
-dpkg-deb -f "$WORK"/debs/python3-semap_*.deb Depends | grep -q "libsemap (=" \
+[[ $(dpkg-deb -f "$WORK"/debs/python3-semap_*.deb Depends) == *"libsemap (="* ]] \
   || fail "python3-semap does not depend on libsemap"
-dpkg-deb -f "$WORK"/debs/libsemap-dev_*.deb Depends | grep -q "libcgal-dev" \
+[[ $(dpkg-deb -f "$WORK"/debs/libsemap-dev_*.deb Depends) == *libcgal-dev* ]] \
   || fail "libsemap-dev does not bring the static libraries' dependencies"
 
 scene=$root/usr/share/semap/examples/office/office.yaml
