@@ -109,7 +109,7 @@ def bench_apply(engine, rounds, repeats):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scene")
-    parser.add_argument("--rounds", type=int, default=40)
+    parser.add_argument("--rounds", type=int, default=100)
     parser.add_argument("--quick", action="store_true",
                         help="few repeats: a smoke run, not a measurement")
     args = parser.parse_args()

@@ -410,7 +410,7 @@ incremental::UpdateBatch ToBatch(const py::handle& updates) {
 class Scene {
  public:
   Scene(const std::string& path, const apps::InputOptions& options)
-      : input_(Load(path, options)) {}
+      : input_(Load(path, options)), rules_(CompileRules(input_)) {}
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
@@ -477,18 +477,29 @@ class Scene {
     });
   }
 
+  // The scene's rules, compiled once (`semap query` compiles them per
+  // query to see whether a side selects a derived class).
+  static std::optional<rules::Program> CompileRules(
+      const apps::LoadedInput& input) {
+    return Reporting(input.path, [&] {
+      py::gil_scoped_release nogil;
+      return rules::CompileSceneRules(input.scene);
+    });
+  }
+
   // As `semap query`: a side over a class the rules give members to runs
   // on the rules' map (built on first need, then kept).
   Answer AskLocked(const QueryOptions& options) {
     const ParsedQuery q =
         ParseQueryOptions(world(), options, OptionNames::kCommandLine);
-    if (!map_ && rules::SelectsDerivedClass(input_.scene, q)) {
+    if (!map_ && rules::SelectsDerivedClass(rules_, q)) {
       map_.emplace(std::move(input_.world), input_.scene);
     }
     return RunParsed(world(), q);
   }
 
   apps::LoadedInput input_;
+  std::optional<rules::Program> rules_;
   std::optional<rules::SemanticMap> map_;
   std::mutex mutex_;
 };

@@ -142,7 +142,11 @@ bool HasDerivedMembers(const Program& program, const std::string& cls) {
 
 bool SelectsDerivedClass(const SceneDescription& scene,
                          const ParsedQuery& query) {
-  const std::optional<Program> program = CompileSceneRules(scene);
+  return SelectsDerivedClass(CompileSceneRules(scene), query);
+}
+
+bool SelectsDerivedClass(const std::optional<Program>& program,
+                         const ParsedQuery& query) {
   if (!program) return false;
   if (const auto* pairs = std::get_if<Query>(&query)) {
     return HasDerivedMembers(*program, pairs->subject.class_name) ||

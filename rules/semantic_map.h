@@ -66,6 +66,10 @@ bool HasDerivedMembers(const Program& program, const std::string& cls);
  */
 bool SelectsDerivedClass(const SceneDescription& scene,
                          const ParsedQuery& query);
+/** The same with the scene's rules already compiled (CompileSceneRules;
+ * nothing when the scene has none), for callers that ask many queries. */
+bool SelectsDerivedClass(const std::optional<Program>& program,
+                         const ParsedQuery& query);
 
 /** Every instance of the world with its model's class. */
 void AddInstances(const World& world, Evaluator& evaluator);
