@@ -9,6 +9,7 @@ import json
 import os
 import pydoc
 import subprocess
+import sys
 import tempfile
 import threading
 import unittest
@@ -127,6 +128,44 @@ class TourTest(unittest.TestCase):
         self.assertEqual(rows, cli_rows(OFFICE, "--test", "in", "--subject",
                                         "Chair", "--object", "Office",
                                         "--geometry", "aabb2d"))
+
+    def test_gil_released_during_long_calls(self):
+        # A second thread, woken just before a call, takes the GIL while
+        # the call runs only if the call released it: the switch interval
+        # is set so long that this thread never hands the GIL over between
+        # bytecodes.
+        def other_thread_ran_during(call):
+            inside = [False]
+            seen = []
+            go, done = threading.Event(), threading.Event()
+
+            def observe():
+                go.wait()
+                seen.append(inside[0])
+                done.set()
+
+            observer = threading.Thread(target=observe)
+            observer.start()
+            interval = sys.getswitchinterval()
+            sys.setswitchinterval(100.0)
+            try:
+                inside[0] = True
+                go.set()
+                call()
+                inside[0] = False
+                done.wait(60)
+            finally:
+                sys.setswitchinterval(interval)
+                observer.join()
+            return seen == [True]
+
+        # json.loads holds the GIL: the check can fail.
+        text = "[" + "1," * 200000 + "1]"
+        self.assertFalse(other_thread_ran_during(lambda: json.loads(text)))
+        self.assertTrue(other_thread_ran_during(lambda: semap.Engine(OFFICE)))
+        self.assertTrue(other_thread_ran_during(lambda: self.scene.query(
+            test="min_distance", subject="Chair", object="Mug",
+            geometry="hull3d")))
 
     def test_concurrent_queries_agree(self):
         # The GIL is released during a query; the scene serialises them.
