@@ -406,6 +406,38 @@ incremental::UpdateBatch ToBatch(const py::handle& updates) {
 
 // ---- Scene ------------------------------------------------------------------
 
+// `answer()` (a query) with the GIL released and `mutex` held, as Row or
+// Neighbor tuples; failures as the program reports them for FILE `path`.
+template <class F>
+py::list Answered(const std::string& path, std::mutex& mutex, F answer) {
+  return Reporting(path, [&] {
+    Answer a;
+    {
+      py::gil_scoped_release nogil;
+      std::lock_guard lock(mutex);
+      a = answer();
+    }
+    return ToPython(a);
+  });
+}
+
+
+// LoadInput (as the program loads FILE) with the GIL released, then
+// `then(input, progress)` before the GIL is taken back; its result.
+template <class F>
+auto LoadThen(const std::string& path, const apps::InputOptions& options,
+              F then) {
+  return Reporting(path, [&] {
+    py::gil_scoped_release nogil;
+    apps::Progress progress("load");
+    apps::LoadedInput input = apps::LoadInput(path, options, &progress);
+    auto result = then(input, progress);
+    progress.Clear();
+    return result;
+  });
+}
+
+
 /** A loaded scene (or URDF) for one-shot queries. Not copyable. */
 class Scene {
  public:
@@ -416,15 +448,7 @@ class Scene {
 
   py::list Ask(const py::kwargs& kw) {
     const QueryOptions options = ToQueryOptions(kw);
-    return Reporting(input_.path, [&] {
-      Answer answer;
-      {
-        py::gil_scoped_release nogil;
-        std::lock_guard lock(mutex_);
-        answer = AskLocked(options);
-      }
-      return ToPython(answer);
-    });
+    return Answered(input_.path, mutex_, [&] { return AskLocked(options); });
   }
 
   // The C++ side of Ask alone, `repeats` times, for bench/: seconds and
@@ -468,13 +492,10 @@ class Scene {
  private:
   static apps::LoadedInput Load(const std::string& path,
                                 const apps::InputOptions& options) {
-    return Reporting(path, [&] {
-      py::gil_scoped_release nogil;
-      apps::Progress progress("load");
-      apps::LoadedInput input = apps::LoadInput(path, options, &progress);
-      progress.Clear();
-      return input;
-    });
+    return LoadThen(path, options,
+                    [](apps::LoadedInput& input, apps::Progress&) {
+                      return std::move(input);
+                    });
   }
 
   // The scene's rules, compiled once (`semap query` compiles them per
@@ -588,16 +609,10 @@ class Engine {
 
   py::list Ask(const py::kwargs& kw) {
     const QueryOptions options = ToQueryOptions(kw);
-    return Reporting(path_, [&] {
-      Answer answer;
-      {
-        py::gil_scoped_release nogil;
-        std::lock_guard lock(mutex_);
-        const World& world = map_.engine().world();
-        answer = RunParsed(
-            world, ParseQueryOptions(world, options, OptionNames::kCommandLine));
-      }
-      return ToPython(answer);
+    return Answered(path_, mutex_, [&] {
+      const World& world = map_.engine().world();
+      return RunParsed(
+          world, ParseQueryOptions(world, options, OptionNames::kCommandLine));
     });
   }
 
@@ -610,15 +625,12 @@ class Engine {
  private:
   static rules::SemanticMap Build(const std::string& path,
                                   const apps::InputOptions& options) {
-    return Reporting(path, [&] {
-      py::gil_scoped_release nogil;
-      apps::Progress progress("engine");
-      apps::LoadedInput input = apps::LoadInput(path, options, &progress);
-      progress.Phase("grounding");
-      rules::SemanticMap map(std::move(input.world), input.scene);
-      progress.Clear();
-      return map;
-    });
+    return LoadThen(path, options,
+                    [](apps::LoadedInput& input, apps::Progress& progress) {
+                      progress.Phase("grounding");
+                      return rules::SemanticMap(std::move(input.world),
+                                                input.scene);
+                    });
   }
 
   Expected<incremental::ChangeSet> ApplyReleased(

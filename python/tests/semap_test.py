@@ -163,9 +163,10 @@ class TourTest(unittest.TestCase):
         text = "[" + "1," * 200000 + "1]"
         self.assertFalse(other_thread_ran_during(lambda: json.loads(text)))
         self.assertTrue(other_thread_ran_during(lambda: semap.Engine(OFFICE)))
+        # (Long calls: the second thread has to be scheduled meanwhile.)
         self.assertTrue(other_thread_ran_during(lambda: self.scene.query(
             test="min_distance", subject="Chair", object="Mug",
-            geometry="hull3d")))
+            geometry="body")))
 
     def test_concurrent_queries_agree(self):
         # The GIL is released during a query; the scene serialises them.
