@@ -1025,6 +1025,14 @@ Proximity BodyBodyProximity(const BodyView& a, const BodyView& b) {
 
 // Convex view covered by / inside a body.
 bool ConvexInBody(const ConvexView& c, const BodyView& b, bool strict) {
+  // In a box known to lie in the body's solid: what the exact tests below
+  // find, without them (strictly inside unless the set is flat and on the
+  // plane of a face of the body's box).
+  if (const InBody in = InBodyBox(b, c.vertices());
+      in == InBody::kInterior ||
+      (in == InBody::kClosed && (!strict || c.dim() == 3))) {
+    return true;
+  }
   if (IsPoint(c)) {
     const Side s = SideOfBody(b, c.vertices()[0]);
     return strict ? s == Side::kInside : s != Side::kOutside;
@@ -1111,6 +1119,14 @@ double ContactSlack(const Solid& a, const Solid& b) {
 
 bool SolidsIntersect(const Solid& a, const Solid& b) {
   if (!a.is_body() && !b.is_body()) return IntersectsConvex(*a.convex, *b.convex);
+  // A convex set inside a box of a body's interior meets the body.
+  if (a.is_body() != b.is_body()) {
+    const Solid& body = a.is_body() ? a : b;
+    const Solid& convex = a.is_body() ? b : a;
+    if (InBodyBox(body.body, convex.convex->vertices()) != InBody::kUnknown) {
+      return true;
+    }
+  }
   if (a.is_body() && b.is_body() &&
       !AabbsOverlapOrTouch(a.body.set->aabb3, b.body.set->aabb3)) {
     return false;

@@ -28,6 +28,7 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Iso_cuboid_3.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -69,6 +70,18 @@ struct Component {
   bool closed() const { return side != nullptr; }
 };
 
+// A box of the body frame and what is known of it: kInside when the closed
+// box meets no triangle and its centre is inside (so every point of it is
+// inside, away from the surface), kOutside likewise, kMixed when a triangle
+// meets it (children split it across its longest side, or none
+// when the budget ran out).
+struct InteriorNode {
+  enum class State : uint8_t { kInside, kOutside, kMixed };
+  Aabb3 box;
+  State state = State::kMixed;
+  int32_t first_child = -1;  // the two children are adjacent
+};
+
 struct MeshData {
   std::vector<Vec3> vertices;                     // welded
   std::vector<std::array<uint32_t, 3>> triangles;  // three distinct vertices
@@ -78,6 +91,9 @@ struct MeshData {
   std::vector<Triangle3> soup;  // the triangles, same order
   std::unique_ptr<SoupTree> soup_tree;
   std::shared_ptr<Bvh> bvh;
+  // Boxes known to lie inside the solid (InBodyBox), built on first use.
+  mutable std::once_flag interior_once;
+  mutable std::vector<InteriorNode> interior;
 };
 
 namespace {
@@ -86,6 +102,14 @@ namespace {
 // metres); FCL's default of 1e-6 is too coarse to give the same distances
 // as the brute-force reference.
 constexpr double kFclDistanceTolerance = 1e-12;
+// The interior boxes of a body (InBodyBox): at most this many nodes and
+// this depth.
+constexpr size_t kInteriorNodes = 512;
+constexpr int kInteriorDepth = 10;
+// Where a node splits along its longest side: off the middle, so that walls
+// on round coordinates (a room's inner corner at half its width) do not lie
+// on a split plane, touching both children.
+constexpr double kInteriorSplit = 0.46875;
 // Expired cache entries are swept after this many insertions.
 constexpr size_t kCacheSweepInterval = 64;
 // A point on a face is inside the union when the points this far (times
@@ -323,6 +347,69 @@ Side SideInMesh(const MeshData& m, const Vec3& p) {
   if (InsideSomePart(m, p, through)) return Side::kInside;
   if (through.empty()) return Side::kOutside;
   return BothSidesInside(m, f, p) ? Side::kInside : Side::kBoundary;
+}
+
+// True when the triangle lies in one of the planes of box's faces.
+bool InFacePlane(const Triangle3& t, const Aabb3& box) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double c : {box.min[axis], box.max[axis]}) {
+      if (t[0][axis] == c && t[1][axis] == c && t[2][axis] == c) return true;
+    }
+  }
+  return false;
+}
+
+// The interior boxes of m: a binary split of the mesh's box while a
+// triangle meets a node. Triangles in the planes of the mesh box's faces
+// (a room's floor, ceiling and outer walls) are left out of that check:
+// they meet a node only on its faces in those planes, so a node that no
+// other triangle meets and whose centre is inside lies in the closed solid,
+// and in its interior off those planes. Only for meshes whose components
+// are all closed surfaces, where ray parity decides the inside exactly;
+// other meshes get no nodes.
+void BuildInterior(const MeshData& m) {
+  for (const Component& c : m.components) {
+    if (!c.closed()) return;
+  }
+  const Aabb3 root = ComputeAabb(m.vertices);
+  if ((root.max.array() <= root.min.array()).any()) return;
+  std::vector<Triangle3> walls;
+  for (const Triangle3& t : m.soup) {
+    if (!InFacePlane(t, root)) walls.push_back(t);
+  }
+  const SoupTree tree(walls.cbegin(), walls.cend());
+  std::vector<InteriorNode>& nodes = m.interior;
+  std::vector<int> depth;
+  nodes.push_back(InteriorNode{root});
+  depth.push_back(0);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const Aabb3 box = nodes[i].box;
+    const Kernel::Iso_cuboid_3 q(box.min.x(), box.min.y(), box.min.z(),
+                                 box.max.x(), box.max.y(), box.max.z());
+    if (walls.empty() || !tree.do_intersect(q)) {
+      const Side s = SideInMesh(m, box.center());
+      nodes[i].state = s == Side::kInside ? InteriorNode::State::kInside
+                                          : InteriorNode::State::kOutside;
+      continue;
+    }
+    if (depth[i] >= kInteriorDepth || nodes.size() + 2 > kInteriorNodes) {
+      continue;
+    }
+    int axis = 0;
+    (box.max - box.min).maxCoeff(&axis);
+    const double mid =
+        box.min[axis] + kInteriorSplit * (box.max[axis] - box.min[axis]);
+    if (!(mid > box.min[axis] && mid < box.max[axis])) continue;
+    Aabb3 lo = box, hi = box;
+    lo.max[axis] = mid;
+    hi.min[axis] = mid;
+    nodes[i].first_child = static_cast<int32_t>(nodes.size());
+    const int d = depth[i] + 1;
+    nodes.push_back(InteriorNode{lo});
+    nodes.push_back(InteriorNode{hi});
+    depth.push_back(d);
+    depth.push_back(d);
+  }
 }
 
 struct CacheEntry {
@@ -733,6 +820,56 @@ bool SurfacesCross(const BodyView& a, const BodyView& b, bool exits) {
     if (TriangleCrossesMesh(*b.mesh, tb, exits)) return true;
   }
   return false;
+}
+
+InBody InBodyBox(const BodyView& b, std::span<const Vec3> points_W) {
+  if (points_W.empty()) return InBody::kUnknown;
+  const MeshData& m = *b.mesh;
+  std::call_once(m.interior_once, [&m] { BuildInterior(m); });
+  if (m.interior.empty()) return InBody::kUnknown;
+  // The same mapping into the body frame as SideOfBody's and SurfacesCross's.
+  const Transform X_BW = b.X().inverse();
+  std::array<Vec3, 8> local;
+  std::vector<Vec3> more;
+  std::span<const Vec3> p;
+  if (points_W.size() <= local.size()) {
+    for (size_t i = 0; i < points_W.size(); ++i) local[i] = X_BW * points_W[i];
+    p = std::span<const Vec3>(local.data(), points_W.size());
+  } else {
+    more.reserve(points_W.size());
+    for (const Vec3& q : points_W) more.push_back(X_BW * q);
+    p = more;
+  }
+  auto all_in = [&p](const Aabb3& box) {
+    for (const Vec3& q : p) {
+      if (!InBox(box, q)) return false;
+    }
+    return true;
+  };
+  const Aabb3& root = m.interior[0].box;
+  if (!all_in(root)) return InBody::kUnknown;
+  int i = 0;
+  for (;;) {
+    const InteriorNode& n = m.interior[i];
+    if (n.state == InteriorNode::State::kInside) break;
+    if (n.state == InteriorNode::State::kOutside || n.first_child < 0) {
+      return InBody::kUnknown;
+    }
+    if (all_in(m.interior[n.first_child].box)) {
+      i = n.first_child;
+    } else if (all_in(m.interior[n.first_child + 1].box)) {
+      i = n.first_child + 1;
+    } else {
+      return InBody::kUnknown;  // the points straddle the split
+    }
+  }
+  for (const Vec3& q : p) {
+    if ((q.array() == root.min.array()).any() ||
+        (q.array() == root.max.array()).any()) {
+      return InBody::kClosed;  // on the plane of a face of the mesh's box
+    }
+  }
+  return InBody::kInterior;
 }
 
 }  // namespace semap::internal

@@ -129,6 +129,24 @@ std::shared_ptr<const MeshData> FindBodyMesh(const GeometrySet& set);
  */
 Side SideOfBody(const BodyView& b, const Vec3& p_W);
 
+/** What InBodyBox knows of a convex set's place in a body. */
+enum class InBody {
+  kUnknown,   // nothing
+  kClosed,    // inside the closed solid (it may touch the surface)
+  kInterior,  // inside the solid and off its surface
+};
+
+/**
+ * Whether the points (world coordinates), and so their convex hull, lie in
+ * a box known to be inside the body's closed solid: kInterior when none of
+ * them lies on the plane of a face of the mesh's bounding box either (then
+ * the hull is in the open interior), kClosed when some does (a box resting
+ * on a room's floor), kUnknown when no such box holds them all. The boxes
+ * are built once per mesh on first use, only for meshes whose components
+ * are all closed surfaces. Thread-safe.
+ */
+InBody InBodyBox(const BodyView& b, std::span<const Vec3> points_W);
+
 /**
  * One vertex (world coordinates) per connected component of the body: a
  * body whose surface does not meet a set X is inside X exactly when these

@@ -419,6 +419,51 @@ TEST(SolidBody, NonConvexClosedBodyIsNotItsHull) {
   }
 }
 
+TEST(SolidBody, BoxesInAnLShapedRoomMatchThePolygonReference) {
+  // An L-shaped room, [0,4]x[0,4] without the notch (2,4]x(2,4], 2.5 m
+  // high, moved off the origin by a translation that keeps the grid exact.
+  // Boxes on a 0.25 m grid rest on the floor, touch the walls and the inner
+  // corner, cross them, or fill the notch; inside and intersects must match
+  // the reference on the polygon (a box is in the L exactly when its
+  // footprint stays out of the notch, and meets it unless its footprint is
+  // in the notch or off the square), whether or not the body's interior
+  // boxes decide the pair.
+  Shape room;
+  room.kind = ShapeKind::kPolygon;
+  room.polygon = {Vec2(0, 0), Vec2(4, 0), Vec2(4, 2),
+                  Vec2(2, 2), Vec2(2, 4), Vec2(0, 4)};
+  room.height = 2.5;
+  const Vec3 offset(8, -4, 0);
+  const GeometrySet body = SetOf(MeshOf(room), At(offset.x(), offset.y(), 0));
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> cell(-2, 17), size(1, 6), zcell(-1, 10);
+  int inside = 0, on_floor = 0;
+  for (int i = 0; i < 600; ++i) {
+    const Vec3 lo(0.25 * cell(rng), 0.25 * cell(rng), 0.25 * zcell(rng));
+    const Vec3 hi = lo + 0.25 * Vec3(size(rng), size(rng), size(rng));
+    SCOPED_TRACE("box " + std::to_string(lo.x()) + " " +
+                 std::to_string(lo.y()) + " " + std::to_string(lo.z()));
+    const bool in_square = lo.x() >= 0 && lo.y() >= 0 && hi.x() <= 4 &&
+                           hi.y() <= 4;
+    const bool covered = in_square && (hi.x() <= 2 || hi.y() <= 2) &&
+                         lo.z() >= 0 && hi.z() <= 2.5;
+    const bool meets = lo.x() <= 4 && lo.y() <= 4 && hi.x() >= 0 &&
+                       hi.y() >= 0 && lo.z() <= 2.5 && hi.z() >= 0 &&
+                       !(lo.x() > 2 && lo.y() > 2);
+    const GeometrySet box = SetOf(MeshOf(BoxShape(hi - lo)),
+                                  At(offset.x() + 0.5 * (lo.x() + hi.x()),
+                                     offset.y() + 0.5 * (lo.y() + hi.y()),
+                                     0.5 * (lo.z() + hi.z())));
+    EXPECT_EQ(Inside(Op(box, K::kAabb3d), Op(body, K::kBody), Mode::kStrict),
+              covered);
+    EXPECT_EQ(Intersects(Op(box, K::kObb3d), Op(body, K::kBody)), meets);
+    inside += covered;
+    on_floor += covered && lo.z() == 0;
+  }
+  EXPECT_GT(inside, 50);  // the grid reaches every case
+  EXPECT_GT(on_floor, 10);
+}
+
 TEST(SolidBody, TeapotHoveringAboveTableIsHalfAMetreAway) {
   // Paper Fig. 7/9: a table (top at 0.75 m) and a teapot hovering 0.5 m
   // above it; the teapot is a pot (cylinder) with a spout (box) and a lid
