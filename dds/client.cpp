@@ -604,15 +604,12 @@ bool RosPublisher::WaitForSubscribers(int timeout_ms) {
 
 void RosPublisher::PublishTf(const std::vector<RosTransform>& transforms,
                              bool is_static) {
-  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::system_clock::now().time_since_epoch())
-                          .count();
+  const builtin_interfaces_msg_dds__Time_ now = internal::RosNow();
   std::vector<geometry_msgs_msg_dds__TransformStamped_> ts(transforms.size());
   for (size_t i = 0; i < transforms.size(); ++i) {
     const RosTransform& t = transforms[i];
     auto& m = ts[i];
-    m.header_.stamp_.sec_ = static_cast<int32_t>(now / 1000000000);
-    m.header_.stamp_.nanosec_ = static_cast<uint32_t>(now % 1000000000);
+    m.header_.stamp_ = now;
     m.header_.frame_id_ = Borrow(t.parent);
     m.child_frame_id_ = Borrow(t.child);
     m.transform_.translation_ = {t.xyz[0], t.xyz[1], t.xyz[2]};
@@ -633,12 +630,8 @@ bool RosPublisher::WaitForNavSatSubscribers(int timeout_ms, int count) {
 
 void RosPublisher::PublishNavSatFix(const std::string& frame, double lat,
                                     double lon, double alt, int status) {
-  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::system_clock::now().time_since_epoch())
-                          .count();
   sensor_msgs_msg_dds__NavSatFix_ m{};
-  m.header_.stamp_.sec_ = static_cast<int32_t>(now / 1000000000);
-  m.header_.stamp_.nanosec_ = static_cast<uint32_t>(now % 1000000000);
+  m.header_.stamp_ = internal::RosNow();
   m.header_.frame_id_ = Borrow(frame);
   m.status_.status_ = static_cast<int8_t>(status);
   m.status_.service_ = 1;  // SERVICE_GPS

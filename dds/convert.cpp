@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 
 #include "dds/dds_internal.h"
@@ -146,6 +147,14 @@ Expected<UpdateBatch> ToBatch(const semap_Batch& s) {
   }
   if (b.updates.empty()) return bad("an empty batch");
   return b;
+}
+
+builtin_interfaces_msg_dds__Time_ RosNow() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return {static_cast<int32_t>(ns / 1000000000),
+          static_cast<uint32_t>(ns % 1000000000)};
 }
 
 std::string RosFrameName(const char* frame_id) {

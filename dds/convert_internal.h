@@ -30,6 +30,9 @@ Expected<incremental::UpdateBatch> ToBatch(const semap_GnssFix& s);
  * located `Batch update K, ...`. */
 Expected<incremental::UpdateBatch> ToBatch(const semap_Batch& s);
 
+/** The system clock as a ROS header stamp (what ROS nodes stamp with). */
+builtin_interfaces_msg_dds__Time_ RosNow();
+
 /** Strips the leading '/' of a ROS frame id (tf2 does not allow it, old
  * publishers send it). */
 std::string RosFrameName(const char* frame_id);

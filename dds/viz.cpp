@@ -4,8 +4,8 @@
 #include "dds/viz.h"
 
 #include <algorithm>
-#include <chrono>
 
+#include "dds/convert_internal.h"
 #include "ros2.h"
 
 namespace semap::dds::internal {
@@ -49,14 +49,6 @@ visualization_msgs_msg_dds__Marker_ ToSample(
   s.mesh_resource_ = Borrow(kEmpty);
   s.mesh_file_.filename_ = Borrow(kEmpty);
   return s;
-}
-
-builtin_interfaces_msg_dds__Time_ Now() {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                      std::chrono::system_clock::now().time_since_epoch())
-                      .count();
-  return {static_cast<int32_t>(ns / 1000000000),
-          static_cast<uint32_t>(ns % 1000000000)};
 }
 
 maps::CellRect Union(const maps::CellRect& a, const maps::CellRect& b) {
@@ -215,7 +207,7 @@ void VizPublisher::Write(const std::vector<MarkerValue>& markers) {
 void VizPublisher::WriteGrid(size_t level) {
   const maps::OccupancyGrid& g = nav_map_->grids()[level];
   nav_msgs_msg_dds__OccupancyGrid_ s{};
-  s.header_.stamp_ = Now();
+  s.header_.stamp_ = RosNow();
   s.header_.frame_id_ = Borrow(g.frame_id);
   s.info_.map_load_time_ = s.header_.stamp_;
   s.info_.resolution_ = static_cast<float>(g.resolution);
@@ -242,7 +234,7 @@ void VizPublisher::WriteUpdate(size_t level) {
     for (uint32_t col = r.col0; col < r.col1; ++col) cells.push_back(g.at(col, row));
   }
   map_msgs_msg_dds__OccupancyGridUpdate_ s{};
-  s.header_.stamp_ = Now();
+  s.header_.stamp_ = RosNow();
   s.header_.frame_id_ = Borrow(g.frame_id);
   s.x_ = static_cast<int32_t>(r.col0);
   s.y_ = static_cast<int32_t>(r.row0);
